@@ -95,8 +95,8 @@ def main() -> dict:
     coeffs = fields.coil_coefficients(arr)
     cold = time.perf_counter() - t0
     best, med = best_of(lambda: fields.coil_coefficients(arr), 20)
-    tdir, _ = best_of(lambda: fields.coil_coefficients(arr, method="direct"), 3)
-    direct = fields.coil_coefficients(arr, method="direct")
+    tdir, _ = best_of(lambda: fields.coil_coefficients(arr, method="quadrature"), 3)
+    direct = fields.coil_coefficients(arr, method="quadrature")
     agree = max(float(np.max(np.abs(coeffs[k] - direct[k])) / np.max(np.abs(coeffs[k])))
                 for k in fields.FIELD_NAMES if np.max(np.abs(coeffs[k])) > 0)
     res["coefficients_8coil"] = {
@@ -154,7 +154,7 @@ def main() -> dict:
 
 
 def mss_case(n: int = 10_000, nsub: int = 200) -> dict:
-    from magsus.inverse.mss_workspace import load_mss
+    from magsus.systems.stereotaxis import load_mss
 
     coils = load_mss().coils()
     rng = np.random.default_rng(0)
@@ -165,9 +165,9 @@ def mss_case(n: int = 10_000, nsub: int = 200) -> dict:
     cold = time.perf_counter() - t0
     warm, _ = best_of(lambda: fields.field_tensors(coils, pts, order=1), 3)
     t2, _ = best_of(lambda: fields.field_tensors(coils, pts, order=2), 1)
-    tdir_sub, _ = best_of(lambda: fields.field_tensors(coils, pts[:nsub], method="direct",
+    tdir_sub, _ = best_of(lambda: fields.field_tensors(coils, pts[:nsub], method="quadrature",
                                                         order=1), 1)
-    d = fields.field_tensors(coils, pts[:nsub], method="direct", order=1)
+    d = fields.field_tensors(coils, pts[:nsub], method="quadrature", order=1)
     dev_b = max(float(np.max(np.abs(ft.B[c, :nsub] - d.B[c])) / np.max(np.abs(d.B[c])))
                 for c in range(len(coils)))
     dev_g = max(float(np.max(np.abs(ft.grad[c, :nsub] - d.grad[c]))

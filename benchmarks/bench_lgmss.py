@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from magsus import suspension as su
-from magsus.suspension_config import load_lgmss
+from magsus.systems import planar_array as su
+from magsus.systems.planar_array.schema import load_lgmss
 
 
 def _time(fn, repeat: int) -> list[float]:

@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from magsus.inverse import mss_workspace as mw
-from magsus.inverse import stereotaxis as st
+from magsus.systems import stereotaxis as mw
+from magsus.inverse import skid as st
 
 
 CPU = {}

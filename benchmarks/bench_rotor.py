@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from magsus.analysis import simulate as sim
-from magsus.rotor import dynamics as dy
-from magsus.rotor.params import load_rotor_system
+from magsus.dynamics import simulate as sim
+from magsus.systems.rotor import dynamics as dy
+from magsus.systems.rotor.schema import load_rotor_system
 from magsus.studies.rotor import bearing_model
 
 

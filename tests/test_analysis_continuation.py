@@ -6,8 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from magsus.analysis import continuation as c
-from magsus.analysis import simulate as sim
+from magsus.dynamics import continuation as c
+from magsus.dynamics import simulate as sim
 
 
 def fold_field(x, p):

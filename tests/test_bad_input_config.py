@@ -18,9 +18,9 @@ import pytest
 from magsus.actuators.circuit import ReluctanceActuatorModel
 from magsus.config import builtin_systems, validate, wrong_kind
 from magsus.errors import ConfigError
-from magsus.inverse.mss_workspace import MSSSystem
-from magsus.rotor.params import RotorSystem
-from magsus.suspension_config import LgmssSystem
+from magsus.systems.stereotaxis import MSSSystem
+from magsus.systems.rotor.schema import RotorSystem
+from magsus.systems.planar_array.schema import LgmssSystem
 
 
 def model_of(name: str):

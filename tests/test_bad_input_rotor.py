@@ -26,7 +26,7 @@ from magsus import parallel
 from magsus.cli import build_parser
 from magsus.commands import rotor as cmd
 from magsus.errors import ConfigError
-from magsus.rotor.params import (DIRECTION_SCALE, MAX_HARMONICS, MAX_POLE, load_rotor_system,
+from magsus.systems.rotor.schema import (DIRECTION_SCALE, MAX_HARMONICS, MAX_POLE, load_rotor_system,
                                  normalised_direction)
 
 DATA = resources.files("magsus") / "data"
@@ -306,7 +306,7 @@ def test_simulate_cap(capsys, t):
 def test_integrator_failure_is_not_reported_as_divergence():
     """solve_ivp stopping (status < 0) is an integrator failure, not a divergence of the
     physics: dx/dt = x^2 from x = 1 blows up at t = 1, where the step size collapses."""
-    from magsus.analysis.simulate import simulate
+    from magsus.dynamics.simulate import simulate
 
     tr = simulate(lambda x, p: x ** 2, [1.0], 2.0, vectorized=False)
     assert tr.outcome.startswith("integrator failed (")
@@ -331,7 +331,7 @@ def test_workers_without_basin(capsys):
 def test_simulation_started_outside_its_region_is_diverged():
     """A start already outside the admissible region was never flagged (the event only sees
     a downward crossing)."""
-    from magsus.analysis.simulate import simulate
+    from magsus.dynamics.simulate import simulate
 
     tr = simulate(lambda x, p: -x, [2.0], 1.0, inside=lambda x: 1.0 - x[0], vectorized=False)
     assert tr.outcome == "diverged" and tr.t.size == 1

@@ -1,11 +1,11 @@
-"""magsus.control: the thin layer over python-control (rank tests, placement, LQR)."""
+"""magsus.dynamics.control: the thin layer over python-control (rank tests, placement, LQR)."""
 
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from magsus import control as ctl
+from magsus.dynamics import control as ctl
 from magsus.errors import InfeasibleError
 
 

@@ -13,12 +13,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 from scipy.optimize import minimize
 
-from magsus.analysis import continuation as cont
+from magsus.dynamics import continuation as cont
 from magsus.constants import MU0
 from magsus.fields import field_tensors
 from magsus.geometry import Coil
-from magsus.inverse import stereotaxis as st
-from magsus.inverse import mss_workspace as mw
+from magsus.inverse import skid as st
+from magsus.systems import stereotaxis as mw
 
 seeds = hs.integers(0, 2**31 - 1)
 
@@ -252,7 +252,7 @@ def test_methods_agree_across_the_switching_shell_and_hessian_is_the_gradient_sl
     P = np.vstack([c + d * (1.5 * rb * (1 + rng.uniform(-0.02, 0.02, 16)))[:, None],
                    c + rng.uniform(-0.12, 0.12, (16, 3)) * [1, 1, 0.5]])
     a = field_tensors(coil, P, method="auto")
-    b = field_tensors(coil, P, method="direct")
+    b = field_tensors(coil, P, method="quadrature")
     assert np.max(np.linalg.norm(a.B[0] - b.B[0], axis=1)
                   / np.linalg.norm(b.B[0], axis=1)) < 1e-12
     assert np.abs(a.grad - b.grad).max() < 1e-12 * np.linalg.norm(b.grad[0], axis=(1, 2)).max()
@@ -333,10 +333,10 @@ def test_lookup_forces_within_the_stated_current_error():
 
 # ------------------------------------------------------------------------ rotor / continuation
 def _model(name):
-    from magsus.rotor import design as ds
-    from magsus.rotor import dynamics as dy
-    from magsus.rotor.models import Bearing
-    from magsus.rotor.params import load_rotor_system
+    from magsus.systems.rotor import design as ds
+    from magsus.systems.rotor import dynamics as dy
+    from magsus.systems.rotor.models import Bearing
+    from magsus.systems.rotor.schema import load_rotor_system
 
     system = load_rotor_system(name)
     plant = Bearing.from_system(system)
@@ -353,7 +353,7 @@ def test_branches_bifurcations_and_eigenvalue_counts(name):
     frequency (1e-6 rel); each fold has a singular scaled Jacobian (sigma_min/sigma_max
     < 1e-8, observed 1e-12); and, independently, the number of located events equals the
     number of times the count of unstable eigenvalues changes along the branch."""
-    from magsus.rotor import dynamics as dy
+    from magsus.systems.rotor import dynamics as dy
 
     model = _model(name)
     sc = model.state_scale
@@ -383,7 +383,7 @@ def test_equilibria_at_speed_are_the_continued_branches(name, rpms):
     :func:`equilibria` and the branches continued from the equilibria at rest (each branch
     crossing of the speed, Newton-corrected) give the same set (1e-5 in scaled states):
     9 and 7 for four magnets at 2000 and 3500 rpm (two folds near 3370 rpm), 3 for two."""
-    from magsus.rotor import dynamics as dy
+    from magsus.systems.rotor import dynamics as dy
 
     model = _model(name)
     sc = model.state_scale
@@ -437,7 +437,7 @@ def test_eddy_forces_even_and_odd_in_speed():
     """App. B: reversing the surface speed conjugates the slip, so the attraction is even
     and the tangential force odd in speed (1e-12 rel), zero drag at rest; the fast path
     equals the reference path at negative speeds too (1e-12 rel)."""
-    from magsus.rotor.eddy import EddyModel
+    from magsus.systems.rotor.eddy import EddyModel
 
     m = EddyModel(0.05, 0.005, 0.02, 0.02, 500.0, 5e6, 25)
     v = np.array([0.0, 1e-3, 0.1, 1.0, 10.0, 100.0, 1e3, 1e4])

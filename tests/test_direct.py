@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from scipy.optimize import minimize
 
 from magsus.actuators.circuit import symmetric_radial_bearing
-from magsus.electrical import minimum_bias_magnitude
+from magsus.actuators.electrical import minimum_bias_magnitude
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.direct import (bias_direction_search, kkt_residual, one_dof_exact,
                                    ray_directions, reduced_curvature, scaled_solution,

@@ -20,7 +20,7 @@ from magsus.errors import InfeasibleError
 from magsus.inverse.direct import kkt_residual, solve_direct, trace_rays
 from magsus.inverse.saturation import (HardPath, hard_slsqp, saturation_onset,
                                        trace_hard)
-from magsus.stator import stator_flux_map
+from magsus.actuators.stator import stator_flux_map
 from magsus.studies import direct as study
 
 ACT = symmetric_radial_bearing(8)

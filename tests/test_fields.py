@@ -25,6 +25,8 @@ import magpylib as magpy
 from magpylib.func import circle_field
 
 from magsus import fields as F
+from magsus.fields import axial as F_axial
+from magsus.fields import base as F_base
 from magsus.constants import MU0
 from magsus.errors import ConfigError
 from magsus.geometry import Coil, planar_array
@@ -49,11 +51,11 @@ def _random_directions(n, seed):
 
 
 # ------------------------------------------------------------------------- closed form
-@pytest.mark.parametrize("method", ["direct", "harmonic", "auto"])
+@pytest.mark.parametrize("method", ["quadrature", "exterior", "auto"])
 def test_on_axis_field_matches_closed_form(method):
     """B_z on the axis = mu0 J/2 [(s+L/2) ln(...) - (s-L/2) ln(...)] (thick solenoid)."""
     s = np.array([-3.0, -1.2, -0.7, 0.6, 0.9, 1.5, 4.0])
-    if method != "harmonic":
+    if method != "exterior":
         s = np.concatenate((s, [-0.2, 0.0, 0.05, 0.12, 0.3]))   # also inside the bore
     ax = np.asarray(COIL.axis)
     pts = np.asarray(COIL.position) + s[:, None] * ax
@@ -84,8 +86,8 @@ def test_on_axis_gradient_matches_closed_form_derivative():
 @pytest.mark.parametrize("radius", [1.6, 2.0, 3.0, 5.0])
 def test_harmonic_series_agrees_with_magpylib_quadrature(radius):
     pts = np.asarray(COIL.position) + _random_directions(60, 1) * radius * COIL.bounding_radius
-    a = F.field_tensors(COIL, pts, method="direct")
-    b = F.field_tensors(COIL, pts, method="harmonic")
+    a = F.field_tensors(COIL, pts, method="quadrature")
+    b = F.field_tensors(COIL, pts, method="exterior")
     assert b.harmonic.all() and not a.harmonic.any()
     assert _rel(a.B, b.B) < 1e-12
     assert _rel(a.grad, b.grad) < 1e-9
@@ -97,7 +99,7 @@ def test_interior_series_agrees_with_magpylib_quadrature_in_the_bore():
     rng = np.random.default_rng(4)
     d = _random_directions(30, 5) * rng.uniform(0.1, 0.75, 30)[:, None] * COIL.inner_radius
     pts = np.asarray(COIL.position) + d
-    a = F.field_tensors(COIL, pts, method="direct")
+    a = F.field_tensors(COIL, pts, method="quadrature")
     b = F.field_tensors(COIL, pts)
     assert b.harmonic.all()
     assert _rel(a.B, b.B) < 1e-12
@@ -111,8 +113,8 @@ def test_direct_error_estimate_bounds_actual_error():
     """The Richardson estimate (difference of the last two extrapolants) is an upper bound."""
     pts = np.asarray(COIL.position) + _random_directions(40, 2) * np.linspace(
         1.6, 4.0, 40)[:, None] * COIL.bounding_radius
-    a = F.field_tensors(COIL, pts, method="direct")
-    b = F.field_tensors(COIL, pts, method="harmonic")
+    a = F.field_tensors(COIL, pts, method="quadrature")
+    b = F.field_tensors(COIL, pts, method="exterior")
     gerr = np.max(np.abs(a.grad - b.grad), axis=(2, 3))
     herr = np.max(np.abs(a.hess - b.hess), axis=(2, 3, 4))
     gscale = np.max(np.abs(b.grad), axis=(2, 3))
@@ -134,7 +136,7 @@ def _loop_reference(coil, pts, n=64):
     z = 0.5 * hgt * x
     A, Z = np.meshgrid(a, z, indexing="ij")
     W = np.outer(0.5 * (ro - ri) * w, 0.5 * hgt * w) / ((ro - ri) * hgt)   # per ampere-turn
-    R = F.coil_frame(coil)
+    R = F_base.coil_frame(coil)
     loc = (np.asarray(pts) - np.asarray(coil.position)) @ R
     out = np.zeros((len(loc), 3))
     for (aa, zz, ww) in zip(A.ravel(), Z.ravel(), W.ravel()):
@@ -148,7 +150,7 @@ def test_sheet_quadrature_matches_brute_force_loops():
     c = Coil(0.173, 0.386, 0.493, position=(0, 0, 0), axis=(0, 0, 1))
     pts = np.array([[0.0, 0.0, 0.0], [0.08, 0.03, -0.1], [0.45, 0.0, 0.1],
                     [0.3, 0.2, 0.4], [0.5, -0.2, -0.35], [0.12, 0.0, 0.3]])
-    ft = F.field_tensors(c, pts, method="direct")
+    ft = F.field_tensors(c, pts, method="quadrature")
     assert _rel(ft.B[0], _loop_reference(c, pts)) < 1e-12
 
 
@@ -176,7 +178,7 @@ def coil_and_points(draw):
     ok = np.hypot(dr, dz) >= 0.05 * L
     rho, z = rho[ok][:n], z[ok][:n]
     phi = rng.uniform(0, 2 * np.pi, rho.size)
-    R = F.coil_frame(coil)
+    R = F_base.coil_frame(coil)
     loc = np.column_stack((rho * np.cos(phi), rho * np.sin(phi), z))
     return coil, np.asarray(coil.position) + loc @ R.T
 
@@ -278,10 +280,10 @@ def test_bad_points_and_options_raise_clear_messages():
         F.field_tensors(COIL, [[1.0, 2.0]])
     with pytest.raises(ConfigError, match="points must be finite"):
         F.field_tensors(COIL, [0.0, np.inf, 0.0])
-    with pytest.raises(ConfigError, match="method must be 'auto', 'harmonic', 'axial', 'ends' or"):
+    with pytest.raises(ConfigError, match="method must be 'auto', 'exterior', 'axial', 'ends' or"):
         F.field_tensors(COIL, [0.0, 0.0, 0.0], method="fast")
-    with pytest.raises(ConfigError, match="harmonic method needs points outside the sphere"):
-        F.field_tensors(COIL, COIL.position, method="harmonic")
+    with pytest.raises(ConfigError, match="exterior method needs points outside the sphere"):
+        F.field_tensors(COIL, COIL.position, method="exterior")
     with pytest.raises(ConfigError, match=r"currents must have one value per coil \(1\)"):
         F.field_map(COIL, [[0.0, 0.0, 0.0]], currents=[1.0, 2.0])
     with pytest.raises(ConfigError, match="point must be a single point"):
@@ -300,7 +302,7 @@ def _local_points(coil, rho_z):
     """Global points from coil-frame (rho, z) pairs (azimuth 0.7 rad), m."""
     rz = np.asarray(rho_z, dtype=float)
     loc = np.column_stack((rz[:, 0] * math.cos(0.7), rz[:, 0] * math.sin(0.7), rz[:, 1]))
-    return np.asarray(coil.position) + loc @ F.coil_frame(coil).T
+    return np.asarray(coil.position) + loc @ F_base.coil_frame(coil).T
 
 
 def test_order_keyword_skips_higher_derivatives_on_every_method():
@@ -310,9 +312,9 @@ def test_order_keyword_skips_higher_derivatives_on_every_method():
                                [0.6, 0.1], [0.9, 0.5], [0.0, -1.2], [0.40, 0.26],
                                [0.15, 0.26]])
     full = F.field_tensors(COIL, pts)
-    assert set(full.method[0]) == {"axial", "ends", "exterior", "direct"}
+    assert set(full.method[0]) == {"axial", "ends", "exterior", "quadrature"}
     assert full.order == 2 and full.hess.shape == (1, len(pts), 3, 3, 3)
-    assert np.array_equal(full.harmonic, full.method != "direct")
+    assert np.array_equal(full.harmonic, full.method != "quadrature")
     for order in (0, 1):
         ft = F.field_tensors(COIL, pts, order=order)
         assert ft.order == order and ft.hess is None and ft.hess_error is None
@@ -363,7 +365,7 @@ def test_axial_series_agrees_with_direct_quadrature_within_error_estimates(cp):
     if len(pts) == 0:
         return
     a = F.field_tensors(coil, pts, method="axial")
-    d = F.field_tensors(coil, pts, method="direct")
+    d = F.field_tensors(coil, pts, method="quadrature")
     assert _rel(a.B, d.B) < 1e-12
     gs = np.abs(a.grad[0]).max(axis=(1, 2))
     hs = np.abs(a.hess[0]).max(axis=(1, 2, 3))
@@ -397,19 +399,19 @@ def test_axial_series_about_different_centres_agree(seed):
     L = coil.bounding_radius
     rho, z = rng.uniform(0, 1.5 * L, 60), rng.uniform(-1.5 * L, 1.5 * L, 60)
     ul = np.column_stack((rho * 0.6, rho * 0.8, z))
-    shape = F._axial_shape(coil.inner_radius, coil.outer_radius, coil.height)
+    shape = F_axial._axial_shape(coil.inner_radius, coil.outer_radius, coil.height)
     q = np.hypot(rho[:, None], z[:, None] - shape.zc[None]) / shape.rc[None]
     rank = np.argsort(q, axis=1)
     k1, k2 = rank[:, 0], rank[:, 3]
-    sel = q[np.arange(60), k2] <= F.AXIAL_MAX_RATIO
+    sel = q[np.arange(60), k2] <= F_axial.AXIAL_MAX_RATIO
     out = []
     for k in (k1[sel], k2[sel]):
         shape.ensure(k)
         qk = np.hypot(rho[sel], z[sel] - shape.zc[k]) / shape.rc[k]
         nt = np.array([shape.nterms[int(i)][max(int(np.ceil(v / 0.01 - 1e-9)) - 1, 0), 2]
                        for i, v in zip(k, qk)])
-        sel2 = nt <= F.AXIAL_TERMS_MAX
-        out.append((F._axial_tensors(coil, ul[sel], shape, k, np.minimum(nt, F.AXIAL_TERMS_MAX),
+        sel2 = nt <= F_axial.AXIAL_TERMS_MAX
+        out.append((F_axial._axial_tensors(coil, ul[sel], shape, k, np.minimum(nt, F_axial.AXIAL_TERMS_MAX),
                                      2), sel2))
     (a, oka), (b, okb) = out
     ok = oka & okb
@@ -425,14 +427,14 @@ def test_end_face_series_agrees_with_exterior_series_and_fixes_long_coils():
     pts = np.asarray(COIL.position) + _random_directions(40, 8) * np.linspace(
         1.6, 4.0, 40)[:, None] * COIL.bounding_radius
     e = F.field_tensors(COIL, pts, method="ends")
-    h = F.field_tensors(COIL, pts, method="harmonic")
+    h = F.field_tensors(COIL, pts, method="exterior")
     assert _rel(e.B, h.B) < 1e-13 and _rel(e.grad, h.grad) < 1e-13
     assert _rel(e.hess, h.hess) < 1e-13
     long = Coil(0.0625, 0.0725, 1.0, position=(0.0, 0.0, 1.0), axis=(0.0, 1.0, 1.0))
     p = _local_points(long, [[0.1595, 0.0230], [0.3, -0.2], [0.12, 0.4]])
     ft = F.field_tensors(long, p)
     assert np.all(ft.method[0] == "ends")
-    d = F.field_tensors(long, p, method="direct")
+    d = F.field_tensors(long, p, method="quadrature")
     H = ft.hess[0]
     hs = np.abs(H).max(axis=(1, 2, 3))
     assert np.all(np.abs(np.einsum("pijj->pi", H)).max(axis=1) <= 1e-13 * hs)
@@ -442,7 +444,7 @@ def test_end_face_series_agrees_with_exterior_series_and_fixes_long_coils():
 
 
 def _mss_coils():
-    from magsus.inverse.mss_workspace import load_mss
+    from magsus.systems.stereotaxis import load_mss
     return load_mss().coils()
 
 
@@ -457,8 +459,8 @@ def test_mss_operating_region_uses_series_and_agrees_with_quadrature(seed):
     rng = np.random.default_rng(seed)
     pts = rng.uniform([-0.10, -0.10, -0.14], [0.10, 0.10, 0.06], size=(5, 3))
     a = F.field_tensors(coils, pts, order=1)
-    assert not np.any(a.method == "direct")
-    d = F.field_tensors(coils, pts, method="direct", order=1)
+    assert not np.any(a.method == "quadrature")
+    d = F.field_tensors(coils, pts, method="quadrature", order=1)
     for c in range(6):
         assert _rel(a.B[c], d.B[c]) < 1e-12
         assert _rel(a.grad[c], d.grad[c]) < 1e-9
@@ -473,3 +475,18 @@ def test_mss_series_match_brute_force_magpylib_loops():
     a = F.field_tensors(coils[4], pts, order=0)
     assert set(a.method[0]) <= {"axial", "exterior"}
     assert _rel(a.B[0], _loop_reference(coils[4], pts)) < 1e-12
+
+
+def test_former_method_names_are_aliases():
+    """``method="harmonic"`` and ``"direct"`` (the names before the engine was split into one
+    module per method) give exactly the results of ``"exterior"`` and ``"quadrature"``, and
+    the methods used are reported under the new names."""
+    far = np.array([[0.9, 0.2, 1.1], [-1.0, 0.4, 0.8]])
+    near = np.asarray(COIL.position) + F_base.coil_frame(COIL) @ [COIL.outer_radius * 1.05, 0, 0]
+    for old, new, pts in (("harmonic", "exterior", far), ("direct", "quadrature", near)):
+        a = F.field_tensors(COIL, pts, method=old)
+        b = F.field_tensors(COIL, pts, method=new)
+        assert np.array_equal(a.B, b.B) and np.array_equal(a.hess, b.hess)
+        assert set(a.method.ravel()) == {new}
+    with pytest.raises(ConfigError, match="'exterior', 'axial', 'ends' or 'quadrature'"):
+        F.field_tensors(COIL, far, method="multipole")

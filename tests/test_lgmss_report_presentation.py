@@ -6,7 +6,7 @@ shown as 0, and modes followed along the yaw sweep by continuity (NASA TP-3229, 
 import numpy as np
 import pytest
 
-from magsus import suspension as su
+from magsus.systems import planar_array as su
 from magsus.studies import lgmss
 
 PSI = np.radians(np.arange(0.0, 360.0, 5.0))
@@ -31,7 +31,7 @@ def test_coefficient_rows_units_empty_classes_and_roundoff(n):
         for v in (r[2], r[3], r[6]):
             assert v is None or v == 0.0 or abs(v) >= lgmss.ROUNDOFF, (name, v)
     # the ratio list holds only entries with |v| >= 0.005 (8-coil Bzz 0.886 is excluded)
-    from magsus.suspension_config import FIELD_NAMES
+    from magsus.systems.planar_array.schema import FIELD_NAMES
 
     nbig = sum(int(np.sum(np.abs(pub.coefficients[k]) >= lgmss.COEF_BIG))
                for k in FIELD_NAMES)

@@ -19,8 +19,8 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from magsus.suspension import rotation_z
-from magsus.suspension_config import FIELD_NAMES, load_lgmss
+from magsus.systems.planar_array import rotation_z
+from magsus.systems.planar_array.schema import FIELD_NAMES, load_lgmss
 
 SYSTEMS = {5: "lgmss-5coil", 6: "lgmss-6coil", 7: "lgmss-7coil", 8: "lgmss-8coil"}
 ODD = {"By", "Bxy", "Byz", "Bxyx", "Bxyz"}

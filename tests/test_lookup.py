@@ -9,7 +9,7 @@ from magsus.actuators.circuit import symmetric_radial_bearing
 from magsus.errors import ConfigError
 from magsus.inverse.direct import one_dof_exact, trace_rays
 from magsus.inverse.lookup import build_table, table_error
-from magsus.stator import stator_flux_map
+from magsus.actuators.stator import stator_flux_map
 
 ACT = symmetric_radial_bearing(8)
 M8 = ACT.M()

@@ -24,8 +24,8 @@ from hypothesis import strategies as hs
 from magsus.cli import main
 from magsus.config import load_system
 from magsus.errors import ConfigError
-from magsus.inverse import mss_workspace as mw
-from magsus.inverse import stereotaxis as st
+from magsus.systems import stereotaxis as mw
+from magsus.inverse import skid as st
 from reference import mss_published as ref
 
 

@@ -19,8 +19,8 @@ from magsus.actuators.dipole import aligned_force
 from magsus.cli import main
 from magsus.config import validate
 from magsus.errors import ConfigError
-from magsus.inverse import mss_workspace as mw
-from magsus.inverse import stereotaxis as st
+from magsus.systems import stereotaxis as mw
+from magsus.inverse import skid as st
 
 GAMMA = 0.016
 MSS = mw.load_mss("mss")

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from magsus.actuators.circuit import symmetric_radial_bearing
 from magsus.actuators.quadratic import QuadraticActuator
 from magsus.errors import InfeasibleError
-from magsus.inverse import stereotaxis as sk
+from magsus.inverse import skid as sk
 from magsus.inverse.bias import change_frame, find_W
 from magsus.inverse.capacity import load_capacity
 from magsus.inverse.direct import solve_direct
@@ -189,8 +189,8 @@ def test_no_skid_small_seed_moment_mss_point():
     """Regression (found by the property test above): the rank of G is decided on the
     row-scaled G, so a 100x smaller seed moment gives the same solution, 100x the currents
     (Table 10.2 point 3 was 'no-aligned-solution' at 1.6e-4 A m^2 before)."""
-    from magsus.inverse.mss_workspace import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
-    from magsus.inverse.mss_workspace import load_mss, solve
+    from magsus.systems.stereotaxis import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
+    from magsus.systems.stereotaxis import load_mss, solve
 
     s0 = load_mss()
     s1 = s0.model_copy(update={"seed_moment": 1.6e-4})
@@ -207,7 +207,7 @@ def test_min_inf_norm_currents_feasible_and_homogeneous(seed, n, lb):
     """The linear program for the least-max currents: K I = b (1e-9 relative), max |I| no
     larger than the minimum-2-norm solution's, and homogeneous in b (I(c b) = c I(b) in
     max-norm, 1e-7 relative)."""
-    from magsus.suspension import min_inf_norm_currents, solve_currents
+    from magsus.systems.planar_array import min_inf_norm_currents, solve_currents
 
     rng = np.random.default_rng(seed)
     K = rng.standard_normal((5, n))
@@ -223,7 +223,7 @@ def test_min_inf_norm_currents_feasible_and_homogeneous(seed, n, lb):
 def test_min_inf_norm_currents_small_coefficients():
     """Regression: K ~ 1e-6 (T per A rather than per I_max) used to pass HiGHS' absolute
     feasibility tolerance with K I != b by 4e-4 relative."""
-    from magsus.suspension import min_inf_norm_currents
+    from magsus.systems.planar_array import min_inf_norm_currents
 
     rng = np.random.default_rng(195)
     K = 1e-6 * rng.standard_normal((5, 8))
@@ -235,8 +235,8 @@ def test_min_inf_norm_currents_small_coefficients():
 def test_lgmss_equilibrium_carries_the_weight_of_the_configured_core():
     """Regression: the equilibrium used the paper's B_xz = 0.096 T/m for any core; eq. 52 of
     the configured core now sets it, so the vertical force carries the core's weight."""
-    from magsus.suspension import CoreParameters, analyze, body_frame
-    from magsus.suspension_config import load_lgmss
+    from magsus.systems.planar_array import CoreParameters, analyze, body_frame
+    from magsus.systems.planar_array.schema import load_lgmss
 
     s = load_lgmss("lgmss-6coil")
     s2 = s.model_copy(update={"core": s.core.model_copy(update={"mass": 2 * s.core.mass})})
@@ -285,10 +285,10 @@ def test_field_tensors_scale_and_translation(seed, ls):
 # ------------------------------------------------------------------ rotor equilibria
 @pytest.fixture(scope="module")
 def two_magnet():
-    from magsus.rotor import design as d
-    from magsus.rotor import dynamics as dy
-    from magsus.rotor.models import Bearing
-    from magsus.rotor.params import load_rotor_system
+    from magsus.systems.rotor import design as d
+    from magsus.systems.rotor import dynamics as dy
+    from magsus.systems.rotor.models import Bearing
+    from magsus.systems.rotor.schema import load_rotor_system
 
     s = load_rotor_system("two-magnet")
     p = Bearing.from_system(s)
@@ -303,7 +303,7 @@ def test_rotor_equilibria_are_zeros_of_the_vector_field(two_magnet, rpm):
     """Every equilibrium returned at any speed is a zero of the closed-loop right-hand side
     (eqs 1, 2, 5-9, 21): |dX/dt| < 1e-7 in every component (accelerations in m/s^2 against
     g = 9.81, current rates in A/s), and lies inside the clearance."""
-    from magsus.rotor import dynamics as dy
+    from magsus.systems.rotor import dynamics as dy
 
     eqs = dy.equilibria(two_magnet, rpm)
     assert eqs

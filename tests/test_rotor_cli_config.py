@@ -7,7 +7,7 @@ import pytest
 
 from magsus.cli import main
 from magsus.errors import ConfigError
-from magsus.rotor.params import load_rotor_system
+from magsus.systems.rotor.schema import load_rotor_system
 
 TWO = """
 name = "t"

@@ -7,9 +7,9 @@ from hypothesis import strategies as st
 from reference import rotor_published as pub
 
 from magsus.constants import MU0
-from magsus.rotor import eddy
-from magsus.rotor.models import Bearing, balance_gap
-from magsus.rotor.params import load_rotor_system
+from magsus.systems.rotor import eddy
+from magsus.systems.rotor.models import Bearing, balance_gap
+from magsus.systems.rotor.schema import load_rotor_system
 
 D, A, B, W = 0.15, 0.0075, 0.0375, 0.008333
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from reference import rotor_published as pub
 
-from magsus.rotor import design as d
-from magsus.rotor import dynamics as dy
-from magsus.rotor.models import Bearing
-from magsus.rotor.params import load_rotor_system
+from magsus.systems.rotor import design as d
+from magsus.systems.rotor import dynamics as dy
+from magsus.systems.rotor.models import Bearing
+from magsus.systems.rotor.schema import load_rotor_system
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +49,7 @@ def test_per_axis_design(design, system):
 def test_published_x_columns_uncontrollable(plant):
     """Table 3's identical x-columns drive the common-mode current only (rank 1 of 4 on the
     x axis); the differential direction (1, -1) cannot reach the common mode (rank 3)."""
-    from magsus.control import controllability_rank
+    from magsus.dynamics.control import controllability_rank
 
     a, b = plant.design_model()
     st = dy.X_STATES

@@ -5,9 +5,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from magsus.rotor import electromagnet as em
-from magsus.rotor.models import Bearing
-from magsus.rotor.params import load_rotor_system
+from magsus.systems.rotor import electromagnet as em
+from magsus.systems.rotor.models import Bearing
+from magsus.systems.rotor.schema import load_rotor_system
 
 FOUR = Bearing.from_system(load_rotor_system("four-magnet"))
 TWO = Bearing.from_system(load_rotor_system("two-magnet"))
@@ -70,7 +70,7 @@ def test_centred_equilibrium_at_rest():
 def test_forced_response_small_unbalance_is_linear():
     """A small rotating unbalance (5 N at 2500 rpm) gives the orbit the linearisation
     predicts (within 2 %)."""
-    from magsus.rotor import dynamics as dy
+    from magsus.systems.rotor import dynamics as dy
     from magsus.studies.rotor import bearing_model
 
     m, _, _ = bearing_model(load_rotor_system("two-magnet"))

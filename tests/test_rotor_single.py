@@ -6,11 +6,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 from reference import rotor_published as pub
 
-from magsus.analysis.continuation import jacobian_fd
-from magsus.rotor import design as d
-from magsus.rotor import electromagnet as em
-from magsus.rotor.models import SingleMagnet
-from magsus.rotor.params import load_rotor_system
+from magsus.dynamics.continuation import jacobian_fd
+from magsus.systems.rotor import design as d
+from magsus.systems.rotor import electromagnet as em
+from magsus.systems.rotor.models import SingleMagnet
+from magsus.systems.rotor.schema import load_rotor_system
 
 
 @pytest.fixture(scope="module")

@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 from reference import rotor_published as pub
 
-from magsus.analysis import continuation as cont
-from magsus.rotor import design as d
-from magsus.rotor import dynamics as dy
-from magsus.rotor.models import Bearing
-from magsus.rotor.params import load_rotor_system
+from magsus.dynamics import continuation as cont
+from magsus.systems.rotor import design as d
+from magsus.systems.rotor import dynamics as dy
+from magsus.systems.rotor.models import Bearing
+from magsus.systems.rotor.schema import load_rotor_system
 
 
 @pytest.fixture(scope="module")

@@ -11,7 +11,7 @@ from magsus.inverse.direct import trace_rays
 from magsus.inverse.saturation import (hard_slsqp, nsns_bias_law, saturation_onset,
                                        saturation_onset_slsqp, trace_hard)
 from magsus.inverse.smooth_saturation import HorseshoePair, bh_linear, trace_smooth
-from magsus.stator import stator_flux_map
+from magsus.actuators.stator import stator_flux_map
 from tests.reference import direct_published as pub
 
 ACT = symmetric_radial_bearing(8)

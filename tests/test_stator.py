@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from magsus.errors import ConfigError
-from magsus.stator import section_flux_matrix, stator_flux_map
+from magsus.actuators.stator import section_flux_matrix, stator_flux_map
 
 
 def _V(n):

@@ -10,7 +10,7 @@ from hypothesis import assume, example, given, settings
 from hypothesis import strategies as hs
 
 from magsus.errors import ConfigError
-from magsus.inverse import stereotaxis as st
+from magsus.inverse import skid as st
 
 GAMMA = 0.016  # A m^2, the MSS seed
 
@@ -395,7 +395,7 @@ def test_symmetry_zero_alpha_is_exactly_zero(p, d):
     accepted as alpha_min = 0 (the text's choice), and the currents produce the force on the
     seed held at m = -gamma f (found by probing: a round-off alpha of -9e-16 was reported
     'no aligned solution' while +3e-16 was accepted)."""
-    from magsus.inverse import mss_workspace as mw
+    from magsus.systems import stereotaxis as mw
 
     s = mw.solve(p, d)
     f = st.unit_vectors(d)

@@ -15,8 +15,8 @@ import pytest
 from reference.lgmss_published import (BX_NULL, BXZ, EQ_CURRENTS, MODE_TABLE_CASE, MODES,
                                        UNCONTROLLED)
 
-from magsus import suspension as su
-from magsus.suspension_config import load_lgmss
+from magsus.systems import planar_array as su
+from magsus.systems.planar_array.schema import load_lgmss
 
 SYSTEMS = {5: "lgmss-5coil", 6: "lgmss-6coil", 7: "lgmss-7coil", 8: "lgmss-8coil"}
 
@@ -200,7 +200,7 @@ def test_controllable_and_observable(published, geometry, n):
 def test_rank_tests_can_fail(published):
     # Table 1 model (only Bxz): y, z and yaw are decoupled from pitch, so pitch alone does
     # not observe them, and coil currents cannot reach y if only Bxz (K_xz) drives
-    from magsus.control import controllability_rank, observability_rank
+    from magsus.dynamics.control import controllability_rank, observability_rank
     r = published[5]
     a1 = su.system_matrix(su.reduced_fields(r.uncontrolled, ()), r.core)
     c = np.zeros((1, 10))

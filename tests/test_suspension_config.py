@@ -8,7 +8,7 @@ import pytest
 from magsus.cli import main
 from magsus.config import load_system
 from magsus.errors import ConfigError
-from magsus.suspension_config import LgmssSystem, load_lgmss
+from magsus.systems.planar_array.schema import LgmssSystem, load_lgmss
 
 BASE = (resources.files("magsus") / "data" / "lgmss-5coil.toml").read_text(encoding="utf-8")
 

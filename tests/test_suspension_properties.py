@@ -19,8 +19,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from magsus import suspension as su
-from magsus.suspension_config import CoilsConfig, CoreConfig, LgmssSystem, load_lgmss
+from magsus.systems import planar_array as su
+from magsus.systems.planar_array.schema import CoilsConfig, CoreConfig, LgmssSystem, load_lgmss
 
 BXZ = su.BXZ_EQUILIBRIUM
 

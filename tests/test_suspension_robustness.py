@@ -23,10 +23,10 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from magsus import suspension as su
+from magsus.systems import planar_array as su
 from magsus.cli import main
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.suspension_config import LgmssSystem, load_lgmss
+from magsus.systems.planar_array.schema import LgmssSystem, load_lgmss
 
 G = su.G_TP3229        # 9.81 m/s^2, as TP-3229
 seeds = st.integers(0, 2**31 - 1)
@@ -320,7 +320,7 @@ def test_good_arguments_still_accepted():
 def test_table_geometry_check_of_the_builtins():
     """The printed TP-3229 tables belong to their geometry: every name within 5 % of its
     field's scale (Tables A2-A5 against the field engine; 1.7-4.6 % today)."""
-    from magsus.suspension import table_geometry_check
+    from magsus.systems.planar_array import table_geometry_check
 
     for n in (5, 6, 7, 8):
         c = table_geometry_check(load_lgmss(f"lgmss-{n}coil"))

@@ -3,11 +3,11 @@
 The package turns three classic documents into tested software:
 
 * Groom & Britcher, NASA TP-3229 (1992): a permanent-magnet core levitated over a planar
-  array of air-core electromagnets (:mod:`magsus.suspension`, :mod:`magsus.studies.lgmss`).
+  array of air-core electromagnets (:mod:`magsus.systems.planar_array`, :mod:`magsus.studies.lgmss`).
 * Meeker, PhD dissertation, University of Virginia (1996): quadratic magnetic actuators
   (:mod:`magsus.actuators`, :mod:`magsus.inverse`).
 * Hebbale & Taylor: nonlinear dynamics of a conducting rotor on attractive magnetic
-  bearings (:mod:`magsus.rotor`).
+  bearings (:mod:`magsus.systems.rotor`).
 
 All quantities are SI unless a function says otherwise.
 """

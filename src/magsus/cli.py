@@ -21,8 +21,8 @@ import sys  # noqa: E402
 
 from rich.console import Console
 
-from . import __version__
-from .errors import MagsusError
+from magsus import __version__
+from magsus.errors import MagsusError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -32,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"magsus {__version__}")
     sub = parser.add_subparsers(title="studies and commands", dest="command", metavar="COMMAND")
-    from . import commands
+    from magsus import commands
 
     mods = sorted(m.name for m in pkgutil.iter_modules(commands.__path__))
     for name in mods:

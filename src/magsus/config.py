@@ -18,7 +18,7 @@ from typing import Any, ClassVar, TypeVar
 
 from pydantic import BaseModel, ConfigDict, ValidationError, ValidationInfo, field_validator
 
-from .errors import ConfigError
+from magsus.errors import ConfigError
 
 M = TypeVar("M", bound=BaseModel)
 

@@ -25,7 +25,7 @@ from typing import Iterable, Iterator
 
 import numpy as np
 
-from .errors import ConfigError
+from magsus.errors import ConfigError
 
 __all__ = ["Coil", "CoilArray", "planar_array"]
 

@@ -59,7 +59,7 @@ def map_tasks(fn: Callable[[T], R], items: Iterable[T], *, workers: int | None =
     """
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, Integral)
                                 or workers < 1):
-        from .errors import ConfigError
+        from magsus.errors import ConfigError
 
         raise ConfigError(f"workers must be a positive integer, got {workers!r}")
     seq: Sequence[Any] = list(items)

@@ -1,5 +1,5 @@
 """Published values of Meeker (1996), section 10.2: Tables 10.2-10.5 (Magnetic Stereotaxis
-System), transcribed independently of ``magsus.inverse.mss_workspace.PUBLISHED``.
+System), transcribed independently of ``magsus.systems.stereotaxis.PUBLISHED``.
 
 Currents in amperes (per turn) per newton of force, coil order -X, +X, -Y, +Y, -Z, +Z;
 alpha in tesla per newton (b = -alpha f_d); skid angles in degrees.

@@ -6,9 +6,9 @@
 * :mod:`.dipole` - Lorentz-force actuators: a point dipole in coil fields, M_j = sym(B'D_j).
 """
 
-from .circuit import (ReluctanceActuator, asymmetric_six_pole, load_actuator, radial_bearing,
+from magsus.actuators.circuit import (ReluctanceActuator, asymmetric_six_pole, load_actuator, radial_bearing,
                       symmetric_radial_bearing, three_dof_actuator)
-from .quadratic import (QuadraticActuator, failed_coil_matrix, gram_schmidt_rows,
+from magsus.actuators.quadratic import (QuadraticActuator, failed_coil_matrix, gram_schmidt_rows,
                         series_matrix, symmetrize)
 
 __all__ = ["QuadraticActuator", "ReluctanceActuator", "asymmetric_six_pole",

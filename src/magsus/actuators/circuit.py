@@ -28,9 +28,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from ..constants import MU0
-from ..errors import ConfigError
-from .quadratic import QuadraticActuator, _readonly
+from magsus.constants import MU0
+from magsus.errors import ConfigError
+from magsus.actuators.quadratic import QuadraticActuator, _readonly
 
 
 @dataclass(frozen=True, eq=False)
@@ -304,7 +304,7 @@ def three_dof_actuator(area: float = 1.0, gap: float = 1.0, turns: float = 1.0,
 # --------------------------------------------------------- TOML descriptions
 from pydantic import field_validator, model_validator  # noqa: E402
 
-from ..config import StrictModel, load_system  # noqa: E402
+from magsus.config import StrictModel, load_system  # noqa: E402
 
 
 MAX_POLES = 64

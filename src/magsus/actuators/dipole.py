@@ -20,7 +20,7 @@ dimensions (many seed positions, current vectors or orientations at once):
 :func:`aligned_moment` (eq. 4.11), :func:`aligned_force` (eq. 4.12), :func:`dipole_M`
 (eq. 4.15), :func:`physical_current` (eq. 4.13, corrected) and :func:`transformed_current`
 (its inverse).  :class:`DipoleActuator` (one seed position) and the stereotaxis inverse
-(:mod:`magsus.inverse.stereotaxis`, batches of positions) both call them.
+(:mod:`magsus.inverse.skid`, batches of positions) both call them.
 
 Array conventions: ``B`` (..., 3, n) in T/A; ``D`` (..., 3, 3, n) with
 ``D[..., j, k, c] = d b_k / d x_j`` for unit current in coil c, T/(m A); currents (..., n), A;
@@ -35,8 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
-from .quadratic import QuadraticActuator, _readonly, symmetrize
+from magsus.errors import ConfigError
+from magsus.actuators.quadratic import QuadraticActuator, _readonly, symmetrize
 
 
 # --------------------------------------------------------------------------------------
@@ -214,7 +214,7 @@ class DipoleActuator:
             (B per ampere = B per ampere-turn * turns); without it the currents are
             ampere-turns.
         """
-        from ..fields import field_tensors
+        from magsus.fields import field_tensors
 
         ft = field_tensors(coils, np.asarray(point, dtype=float).reshape(1, 3))
         B, grad, hess = ft.B[:, 0], ft.grad[:, 0], ft.hess[:, 0]

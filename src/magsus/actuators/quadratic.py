@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
+from magsus.errors import ConfigError
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:

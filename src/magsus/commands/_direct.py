@@ -8,7 +8,7 @@ Not a sub-command of its own (the leading underscore keeps it out of auto-regist
 
 Wiring into ``magsus.commands.bearing`` (owned by another module)::
 
-    from ._direct import add_direct_arguments, handle_direct
+    from magsus.commands._direct import add_direct_arguments, handle_direct
     MODES.append((add_direct_arguments, handle_direct))
 """
 
@@ -75,9 +75,9 @@ def run_direct(args: argparse.Namespace, console) -> int:
     ``max_force`` (per direction and ``minimum``), ``power`` and ``peak_flux`` (samples versus
     |f|: min/mean/max over directions per law), ``table_error``, ``slew_gain``.
     """
-    from ..errors import ConfigError
-    from ..report.build import to_json
-    from ..studies.direct import direct_analysis
+    from magsus.errors import ConfigError
+    from magsus.report.build import to_json
+    from magsus.studies.direct import direct_analysis
 
     failed = (getattr(args, "failed", "") or "").strip()
     if failed:

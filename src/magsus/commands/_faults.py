@@ -3,9 +3,9 @@
 Not a command of its own (leading underscore: the CLI does not register it). The
 ``magsus bearing`` command wires it in::
 
-    from ._faults import add_fault_arguments, run_faults, run_failed_map
+    from magsus.commands._faults import add_fault_arguments, run_faults, run_failed_map
     # or, with bearing.py's plug-in mechanism, a module bearing_faults.py containing
-    # from ._faults import BEARING_MODE
+    # from magsus.commands._faults import BEARING_MODE
 
 Usage (once wired)::
 
@@ -70,7 +70,7 @@ IRON_WIDTH_RANGE = (0.01, 100.0)
 
 def _iron_width(args: argparse.Namespace) -> float:
     """--iron-width, checked against :data:`IRON_WIDTH_RANGE` (None: the default 0.5)."""
-    from ..errors import ConfigError
+    from magsus.errors import ConfigError
 
     w = getattr(args, "iron_width", 0.5)
     w = 0.5 if w is None else float(w)
@@ -84,8 +84,8 @@ def _iron_width(args: argparse.Namespace) -> float:
 
 def _actuator(args: argparse.Namespace):
     """The bearing of --system (circuit, TOML model, source name)."""
-    from ..actuators.circuit import load_actuator
-    from ..studies.actuators import resolve_system
+    from magsus.actuators.circuit import load_actuator
+    from magsus.studies.actuators import resolve_system
 
     system = str(getattr(args, "system", "sym8") or "sym8")
     act, model = load_actuator(resolve_system(system))
@@ -102,7 +102,7 @@ def check_fault_form(act, model, source: str) -> None:
     every pole and the pole areas relative to the largest one (largest area = 1). Any other
     file would give a false verdict (e.g. "not linearizable").
     """
-    from ..errors import ConfigError
+    from magsus.errors import ConfigError
 
     need = ("--faults works in the non-dimensional form of App. A (currents in "
             "g_o b_sat/(mu0 N), flux in b_sat, forces in a b_sat^2/mu0): give the bearing with "
@@ -133,8 +133,8 @@ def check_fault_form(act, model, source: str) -> None:
 def _model(args: argparse.Namespace, max_failed: int | None = None):
     """The FaultModel of --system and --iron-width (checks: iron width, --max-failed against
     the pole count when given, the non-dimensional form)."""
-    from ..errors import ConfigError
-    from ..inverse.faults import fault_model
+    from magsus.errors import ConfigError
+    from magsus.inverse.faults import fault_model
 
     w = _iron_width(args)
     act, model, system = _actuator(args)
@@ -158,13 +158,13 @@ def _model(args: argparse.Namespace, max_failed: int | None = None):
 
 
 def _options(args: argparse.Namespace):
-    from ..inverse.faults import SearchOptions
+    from magsus.inverse.faults import SearchOptions
 
     kw: dict[str, Any] = {"seed": int(getattr(args, "seed", 0) or 0),
                           "ring_free": bool(getattr(args, "ring_free", False))}
     n = getattr(args, "fault_starts", None)
     if n is not None:
-        from ..errors import ConfigError
+        from magsus.errors import ConfigError
 
         if n < 1:
             raise ConfigError("--fault-starts must be at least 1")
@@ -175,8 +175,8 @@ def _options(args: argparse.Namespace):
 def _workers(args: argparse.Namespace) -> int | None:
     """--fault-workers: None (all CPUs) or a process count between 1 and the CPUs available
     (more processes than CPUs only compete for them; thousands exhaust the machine)."""
-    from ..errors import ConfigError
-    from ..parallel import default_workers
+    from magsus.errors import ConfigError
+    from magsus.parallel import default_workers
 
     w = getattr(args, "fault_workers", None)
     if w is not None and w < 1:
@@ -190,7 +190,7 @@ def _workers(args: argparse.Namespace) -> int | None:
 
 
 def _case_dict(sol, ref: float, stator) -> dict[str, Any]:
-    from ..inverse.ring import ring_current
+    from magsus.inverse.ring import ring_current
 
     return {"active": sol.active, "f_max": sol.f_max,
             "relative_load_capacity": (100.0 * sol.f_max / ref if ref is not None and ref > 0
@@ -203,9 +203,9 @@ def _case_dict(sol, ref: float, stator) -> dict[str, Any]:
 
 def fault_table(args: argparse.Namespace, progress=None) -> dict[str, Any]:
     """Solve the catalogue; the JSON-ready result (``fault_cases`` per unique map)."""
-    from ..errors import InfeasibleError
-    from ..inverse.faults import solve_catalogue
-    from ..inverse.ring import catalogue_ring_current
+    from magsus.errors import InfeasibleError
+    from magsus.inverse.faults import solve_catalogue
+    from magsus.inverse.ring import catalogue_ring_current
 
     workers = _workers(args)
     k = getattr(args, "max_failed", 3)
@@ -237,9 +237,9 @@ def fault_table(args: argparse.Namespace, progress=None) -> dict[str, Any]:
 
 def failed_map_result(args: argparse.Namespace) -> dict[str, Any]:
     """Optimal W for the one map given by --failed (1-based coils)."""
-    from ..inverse.faults import map_string, optimize_W, parse_failed
+    from magsus.inverse.faults import map_string, optimize_W, parse_failed
 
-    from ..errors import InfeasibleError
+    from magsus.errors import InfeasibleError
 
     workers = _workers(args)
     model = _model(args)
@@ -301,7 +301,7 @@ def run_faults(args: argparse.Namespace, console) -> int:
     """Print the fault table (rich, with a progress bar) or, with --json, one JSON object."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from ..report.build import to_json
+    from magsus.report.build import to_json
 
     if getattr(args, "failed", ""):
         return run_failed_map(args, console)
@@ -323,7 +323,7 @@ def run_faults(args: argparse.Namespace, console) -> int:
 
 def run_failed_map(args: argparse.Namespace, console) -> int:
     """One failure map (--failed 2,5): optimal W, f_max, relative capacity; --json or text."""
-    from ..report.build import to_json
+    from magsus.report.build import to_json
 
     d = failed_map_result(args)
     if getattr(args, "json", False):

@@ -50,7 +50,7 @@ def discover_modes() -> list[tuple[AddArgs, Handler]]:
     import importlib
     import pkgutil
 
-    from .. import commands
+    from magsus import commands
 
     names = {m.name for m in pkgutil.iter_modules(commands.__path__)}
     found: list[tuple[AddArgs, Handler]] = []
@@ -128,7 +128,7 @@ MODE_OPTIONS: dict[str, tuple[str, ...]] = {
 def check_mode_options(args: argparse.Namespace) -> None:
     """ConfigError when two modes are asked for at once, or a mode's option is given without
     its mode (it would be silently ignored)."""
-    from ..errors import ConfigError
+    from magsus.errors import ConfigError
 
     defaults = getattr(args, "_mode_defaults", {}) or {}
     explicit = set(getattr(args, "_given_options", ()) or ())
@@ -189,7 +189,7 @@ def run(args: argparse.Namespace, console) -> int:
 def check_failed_given(args: argparse.Namespace) -> None:
     """ConfigError when --failed was given an empty or blank list (it would silently mean
     "no coil failed")."""
-    from ..errors import ConfigError
+    from magsus.errors import ConfigError
 
     given = "failed" in (getattr(args, "_given_options", ()) or ())
     text = getattr(args, "failed", "")
@@ -207,9 +207,9 @@ def check_direct_system(args: argparse.Namespace) -> None:
     That needs units = "nondimensional" with area = turns = gap = 1 on every pole; other files
     would give a false verdict (e.g. "not symmetric enough" from an absolute tolerance).
     """
-    from ..actuators.circuit import load_actuator
-    from ..errors import ConfigError
-    from ..studies.actuators import resolve_system
+    from magsus.actuators.circuit import load_actuator
+    from magsus.errors import ConfigError
+    from magsus.studies.actuators import resolve_system
 
     system = getattr(args, "system", "sym8") or "sym8"
     act, model = load_actuator(resolve_system(system))
@@ -235,7 +235,7 @@ def toml_key(model, j: int, key: str) -> str:
 
 def failed_list(args: argparse.Namespace) -> list[int]:
     """The --failed coil numbers as ints (range-checked later against the system)."""
-    from ..errors import ConfigError
+    from magsus.errors import ConfigError
 
     text = (args.failed or "").replace(" ", "")
     if not text:
@@ -254,8 +254,8 @@ def failed_list(args: argparse.Namespace) -> list[int]:
 
 def run_single(args: argparse.Namespace, console) -> int:
     """One system and failure map: print tables or one JSON object."""
-    from ..report.build import to_json
-    from ..studies.actuators import analyze_bearing
+    from magsus.report.build import to_json
+    from magsus.studies.actuators import analyze_bearing
 
     res = analyze_bearing(args.system, failed_list(args), seed=args.seed)
     d = judge_W(res.to_dict())

@@ -37,28 +37,17 @@ def _fmt_complex(z: complex) -> str:
     return f"{z.real:+.4f}{z.imag:+.4f}i"
 
 
-def coil_limit_verdict(res) -> dict:
-    """Can the coils carry the equilibrium?  The least-max (LP) currents are the smallest
-    peak any solution of eq 54 needs, in units of I_max: above 1 no current set suspends the
-    core within the coil limit."""
-    peak = float(res.equilibrium.inf_norm.max_current)
-    ok = peak <= 1.0
-    verdict = (f"within the coil limit: the least-max equilibrium needs {peak:.4f} I_max"
-               if ok else
-               f"infeasible: even the least-max equilibrium currents need {peak:.4g} I_max, "
-               f"{peak:.3g} times the coil limit (no current set of eq 54 suspends the core "
-               "within it)")
-    return {"feasible": ok, "least_max_current": peak, "verdict": verdict}
 
 
 def run(args: argparse.Namespace, console) -> int:
     from rich.markup import escape
     from rich.table import Table
 
-    from ..errors import ConfigError
-    from ..report.build import to_json
-    from ..suspension import FIELD_NAMES, STATE_NAMES, analyze, table_geometry_check
-    from ..suspension_config import load_lgmss
+    from magsus.errors import ConfigError
+    from magsus.report.build import to_json
+    from magsus.systems.planar_array import (FIELD_NAMES, STATE_NAMES, analyze,
+                                             coil_limit_verdict, table_geometry_check)
+    from magsus.systems.planar_array.schema import load_lgmss
 
     system = load_lgmss(args.system)
     if args.fields == "published" and system.published is None:

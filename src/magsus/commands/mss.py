@@ -39,9 +39,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace, console) -> int:
-    from ..errors import ConfigError
-    from ..inverse import mss_workspace as mw
-    from ..report.build import to_json
+    from magsus.errors import ConfigError
+    from magsus.systems import stereotaxis as mw
+    from magsus.report.build import to_json
 
     system = mw.load_mss(args.system)
     if args.table and (args.point is not None or args.direction is not None
@@ -53,7 +53,7 @@ def run(args: argparse.Namespace, console) -> int:
             raise ConfigError(f"--table reproduces Meeker's Tables 10.3-10.5, which belong to the "
                               f"six-coil MSS ([pairs] form, e.g. --system mss); '{args.system}' "
                               f"is a [[coil]] helmet of {system.n_coils} coils")
-        data = table_data(system)
+        data = mw.table_data(system)
         if args.json:
             print(to_json(data))
         else:
@@ -113,53 +113,6 @@ def _num(v, spec: str) -> str:
     return format(float(v), spec)
 
 
-def table_data(system) -> dict:
-    """Tables 10.3-10.5: ours and the published values, with the comparison measures."""
-    from ..inverse import mss_workspace as mw
-    from ..inverse import stereotaxis as st
-
-    T = mw.tables(system)
-    P = mw.PUBLISHED
-    B, D = mw.dipole_matrices(system, mw.TABLE_10_2_POINTS_CM / 100)
-    rows: dict[str, list] = {"10.3": [], "10.4": [], "10.5": []}
-    for k in range(6):
-        s = T.none[k]
-        pub = P["10.3"]["currents"][k]
-        rows["10.3"].append({
-            "example": f"1.{k + 1}", "ours": s.currents, "published": pub,
-            "alpha": s.alpha, "alpha_published": P["10.3"]["alpha"][k], "status": s.status,
-            "max_rel_err": (None if pub is None else
-                            float(np.max(np.abs(s.currents / np.array(pub, float) - 1))))})
-    for k in range(6):
-        s = T.limited[k]
-        pub = np.array(P["10.4"]["currents"][k], float)
-        cp = float(pub @ pub)
-        fpub = st.seed_force(B[k], D[k], system.seed_moment, pub)
-        rows["10.4"].append({
-            "example": f"2.{k + 1}", "ours": s.currents, "published": pub,
-            "alpha": s.alpha, "alpha_published": P["10.4"]["alpha"][k],
-            "skid_deg": s.skid_angle_deg, "skid_published": P["10.4"]["skid_deg"][k],
-            "eps_deg": s.eps_deg, "cost": s.cost, "cost_published": cp,
-            "cheaper_by_pct": 100 * (1 - s.cost / cp), "status": s.status,
-            "published_force_error": float(np.linalg.norm(
-                fpub - st.unit_vectors(mw.TABLE_10_2_DIRECTIONS[k])))})
-    for k in range(6):
-        s = T.unlimited[k]
-        pub = np.array(P["10.5"]["currents"][k], float)
-        c, sg = mw.sign_matched(s.currents, pub)
-        ang = s.skid_angle_deg if sg > 0 else 180 - s.skid_angle_deg
-        rows["10.5"].append({
-            "example": f"3.{k + 1}", "ours": c, "published": pub, "sign": sg,
-            "alpha": s.alpha, "alpha_published": P["10.5"]["alpha"][k],
-            "skid_deg": ang, "skid_published": P["10.5"]["skid_deg"][k],
-            "n_minima": s.n_minima, "minima_costs": [m["cost"] for m in s.minima]})
-    return {"coil_order": list(mw.COIL_ORDER), "tables": rows,
-            "notes": ["Table 10.5 row 3.2 prints +Z = 2290; the physics gives about 290 "
-                      "(print error).",
-                      "Unlimited-skid currents are defined up to the sign of the whole vector; "
-                      "ours are shown with the published sign and the skid angle of that sign.",
-                      "Table 10.4: the dissertation searched a coarse grid; ours is the "
-                      "refined optimum over the whole 20-degree cone."]}
 
 
 def _fmt(v) -> str:

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-from ..errors import ConfigError
+from magsus.errors import ConfigError
 
 REPORT_FILES = ("index.html", "results.json")
 """A folder holding one of these, and nothing but :data:`REPORT_ENTRIES`, is taken to be an
@@ -79,7 +79,7 @@ def check_out(out: Path) -> Path:
 
 
 def run(args: argparse.Namespace, console) -> int:
-    from ..report import build_report
+    from magsus.report import build_report
 
     out = check_out(args.out)
     with Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(),

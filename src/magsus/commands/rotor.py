@@ -15,9 +15,9 @@ import argparse
 
 import numpy as np
 
-from ..config import read_toml, validate
-from ..errors import ConfigError, InfeasibleError
-from ..rotor.params import N_MAGNETS, RotorSystem, normalised_direction
+from magsus.config import read_toml, validate
+from magsus.errors import ConfigError, InfeasibleError
+from magsus.systems.rotor.schema import N_MAGNETS, RotorSystem, normalised_direction
 
 
 def _sweep(text: str) -> tuple[float, float]:
@@ -64,7 +64,7 @@ or a limit cycle (and 1e300 s made the integrator fail, reported as "diverged").
 
 def check_options(args: argparse.Namespace) -> None:
     """ConfigError for any out-of-range option, before any computation starts."""
-    from ..parallel import default_workers
+    from magsus.parallel import default_workers
 
     if not np.isfinite(args.speed) or args.speed < 0:
         raise ConfigError(f"--speed must be a non-negative number of rpm, got {args.speed}")
@@ -159,7 +159,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def load(name_or_path: str) -> tuple[RotorSystem, str]:
     """The validated system and where it came from (file path or built-in name), for error
-    messages (:func:`magsus.rotor.params.load_rotor_system` with the source kept)."""
+    messages (:func:`magsus.systems.rotor.schema.load_rotor_system` with the source kept)."""
     s = str(name_or_path)
     if s in N_MAGNETS:
         s = f"rotor-{s}"
@@ -176,11 +176,11 @@ def _bias_currents(system: RotorSystem) -> tuple[float, float]:
 def no_balance_reason(system: RotorSystem) -> str:
     """Why no nominal gap balances the weight: the weight M g against the net lift
     (top minus bottom magnet, App. B force of the bias currents E0/R) at the two ends of the
-    gap range searched by :func:`magsus.rotor.models.balance_gap` (eqs 22, 25)."""
+    gap range searched by :func:`magsus.systems.rotor.models.balance_gap` (eqs 22, 25)."""
     from dataclasses import replace
 
-    from ..rotor.models import Bearing
-    from ..rotor.params import GAP_RANGE
+    from magsus.systems.rotor.models import Bearing
+    from magsus.systems.rotor.schema import GAP_RANGE
 
     if system.kind == "single-magnet":
         return ("the single-magnet balance (eq 16) has no positive gap: check rotor.mass, "
@@ -270,8 +270,8 @@ def run(args: argparse.Namespace, console) -> int:
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
 
-    from ..report.build import to_json
-    from ..studies.rotor import analyse
+    from magsus.report.build import to_json
+    from magsus.studies.rotor import analyse
 
     check_options(args)
     system, source = load(args.system)

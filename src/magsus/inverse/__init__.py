@@ -5,9 +5,9 @@
   the current law i = W [i_o; f/i_o].
 """
 
-from .bias import (BiasLinearization, CurrentLaw, M_hat, analytic_W, bias_residual, find_W,
+from magsus.inverse.bias import (BiasLinearization, CurrentLaw, M_hat, analytic_W, bias_residual, find_W,
                    opposed_pole_P, solve_newton)
-from .realizability import (RealizabilityReport, Verdict, assess, bias_vector_test,
+from magsus.inverse.realizability import (RealizabilityReport, Verdict, assess, bias_vector_test,
                             diagonal_test, isotropic_dimension_test, pencil_test)
 
 __all__ = ["BiasLinearization", "CurrentLaw", "M_hat", "RealizabilityReport", "Verdict",

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
+from magsus.errors import ConfigError, InfeasibleError
 
 
 def M_hat(k: int) -> np.ndarray:

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
+from magsus.errors import ConfigError, InfeasibleError
 
 __all__ = ["LoadCapacity", "flux_coefficients", "peak_flux", "optimal_bias_ratio",
            "rule_search", "load_capacity", "load_capacity_vs_direction", "normalize_bias",
@@ -32,7 +32,7 @@ __all__ = ["LoadCapacity", "flux_coefficients", "peak_flux", "optimal_bias_ratio
 
 
 def as_flux_matrix(stator) -> np.ndarray:
-    """The V_s matrix of a :class:`magsus.stator.StatorFluxMap` or of an array."""
+    """The V_s matrix of a :class:`magsus.actuators.stator.StatorFluxMap` or of an array."""
     Vs = getattr(stator, "Vs", stator)
     Vs = np.asarray(Vs, dtype=float)
     if Vs.ndim != 2:

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
+from magsus.errors import ConfigError, InfeasibleError
 
 __all__ = [
     "DirectPath",

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
+from magsus.errors import ConfigError
 
 __all__ = ["SymmetryOp", "symmetry_group", "map_string", "parse_active", "parse_failed",
            "enumerate_failure_maps", "canonical_map", "UniqueMap", "unique_failure_maps"]

@@ -2,7 +2,7 @@
 
 Meeker (1996) sections 8.1-8.2, 8.4-8.5 and Appendix A.1-A.2. For a radial bearing with force
 matrices M_x, M_y (D's :mod:`magsus.actuators.circuit`) and stator flux map V_s
-(:mod:`magsus.stator`), a failure map (which coils are still active) is bias-linearized by a
+(:mod:`magsus.actuators.stator`), a failure map (which coils are still active) is bias-linearized by a
 W with zero rows for the failed coils and W'M_jW = M_hat_j (eq. 8.5), chosen to maximise the
 load capacity f_max = 1 / b_max^2 (eqs. 8.21-8.24, :mod:`magsus.inverse.capacity`).
 
@@ -43,12 +43,12 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
-from ..parallel import single_threaded_blas
-from ..stator import StatorFluxMap, stator_flux_map
-from .capacity import (_min_over_zeta, load_capacity, load_capacity_vs_direction,
+from magsus.errors import ConfigError, InfeasibleError
+from magsus.parallel import single_threaded_blas
+from magsus.actuators.stator import StatorFluxMap, stator_flux_map
+from magsus.inverse.capacity import (_min_over_zeta, load_capacity, load_capacity_vs_direction,
                        optimal_bias_ratio)
-from .failure_maps import (SymmetryOp, UniqueMap, canonical_map, enumerate_failure_maps,
+from magsus.inverse.failure_maps import (SymmetryOp, UniqueMap, canonical_map, enumerate_failure_maps,
                            map_string, parse_active, parse_failed, symmetry_group,
                            unique_failure_maps)
 
@@ -147,7 +147,7 @@ def fault_model(actuator, back_iron_width: float = 0.5, journal_width: float | N
 
 def sym8_model(back_iron_width: float = 0.5, journal_width: float | None = 0.5) -> FaultModel:
     """The non-dimensional symmetric 8-pole bearing of Appendix A (pole 1 at 22.5 deg)."""
-    from ..actuators.circuit import symmetric_radial_bearing
+    from magsus.actuators.circuit import symmetric_radial_bearing
 
     return fault_model(symmetric_radial_bearing(8), back_iron_width, journal_width,
                        "symmetric 8-pole (App. A, non-dimensional)")
@@ -414,7 +414,7 @@ def _analytic_family(model: FaultModel, active: Sequence[bool], count: int,
     """
     if count <= 0 or model.n % 2:
         return np.zeros((0, int(np.sum(active)), 3))
-    from .bias import isotropic_decomposition, opposed_pole_P
+    from magsus.inverse.bias import isotropic_decomposition, opposed_pole_P
 
     failed = [j for j, a in enumerate(active) if not a]
     act = np.asarray(active, dtype=bool)
@@ -599,7 +599,7 @@ def _finish(model: FaultModel, active: Sequence[bool], K: np.ndarray,
     W, b, o = min(finite, key=lambda t: t[1])
     Wfull = K @ W
     lc = load_capacity(model.stator, Wfull)
-    from .bias import bias_residual
+    from magsus.inverse.bias import bias_residual
 
     res = bias_residual(lc.W_normalized, model.M)
     fvals = sorted({round(1.0 / bb ** 2, 4) for _, bb, _ in finite}, reverse=True)
@@ -624,7 +624,7 @@ def _linearizable_reason(model: FaultModel, active: Sequence[bool]) -> str | Non
     if 3 * eff < 12:
         return (f"{eff} effective currents give 3 x {eff} = {3 * eff} unknowns for the 12 "
                 "conditions of eq. 6.11")
-    from .realizability import assess
+    from magsus.inverse.realizability import assess
 
     rep = assess(Ms)
     for v in rep.verdicts:
@@ -659,7 +659,7 @@ def optimize_W(model: FaultModel, active: Sequence[bool] | str, options: SearchO
 
 
 def _optimize_W(model, active, options, inherited, workers, executor) -> FaultSolution:
-    from ..parallel import map_tasks
+    from magsus.parallel import map_tasks
 
     opts = options or SearchOptions()
     act = parse_active(active, model.n) if isinstance(active, str) else tuple(map(bool, active))
@@ -779,7 +779,7 @@ def solve_catalogue(model: FaultModel, max_failed: int = 3,
 
 def _solve_catalogue(model, max_failed, options, workers, executor, progress, cases
                      ) -> FaultCatalogue:
-    from ..parallel import default_workers, map_tasks
+    from magsus.parallel import default_workers, map_tasks
 
     opts = options or SearchOptions()
     t0 = time.perf_counter()
@@ -871,7 +871,7 @@ def _solve_catalogue(model, max_failed, options, workers, executor, progress, ca
                              "reason": bad.get(u.string, "")})
                 continue
             W = op.apply_W(sol.W)
-            from .bias import bias_residual
+            from magsus.inverse.bias import bias_residual
 
             maps.append({"active": map_string(img), "representative": u.string,
                          "symmetry": op.label, "linearizable": True,
@@ -1017,8 +1017,8 @@ def minimize_ring_current(model: FaultModel, sol: FaultSolution, slack: float = 
     """
     from scipy.optimize import minimize
 
-    from .bias import bias_residual
-    from .ring import ring_current
+    from magsus.inverse.bias import bias_residual
+    from magsus.inverse.ring import ring_current
 
     act = parse_active(sol.active, model.n)
     Ms, Vk, C, K = _reduced(model, act)

@@ -28,8 +28,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
-from .direct import _as_problem, _check_bias, trace_rays
+from magsus.errors import ConfigError, InfeasibleError
+from magsus.inverse.direct import _as_problem, _check_bias, trace_rays
 
 __all__ = ["ForceTable", "build_table", "table_error"]
 
@@ -223,7 +223,7 @@ def _grid_dirs(k, n_theta, n_polar):
 def _exact(M, i_o, Q, D, s_grid, C=None, b_sat=1.0, smooth=None):
     """Exact currents (m, p, n) on rays D at magnitudes s_grid."""
     if smooth is not None:
-        from .smooth_saturation import trace_smooth
+        from magsus.inverse.smooth_saturation import trace_smooth
 
         out = []
         for d in D:
@@ -239,7 +239,7 @@ def _exact(M, i_o, Q, D, s_grid, C=None, b_sat=1.0, smooth=None):
             bad = [m for st, m in zip(path.status, path.message) if st != "ok"]
             raise InfeasibleError("cannot tabulate the direct-optimal law: " + bad[0])
         return path.currents
-    from .saturation import trace_hard
+    from magsus.inverse.saturation import trace_hard
 
     out = []
     for d in D:

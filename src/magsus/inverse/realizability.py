@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
+from magsus.errors import ConfigError
 
 
 @dataclass(frozen=True)

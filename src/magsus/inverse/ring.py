@@ -23,8 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
-from .capacity import load_capacity
+from magsus.errors import ConfigError
+from magsus.inverse.capacity import load_capacity
 
 __all__ = ["ring_current", "RingDesign", "ring_design", "decoupled_inductance",
            "catalogue_ring_current"]

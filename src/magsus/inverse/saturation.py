@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
-from .direct import (_as_problem, _check_bias, _newton, _problem_scales, kkt_matrix,
+from magsus.errors import ConfigError, InfeasibleError
+from magsus.inverse.direct import (_as_problem, _check_bias, _newton, _problem_scales, kkt_matrix,
                      trace_rays)
 
 __all__ = [
@@ -184,7 +184,7 @@ def saturation_onset(M, i_o, Vs, n_dir: int = 72, Q=None, *, b_sat: float = 1.0,
     M : (k, n, n) array_like
     i_o : (n,) array_like
     Vs : (r, n) array_like
-        Stator flux map (flux density per current), e.g. ``magsus.stator.stator_flux_map``.
+        Stator flux map (flux density per current), e.g. ``magsus.actuators.stator.stator_flux_map``.
     n_dir : int
         Sampled directions (k = 2: evenly on the circle).
     b_sat : float
@@ -343,7 +343,7 @@ def saturation_onset_slsqp(M, i_o, Vs, theta_bracket, Q=None, *, b_sat: float = 
         Bias currents, current units.
     Vs : (r, n) array_like
         Stator flux map of eq. 8.16 (flux density in each stator section per current), e.g.
-        ``magsus.stator.stator_flux_map``.
+        ``magsus.actuators.stator.stator_flux_map``.
     theta_bracket : (2,) sequence of float
         Interval of the force direction angle ``theta`` (``d = (cos, sin)``), rad, searched
         for the worst direction.

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
+from magsus.errors import ConfigError, InfeasibleError
 
 __all__ = ["bh_silicon_iron", "bh_linear", "HorseshoePair", "SmoothPath", "trace_smooth",
            "SaturatingBearing"]
@@ -31,7 +31,7 @@ def bh_silicon_iron(h):
 
     ``b = -0.15 tanh(0.05 h) + 1.8 tanh(0.005 h) + mu0 h``.  Returns (b, db/dh, d2b/dh2).
     """
-    from ..constants import MU0
+    from magsus.constants import MU0
 
     h = np.asarray(h, float)
     t1, t2 = np.tanh(0.05 * h), np.tanh(0.005 * h)
@@ -44,7 +44,7 @@ def bh_silicon_iron(h):
 
 def bh_linear(mu_r: float):
     """A linear B-H relation ``b = mu_r mu0 h`` with the same (b, db/dh, d2b/dh2) interface."""
-    from ..constants import MU0
+    from magsus.constants import MU0
 
     def bh(h):
         h = np.asarray(h, float)
@@ -113,7 +113,7 @@ class HorseshoePair:
     @property
     def bias_current(self) -> float:
         """i_o of eq. 9.20, A."""
-        from ..constants import MU0
+        from magsus.constants import MU0
 
         return self.bias_fraction * 2 * self.gap * self.b_sat / (MU0 * self.turns)
 
@@ -124,7 +124,7 @@ class HorseshoePair:
 
     def constraints(self, y, f):
         """Constraint values (scaled), y in SI."""
-        from ..constants import MU0
+        from magsus.constants import MU0
 
         f = float(np.asarray(f).reshape(-1)[0])
         i, b, h = y[0:2], y[2:4], y[4:6]
@@ -137,7 +137,7 @@ class HorseshoePair:
 
     def jacobian(self, y):
         """d constraints / d y (scaled constraints per SI variable), shape (5, 6)."""
-        from ..constants import MU0
+        from magsus.constants import MU0
 
         b, h = y[2:4], y[4:6]
         Ni = self.turns * self.bias_current
@@ -156,7 +156,7 @@ class HorseshoePair:
 
     def hessian_sum(self, y, nu):
         """sum_m nu_m d2 c_m / dy2, shape (6, 6)."""
-        from ..constants import MU0
+        from magsus.constants import MU0
 
         d2 = self.bh(y[4:6])[2]
         Hs = np.zeros((6, 6))
@@ -177,7 +177,7 @@ class HorseshoePair:
         Started from the linear estimate ``b = b_sat/4``, ``h = b_sat/(4 * 5000 mu0)`` of
         section 9.3.1.  Returns ``(b, h, iterations)``.
         """
-        from ..constants import MU0
+        from magsus.constants import MU0
 
         io = self.bias_current
         b = self.b_sat * self.bias_fraction
@@ -377,7 +377,7 @@ class SaturatingBearing:
     App A (b in b_sat, currents in g_o b_sat/(mu0 N), forces in a b_sat^2/mu0).  Unknowns
     ``y = (i, b_p, b_b, b_r, m_p, m_b, m_r)``: currents, flux densities of the pole legs, back
     iron and journal (rotor) sections, and their magnetic potential drops ``m = mu0 h l /
-    (g_o b_sat)``.  Section numbering and signs follow :mod:`magsus.stator` (back-iron section
+    (g_o b_sat)``.  Section numbering and signs follow :mod:`magsus.actuators.stator` (back-iron section
     j runs from pole j-1 to pole j).  Constraints:
 
     * flux conservation at the n stator nodes (eq. 8.11) and n-1 rotor nodes;
@@ -461,7 +461,7 @@ class SaturatingBearing:
 
     def _bh(self, m):
         """Non-dimensional b(m) with derivatives for the 3n sections."""
-        from ..constants import MU0
+        from magsus.constants import MU0
 
         L = self._L()
         hs = self.b_sat / (MU0 * L)                # A/m per unit m
@@ -561,7 +561,7 @@ class SaturatingBearing:
         n = self.n
         i = np.asarray(i, float)
         if y_guess is None:
-            from ..stator import section_flux_matrix
+            from magsus.actuators.stator import section_flux_matrix
 
             bp = i - i.mean()
             bb = section_flux_matrix(n, self.back_iron) @ bp

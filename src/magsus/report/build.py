@@ -18,13 +18,13 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
-from .model import Section, tally
+from magsus import __version__
+from magsus.report.model import Section, tally
 
 
 def discover_studies() -> list[ModuleType]:
     """Study modules of :mod:`magsus.studies` that define ``report_section``, in order."""
-    from .. import studies
+    from magsus import studies
 
     mods = []
     for info in pkgutil.iter_modules(studies.__path__):

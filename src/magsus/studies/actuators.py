@@ -15,13 +15,13 @@ from typing import Any
 
 import numpy as np
 
-from ..actuators.circuit import ReluctanceActuator, load_actuator
-from ..actuators.quadratic import QuadraticActuator, failed_coil_matrix, row_space
-from ..config import builtin_systems
-from ..errors import ConfigError, InfeasibleError
-from ..inverse.bias import (BiasLinearization, analytic_W, bias_residual, find_W,
+from magsus.actuators.circuit import ReluctanceActuator, load_actuator
+from magsus.actuators.quadratic import QuadraticActuator, failed_coil_matrix, row_space
+from magsus.config import builtin_systems
+from magsus.errors import ConfigError, InfeasibleError
+from magsus.inverse.bias import (BiasLinearization, analytic_W, bias_residual, find_W,
                             is_symmetric_bearing, opposed_pole_P, rescale_bias)
-from ..inverse.realizability import RealizabilityReport, assess
+from magsus.inverse.realizability import RealizabilityReport, assess
 
 REPORT_ORDER = 20
 REPORT_TITLE = "Quadratic actuators (Meeker 1996)"
@@ -204,7 +204,7 @@ NOTES = (
     "the printed 6 digits.",
     "The printed H of eq. 6.19 is corrupted; matset.dat (App. A.2.4) decodes it as every "
     "column pair a <= b of W for each M_j, which is what the Newton iteration uses.",
-    "Eq. 9.11 as printed omits the factor 1/2 of df/di = 2H; magsus.electrical reports both.",
+    "Eq. 9.11 as printed omits the factor 1/2 of df/di = 2H; magsus.actuators.electrical reports both.",
 )
 
 
@@ -218,10 +218,10 @@ def _cmp(quantity, ours, published, tol, note="", unit=""):
 
 def worked_examples() -> dict[str, Any]:
     """Compute every worked example of ch. 3, 5, 6, 8.1-8.3 and App. A (no printing)."""
-    from ..actuators.circuit import (asymmetric_six_pole, symmetric_radial_bearing,
+    from magsus.actuators.circuit import (asymmetric_six_pole, symmetric_radial_bearing,
                                      three_dof_actuator)
-    from ..constants import MU0
-    from ..inverse.realizability import bias_vector_test, pencil_test
+    from magsus.constants import MU0
+    from magsus.inverse.realizability import bias_vector_test, pencil_test
 
     a6 = asymmetric_six_pole()
     V = a6.V() * 9 * 1e-3 / (MU0 * 200)
@@ -360,8 +360,8 @@ def tables() -> list[dict[str, Any]]:
           "note": "W is not unique (eq 6.11 has a manifold of solutions); both satisfy "
                   "eqs 8.6-8.7: residuals "
                   f"{ex['W83'].residual:.2e} (ours) and {ex['res88']:.2e} (eq 8.8)."}
-    from ..actuators.quadratic import QuadraticActuator
-    from ..inverse.realizability import assess
+    from magsus.actuators.quadratic import QuadraticActuator
+    from magsus.inverse.realizability import assess
 
     act = QuadraticActuator(ex["M8"])
     rows2 = []
@@ -397,7 +397,7 @@ def pencil_cases() -> list[tuple[str, str, np.ndarray]]:
     (non-dimensional, a mu0 N^2/g_o^2 with mu0 = 1): Theorem 5.1 holds for the first two and
     fails for the third.
     """
-    from ..actuators.quadratic import QuadraticActuator
+    from magsus.actuators.quadratic import QuadraticActuator
 
     ex = worked_examples()
     act = QuadraticActuator(ex["M8"])
@@ -416,7 +416,7 @@ def semidefinite_intervals(M: np.ndarray) -> list[tuple[float, float]]:
     :func:`magsus.inverse.realizability.pencil_test` is classified at its midpoint; an
     interval wrapping through 0/180 deg is returned as two pieces.
     """
-    from ..inverse.realizability import inertia, pencil_test
+    from magsus.inverse.realizability import inertia, pencil_test
 
     crit = np.sort(np.mod(np.degrees(pencil_test(list(M)).evidence["critical_angles_rad"]),
                           180.0))
@@ -445,8 +445,8 @@ def figure_force_map(figdir: Path) -> str | None:
     marked and shaded. theta in [0, 180) deg covers every direction (the pencil at
     theta + 180 deg is the negative).
     """
-    from ..inverse.realizability import pencil_test
-    from ..plotting import new_figure, save
+    from magsus.inverse.realizability import pencil_test
+    from magsus.plotting import new_figure, save
 
     th = np.linspace(0.0, np.pi, 721)
     fig, axs = new_figure(1, 3, size=(12.5, 4.0))
@@ -491,7 +491,7 @@ def data() -> dict[str, Any]:
 
 def report_section(figdir: Path, progress=None):
     """The "Quadratic actuators" report section: worked examples, published vs computed."""
-    from ..report.model import Comparison, Figure, Section, Table, tally
+    from magsus.report.model import Comparison, Figure, Section, Table, tally
 
     if progress:
         progress("quadratic actuators: worked examples")

@@ -2,7 +2,7 @@
 
 :func:`direct_analysis` wires the stages for one non-dimensional radial bearing (App A form):
 M_j and V from :mod:`magsus.actuators.circuit`, the stator flux map V_s from
-:mod:`magsus.stator`, the direct-optimal law by KKT continuation (:mod:`magsus.inverse.direct`),
+:mod:`magsus.actuators.stator`, the direct-optimal law by KKT continuation (:mod:`magsus.inverse.direct`),
 saturation onset and hard flux limits (:mod:`magsus.inverse.saturation`) and the look-up table
 (:mod:`magsus.inverse.lookup`).  The ``magsus bearing --direct-optimal`` mode and the report
 section call it.  :func:`report_section` adds the published comparisons and the figures
@@ -17,12 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
-from ..inverse.direct import one_dof_exact, ray_directions, slew_gain, trace_rays
-from ..inverse.lookup import build_table
-from ..inverse.saturation import (nsns_bias_law, saturation_onset, saturation_onset_slsqp,
+from magsus.errors import ConfigError, InfeasibleError
+from magsus.inverse.direct import one_dof_exact, ray_directions, slew_gain, trace_rays
+from magsus.inverse.lookup import build_table
+from magsus.inverse.saturation import (nsns_bias_law, saturation_onset, saturation_onset_slsqp,
                                   trace_hard)
-from ..inverse.smooth_saturation import HorseshoePair, bh_linear, trace_smooth
+from magsus.inverse.smooth_saturation import HorseshoePair, bh_linear, trace_smooth
 
 REPORT_ORDER = 35
 REPORT_TITLE = "Power-optimal current laws (Meeker 1996, ch 7, 9)"
@@ -84,9 +84,9 @@ def bearing_setup(system: str = "sym8", bias: float = 0.25, back_iron: float = 1
     back_iron : float
         Back-iron and journal width relative to the leg width (1 = "full back iron").
     """
-    from ..actuators.circuit import load_actuator
-    from ..stator import stator_flux_map
-    from .actuators import resolve_system
+    from magsus.actuators.circuit import load_actuator
+    from magsus.actuators.stator import stator_flux_map
+    from magsus.studies.actuators import resolve_system
 
     if not (np.isfinite(bias) and bias > 0):
         raise ConfigError(f"--bias must be a positive number (got {bias})")
@@ -200,7 +200,7 @@ def power_and_flux(setup: BearingSetup, s: np.ndarray, n_dir: int = 72,
         laws["direct_hard"] = np.stack(cur)
     own_flux = {}
     if smooth:
-        from ..inverse.smooth_saturation import SaturatingBearing
+        from magsus.inverse.smooth_saturation import SaturatingBearing
 
         Pb = SaturatingBearing(setup.angles, setup.bias, setup.back_iron, setup.back_iron)
         Y = []
@@ -472,8 +472,8 @@ def _gains(setup):
 
 def _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say):
     """direct_analysis for --saturation smooth (extended formulation, section 9.3)."""
-    from ..inverse.lookup import ForceTable, table_error
-    from ..inverse.smooth_saturation import SaturatingBearing
+    from magsus.inverse.lookup import ForceTable, table_error
+    from magsus.inverse.smooth_saturation import SaturatingBearing
 
     P = SaturatingBearing(setup.angles, setup.bias, setup.back_iron, setup.back_iron)
     say("direct law: smooth saturation (extended formulation)")
@@ -529,7 +529,7 @@ def _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say):
 
 def figure_one_dof(figdir: Path) -> str:
     """Fig 7.2: i1 versus f for the bias levels of section 7.2, with eq. 1.9."""
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, ax = new_figure()
     f = np.linspace(-1, 1, 401)
@@ -559,7 +559,7 @@ def figure_coil_surface(figdir: Path, setup: BearingSetup, currents: np.ndarray,
     ``events`` ``[(direction, (s, "add" | "drop", row)), ...]`` of
     :func:`magsus.inverse.saturation.trace_hard` are marked where they were located.
     """
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, (a3, a2) = new_figure(1, 2, size=(11.0, 5.2), width_ratios=(1.15, 1.0))
     a3.remove()
@@ -626,7 +626,7 @@ def figure_coil_surface(figdir: Path, setup: BearingSetup, currents: np.ndarray,
 
 def figure_power_flux(figdir: Path, pf: dict) -> str:
     """Power (Figs 9.6, 9.7, 9.13) and peak flux versus |f| for the three laws."""
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, (a1, a2) = new_figure(1, 2, size=(10, 4.2))
     s = pf["power"]["force"]
@@ -659,7 +659,7 @@ def figure_power_flux(figdir: Path, pf: dict) -> str:
 def figure_capacity_vs_bias(figdir: Path, c: np.ndarray, f: np.ndarray,
                             rule: np.ndarray | None = None) -> str:
     """Fig 9.8: load capacity before saturation versus bias level."""
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, ax = new_figure()
     ax.plot(c, f, "o-", ms=3, label="direct optimal, first saturation (scaling law 7.2.1)")
@@ -679,7 +679,7 @@ def figure_capacity_vs_bias(figdir: Path, c: np.ndarray, f: np.ndarray,
 
 def figure_horseshoe(figdir: Path, sat, lin) -> str:
     """Fig 9.11: 2-horseshoe force-to-current with the B-H curve of eq. 9.14."""
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, (a1, a2) = new_figure(1, 2, size=(10, 4.2))
     a1.plot(sat.f, sat.currents[:, 0], "C0-", label="i1, B-H curve eq. 9.14")
@@ -705,7 +705,7 @@ def figure_horseshoe(figdir: Path, sat, lin) -> str:
 
 def report_section(figdir: Path, progress=None):
     """The "Power-optimal current laws" report section."""
-    from ..report.model import Comparison, Figure, Section, Table
+    from magsus.report.model import Comparison, Figure, Section, Table
 
     say = progress or (lambda msg: None)
     figdir = Path(figdir)
@@ -747,7 +747,7 @@ def report_section(figdir: Path, progress=None):
                                          (th - np.pi / 36, th + np.pi / 36), starts=2,
                                          xatol=1e-6)
     # App A.3 itself: explicit Euler, ds = 0.02, 40 angles, no correction
-    from ..inverse.direct import euler_rays
+    from magsus.inverse.direct import euler_rays
 
     eu = euler_rays(setup.M, setup.bias, ray_directions(40), 1.2, 0.02)
     pe = setup.stator.peak(eu.currents)
@@ -781,7 +781,7 @@ def report_section(figdir: Path, progress=None):
         f"KKT residual of the uncorrected Euler iterate reaches {eu_res:.2g} by |f| = 1: "
         "integration error alone does not give 0.713"))
     W = nsns_bias_law(setup.angles, setup.V)
-    from ..inverse.capacity import load_capacity
+    from magsus.inverse.capacity import load_capacity
 
     cap = load_capacity(setup.stator, W)
     comps.append(Comparison("sec 9.2: load capacity of NSNS bias linearization, full back "
@@ -815,7 +815,7 @@ def report_section(figdir: Path, progress=None):
                             bool(ok_all and reach >= 1.0)))
     comps.append(Comparison("sec 9.4: max |b| over all sections, directions and |f| <= 1",
                             pk, 1.0, "<= 1 + 1e-9", bool(pk <= 1 + 1e-9)))
-    from ..inverse.saturation import hard_slsqp
+    from magsus.inverse.saturation import hard_slsqp
 
     dmax = 0.0
     for h in hps[::24]:
@@ -977,11 +977,11 @@ def report_section(figdir: Path, progress=None):
     notes.append("Eq. 9.25 as printed has 2 lambda_j inside the Hessian block; the derivative "
                  "of eq. 9.23 is 2 (Q + sum lambda_j M_j), used here. Eq. 9.6 omits the factor "
                  "1/2 of d(i'M i) = 2 i'M di; slew gains here include it (eq. 9.11 as printed is "
-                 "2x conservative, see magsus.electrical).")
+                 "2x conservative, see magsus.actuators.electrical).")
     notes.append("The continuation replaces the Euler steps of App A.3/A.4 by a tangent "
                  "predictor and Newton corrector with adaptive steps; constraint pick-ups and "
                  "drops are located exactly (regula falsi) rather than detected after a step.")
-    from ..report.model import tally
+    from magsus.report.model import tally
 
     n_ok, n_bad, _ = tally(comps)
     summary = ("Direct-optimal (minimum-power) current laws: KKT continuation of eq. 7.2 "

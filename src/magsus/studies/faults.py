@@ -36,7 +36,7 @@ APPB_W = np.array([[0, 0, 0], [-0.392383, -0.643138, -0.801866],
 
 def report_options():
     """Search effort used by the report (the library defaults)."""
-    from ..inverse.faults import SearchOptions
+    from magsus.inverse.faults import SearchOptions
 
     return SearchOptions(seed=0)
 
@@ -52,8 +52,8 @@ def _polar_figure(model, catalogue, figdir: Path) -> str:
     direction, in a b_sat^2/mu0 (eq. A.3), so the panels compare by eye; the dashed circle is
     the case's f_max (its worst direction, eq. 8.23), the dotted one the intact f_max.
     """
-    from ..inverse.faults import load_capacity_polar
-    from ..plotting import new_figure, save
+    from magsus.inverse.faults import load_capacity_polar
+    from magsus.plotting import new_figure, save
 
     curves = [load_capacity_polar(model, sol, 721) for sol in catalogue.unique]
     rmax = 1.1 * max(float(f.max()) for _, f in curves)
@@ -102,7 +102,7 @@ def _polar_figure(model, catalogue, figdir: Path) -> str:
 def _bar_figure(catalogue, figdir: Path) -> str:
     """Relative load capacity per case, App. A.1 against this search, with the gain
     (points) written above the cases where the search beats the dissertation."""
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, ax = new_figure(size=(8.5, 4.2))
     x = np.arange(len(catalogue.unique))
@@ -168,13 +168,13 @@ def report_section(figdir: Path, progress=None):
 def build_section(figdir: Path, progress=None, catalogue=None):
     """The section; ``catalogue`` (a :class:`~magsus.inverse.faults.FaultCatalogue` of the
     App. A bearing for 0-3 failures) may be passed in to avoid solving it again."""
-    from ..inverse.capacity import load_capacity, rule_search
-    from ..errors import InfeasibleError
-    from ..inverse.faults import (SearchOptions, minimize_ring_current, optimize_W,
+    from magsus.inverse.capacity import load_capacity, rule_search
+    from magsus.errors import InfeasibleError
+    from magsus.inverse.faults import (SearchOptions, minimize_ring_current, optimize_W,
                                   position_correction, solve_catalogue, sym8_model,
                                   unique_failure_maps)
-    from ..inverse.ring import catalogue_ring_current, ring_current, ring_design
-    from ..report.model import Comparison, Figure, Section, Table
+    from magsus.inverse.ring import catalogue_ring_current, ring_current, ring_design
+    from magsus.report.model import Comparison, Figure, Section, Table
 
     say = progress or (lambda msg: None)
     figdir = Path(figdir)
@@ -289,7 +289,7 @@ def build_section(figdir: Path, progress=None, catalogue=None):
               if cat.relative(s) - PUBLISHED_RELATIVE[k] >= 0.5]
     beaten_text = (", ".join(f"case {k} by {d:.1f} points" for k, d in beaten)
                    if beaten else "none")
-    from ..report.model import tally
+    from magsus.report.model import tally
 
     n_ok, n_bad, n_na = tally(comps)
     n_checked = n_ok + n_bad

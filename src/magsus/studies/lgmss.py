@@ -17,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import suspension as su
-from ..suspension_config import FIELD_NAMES, load_lgmss
+from magsus.systems import planar_array as su
+from magsus.systems.planar_array.schema import FIELD_NAMES, load_lgmss
 
 REPORT_ORDER = 10
 REPORT_TITLE = "Planar-array suspension (NASA TP-3229)"
@@ -215,7 +215,7 @@ def _fmt_vec(v) -> str:
 # ------------------------------------------------------------------ figures
 def _mode_shape_figure(res: su.SuspensionAnalysis, path: Path) -> str:
     """Figure 2 style: the core displaced by each mode's position components."""
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     plus = _plus_modes(res.modes)
     fig, axes = new_figure(1, len(plus), size=(3.0 * len(plus), 3.2))
@@ -266,7 +266,7 @@ def _mode_shape_figure(res: su.SuspensionAnalysis, path: Path) -> str:
 
 
 def _yaw_figure(n: int, sweeps: dict, path: Path) -> str:
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, ax = new_figure(size=(6.4, 4.4))
     for fields, ys in sweeps.items():
@@ -290,7 +290,7 @@ def _yaw_figure(n: int, sweeps: dict, path: Path) -> str:
 def yaw_system_matrices(coeffs: su.CoilCoefficients, core: su.CoreParameters,
                         psi: np.ndarray, bxz: float | None = None) -> np.ndarray:
     """A (eq 40) at each yaw theta_z (rad), shape (M, 10, 10), built exactly as
-    :func:`magsus.suspension.yaw_sweep` builds it (equilibrium currents of eq 57, field
+    :func:`magsus.systems.planar_array.yaw_sweep` builds it (equilibrium currents of eq 57, field
     totals rotated to suspended-element axes); its eigenvalues are ``yaw_sweep``'s."""
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
     bxz = su.resolve_bxz(core, bxz).value
@@ -320,7 +320,7 @@ class TrackedYawModes:
     eigenvalues : ndarray (M, 5) complex
         rad/s; column j is one mode followed from yaw 0 (not a rank by magnitude).
     labels : tuple of str
-        :func:`magsus.suspension.label_mode` name of each column at yaw 0.
+        :func:`magsus.systems.planar_array.label_mode` name of each column at yaw 0.
     label_changes : tuple of int
         Number of yaw steps at which the column's own label differs from ``labels[j]``.
     """
@@ -351,7 +351,7 @@ def track_yaw_modes(coeffs: su.CoilCoefficients, core: su.CoreParameters,
     yaw's modes by an assignment (Hungarian) minimizing ``|d lambda| / |lambda| + 1 -
     |<v_prev, v>|`` (unit eigenvectors), so nearly equal magnitudes (7 coils: rocking
     2.139i and translational divergence 2.116) cannot swap as a sort by |lambda| can.
-    Each mode is named at yaw 0 by :func:`magsus.suspension.label_mode`.
+    Each mode is named at yaw 0 by :func:`magsus.systems.planar_array.label_mode`.
     """
     from scipy.optimize import linear_sum_assignment
 
@@ -392,7 +392,7 @@ def _yaw_modes_figure(tracked: dict, path: Path) -> str:
     imaginary (oscillation)."""
     from matplotlib.lines import Line2D
 
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, axes = new_figure(1, len(tracked), size=(3.2 * len(tracked), 3.9), sharey=True)
     seen = {}
@@ -424,7 +424,7 @@ def _yaw_modes_figure(tracked: dict, path: Path) -> str:
 # ------------------------------------------------------------------ report section
 def report_section(figdir: Path, progress=None):
     """The planar-array suspension section of ``magsus report``."""
-    from ..report.model import Comparison, Figure, Section, Table
+    from magsus.report.model import Comparison, Figure, Section, Table
 
     say = progress or (lambda msg: None)
     comps: list[Comparison] = []

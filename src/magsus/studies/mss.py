@@ -23,7 +23,7 @@ MODE_LABEL = {"none": "no skid", "limited": "limited skid (20 deg)",
 
 
 def _comparisons(data: dict) -> list:
-    from ..report import Comparison
+    from magsus.report import Comparison
 
     out = []
     order = data["coil_order"]
@@ -87,7 +87,7 @@ def _comparisons(data: dict) -> list:
 
 
 def _tables(data: dict) -> list:
-    from ..report import Table
+    from magsus.report import Table
 
     order = data["coil_order"]
     tabs = []
@@ -127,7 +127,7 @@ def _tables(data: dict) -> list:
 
 def _skid_figure(m, title: str, path: Path, cone_deg: float | None = None,
                  best: tuple[float, float] | None = None, published_deg: float | None = None):
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, ax = new_figure(size=(5.6, 4.6))
     ax.set_facecolor("0.75")
@@ -158,7 +158,7 @@ def _skid_figure(m, title: str, path: Path, cone_deg: float | None = None,
 
 
 def _direction_figure(dm, path: Path):
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, axs = new_figure(1, 3, size=(12.5, 3.8))
     P, T = np.meshgrid(dm.phi_deg, dm.theta_deg)
@@ -182,7 +182,7 @@ def _direction_figure(dm, path: Path):
 
 
 def _slice_figure(slices, what: str, path: Path):
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, axs = new_figure(len(slices), 3, size=(12.5, 3.6 * len(slices)), squeeze=False)
     allv = np.concatenate([np.log10(sl.median(m, what)).ravel() for sl in slices for m in MODES])
@@ -214,7 +214,7 @@ def _slice_figure(slices, what: str, path: Path):
 
 
 def _helmet_table(stats) -> Any:
-    from ..report import Table
+    from magsus.report import Table
 
     rows = []
     for h in stats:
@@ -236,7 +236,7 @@ def _helmet_table(stats) -> Any:
 
 
 def _helmet_figure(stats, path: Path):
-    from ..plotting import new_figure, save
+    from magsus.plotting import new_figure, save
 
     fig, ax = new_figure(size=(7.0, 4.2))
     for h, c in zip(stats, ("C0", "C3")):
@@ -257,17 +257,16 @@ def _helmet_figure(stats, path: Path):
 
 def report_section(figdir: Path, progress: Callable[[str], None] | None = None):
     """The Magnetic stereotaxis section of ``magsus report``."""
-    from ..commands.mss import table_data
-    from ..inverse import mss_workspace as mw
-    from ..inverse import stereotaxis as st
-    from ..report import Figure, Section
+    from magsus.systems import stereotaxis as mw
+    from magsus.inverse import skid as st
+    from magsus.report import Figure, Section
 
     say = progress or (lambda msg: None)
     figdir = Path(figdir)
     system = mw.load_mss()
     g = system.seed_moment
     say("MSS: Tables 10.3-10.5")
-    data = table_data(system)
+    data = mw.table_data(system)
     comps = _comparisons(data)
     tables = _tables(data)
     figs = []
@@ -333,7 +332,7 @@ def report_section(figdir: Path, progress: Callable[[str], None] | None = None):
         dir_stats[m] = {"median": float(np.median(v)),
                         "finite_fraction": float(np.mean(np.isfinite(v))),
                         "max_finite": float(np.max(v[np.isfinite(v)]))}
-    from ..report.model import tally
+    from magsus.report.model import tally
 
     n_fail = tally(comps)[1]
     summary = (

@@ -17,12 +17,12 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ConfigError
-from ..rotor import design as ds
-from ..rotor import dynamics as dy
-from ..rotor.eddy import EddyModel, surface_speed
-from ..rotor.models import Bearing, SingleMagnet, balance_gap, magnetic_pressure_check
-from ..rotor.params import RotorSystem, load_rotor_system
+from magsus.errors import ConfigError
+from magsus.systems.rotor import design as ds
+from magsus.systems.rotor import dynamics as dy
+from magsus.systems.rotor.eddy import EddyModel, surface_speed
+from magsus.systems.rotor.models import Bearing, SingleMagnet, balance_gap, magnetic_pressure_check
+from magsus.systems.rotor.schema import RotorSystem, load_rotor_system
 
 REPORT_ORDER = 50
 REPORT_TITLE = "Rotor dynamics (Hebbale & Taylor)"
@@ -92,7 +92,7 @@ class _SingleEq:
 
 
 def _single(system: RotorSystem, gains: str) -> RotorAnalysis:
-    from ..analysis.continuation import jacobian_fd
+    from magsus.dynamics.continuation import jacobian_fd
 
     sm = SingleMagnet.from_system(system)
     a, b = sm.linear_model()
@@ -301,7 +301,7 @@ def fmt_poles(poles) -> str:
 
 
 def _cmp(q, ours, pub, tol, ok, unit="", note=""):
-    from ..report import Comparison
+    from magsus.report import Comparison
 
     return Comparison(q, ours, pub, tol, ok, unit, note)
 
@@ -309,8 +309,8 @@ def _cmp(q, ours, pub, tol, ok, unit="", note=""):
 def _loci_figure(branch, path, xlim, title: str, caption: str, inset: float | None = None):
     """Eigenvalue loci of a continued branch up to its first fold, coloured by speed;
     ``inset`` (rad/s): zoom on the imaginary axis around this frequency (a Hopf crossing)."""
-    from ..plotting import new_figure, save
-    from ..report import Figure
+    from magsus.plotting import new_figure, save
+    from magsus.report import Figure
 
     fig, ax = new_figure()
     upto = int(np.argmax(branch.p)) + 1          # the branch up to the fold
@@ -339,8 +339,8 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     """The "Rotor dynamics" section: numbers beside the published ones and Figs 2, 4-7,
     9-12, B.2-B.3 (runtime measured and printed in the section notes; 20-35 s with
     2 workers)."""
-    from ..plotting import new_figure, save
-    from ..report import Figure, Section, Table
+    from magsus.plotting import new_figure, save
+    from magsus.report import Figure, Section, Table
 
     t_start = time.perf_counter()
     comps, tables, figs, notes = [], [], [], []
@@ -450,7 +450,7 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                       f"{balance_gap(plant2.with_force_model('circuit')) * 1e3:.4f} mm"))
     rpm = np.linspace(0, 50000, 201)
     v = surface_speed(rpm, plant2.diameter)
-    from ..rotor.electromagnet import flux_density
+    from magsus.systems.rotor.electromagnet import flux_density
 
     b0 = float(flux_density(plant2.gap, plant2.i0[0], plant2.turns, plant2.beta))
     fig_l, ax_l = new_figure()
@@ -654,7 +654,7 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                           "stable limit cycle: both runs settle on the predicted amplitude"))
         checks = [chk] + [dy.check_limit_cycle(m2, hp, d_rpm=d_) for d_ in (100.0, 1000.0)]
         checks.sort(key=lambda c: c.rpm)
-        from ..analysis.continuation import hopf_cycle_prediction, solve_equilibrium
+        from magsus.dynamics.continuation import hopf_cycle_prediction, solve_equilibrium
 
         f2 = lambda x, p: m2.rhs(x, p)  # noqa: E731
         dr = np.geomspace(1.0, 1500.0, 40)
@@ -881,7 +881,7 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
-    from ..analysis.simulate import basin_grid
+    from magsus.dynamics.simulate import basin_grid
 
     # absolute x window, m: beyond |x| = 0.93 mm a start is already inside the 10 %-of-Delta
     # divergence margin of the basin runs (pole faces at 1.035 mm)
@@ -961,7 +961,7 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                  "(3, 1) (the ratio of Table 2's rows); four-magnet x axis mirror-symmetric "
                  "modal placement (no single direction places all four poles).")
     # the summary: a tally and, computed, what is not reproduced and why
-    from ..report.model import tally
+    from magsus.report.model import tally
 
     n_ok, n_bad, n_na = tally(comps)
     miss = []

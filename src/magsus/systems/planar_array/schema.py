@@ -17,17 +17,11 @@ import math
 from pathlib import Path
 from typing import Annotated, ClassVar
 
-from pydantic import Strict, ValidationInfo, field_validator, model_validator
+from pydantic import Strict, ValidationInfo, create_model, field_validator, model_validator
 
-from .config import StrictModel, load_system
+from magsus.config import StrictModel, load_system
+from magsus.fields import FIELD_NAMES
 
-FIELD_NAMES: tuple[str, ...] = (
-    "Bx", "By", "Bz", "Bxx", "Bxy", "Bxz", "Byy", "Byz", "Bzz",
-    "Bxxx", "Bxyx", "Bxzx", "Bxyy", "Bxyz", "Bxzz",
-)
-"""The 15 per-coil coefficients of Tables A2-A5: B (T), B_ij = dB_i/dx_j (T/m) and the
-second gradients Bxxx = B_(xx)x, Bxyx = B_(xy)x, Bxzx = B_(xz)x, Bxyy = B_(xy)y,
-Bxyz = B_(xy)z, Bxzz = B_(xz)z (T/m^2)."""
 
 MIN_COILS = 5
 """Five currents are needed to set By, Bz, Bxx, Bxy and Bxz independently (eq 54): the
@@ -68,7 +62,7 @@ class CoreConfig(StrictModel):
         B_xz the equilibrium currents must produce, T/m. Default (key absent): eq 52,
         ``m_c g / (v M_x)`` of this core with g = 9.81 m/s^2 -- except for the Table A1
         core, for which the value TP-3229 printed and used (0.096 T/m, p. 10) is taken
-        (see :meth:`magsus.suspension.CoreParameters.equilibrium_bxz`). Give it only to
+        (see :meth:`magsus.systems.planar_array.CoreParameters.equilibrium_bxz`). Give it only to
         impose a value; a value other than eq 52 does not carry the weight exactly (the
         analysis reports the fraction carried).
     """
@@ -212,27 +206,13 @@ class CoilsConfig(StrictModel):
         return self.current_density_max * (self.outer_radius - self.inner_radius) * self.height
 
 
-class PublishedConfig(StrictModel):
-    """Per-coil coefficients at maximum current as printed (Tables A2(b,c)-A5(b,c)).
+PublishedConfig = create_model(
+    "PublishedConfig", __base__=StrictModel, __module__=__name__,
+    **{name: (list[Num], ...) for name in FIELD_NAMES})
+PublishedConfig.__doc__ = """Per-coil coefficients at maximum current as printed (Tables A2(b,c)-A5(b,c)).
 
     One list per field name, one value per coil (coil 1 first); T, T/m, T/m^2.
     """
-
-    Bx: list[Num]
-    By: list[Num]
-    Bz: list[Num]
-    Bxx: list[Num]
-    Bxy: list[Num]
-    Bxz: list[Num]
-    Byy: list[Num]
-    Byz: list[Num]
-    Bzz: list[Num]
-    Bxxx: list[Num]
-    Bxyx: list[Num]
-    Bxzx: list[Num]
-    Bxyy: list[Num]
-    Bxyz: list[Num]
-    Bxzz: list[Num]
 
 
 class LgmssSystem(StrictModel):

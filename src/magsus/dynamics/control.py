@@ -55,7 +55,7 @@ def numerical_rank(mat: np.ndarray, full: int, rtol: float | None = None) -> Ran
     """
     mat = np.asarray(mat, dtype=float)
     if not np.all(np.isfinite(mat)):
-        from .errors import InfeasibleError
+        from magsus.errors import InfeasibleError
 
         raise InfeasibleError("rank test impossible: the matrix has non-finite entries "
                               "(overflow; the system's values are outside any physical range)")
@@ -103,7 +103,7 @@ def observability_rank(a: np.ndarray, c: np.ndarray, rtol: float | None = None) 
 def _check_controllable(a: np.ndarray, b: np.ndarray) -> None:
     rk = controllability_rank(a, b)
     if not rk.is_full:
-        from .errors import InfeasibleError
+        from magsus.errors import InfeasibleError
 
         raise InfeasibleError(f"the pair (A, B) is not controllable (rank {rk.rank} of "
                               f"{rk.full}); pole placement impossible")

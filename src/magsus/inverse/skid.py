@@ -38,9 +38,9 @@ from typing import Any
 
 import numpy as np
 
-from ..actuators.dipole import aligned_force as seed_force  # noqa: F401 (re-exported)
-from ..actuators.dipole import dipole_M, force_rows, physical_current
-from ..errors import ConfigError
+from magsus.actuators.dipole import aligned_force as seed_force  # noqa: F401 (re-exported)
+from magsus.actuators.dipole import dipole_M, force_rows, physical_current
+from magsus.errors import ConfigError
 
 STATUS_OK = "ok"
 STATUS_SINGULAR = "singular-realigned"
@@ -837,7 +837,7 @@ def unlimited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     ok = (rn < 1e-10)
     ok[ok] = is_local_min(Ms[ok], X[ok])
     if not np.any(ok):
-        from ..errors import InfeasibleError
+        from magsus.errors import InfeasibleError
         raise InfeasibleError("Newton-Raphson on eqs 10.4 found no local minimum from "
                               f"{n_starts} starts; increase n_starts")
     Xo = X[ok]

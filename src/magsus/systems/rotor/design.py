@@ -1,8 +1,8 @@
-"""Zero-speed controller design for the rotor models through :mod:`magsus.control` (Hebbale &
+"""Zero-speed controller design for the rotor models through :mod:`magsus.dynamics.control` (Hebbale &
 Taylor eqs 12-20, 23-24, 27): pole placement (single input; multi-input by a chosen input
 direction or by python-control's ``place``), LQR, and the audit of the published gains.
 
-Sign convention: the paper's voltages are ``E = E0 + K X``; magsus.control (like
+Sign convention: the paper's voltages are ``E = E0 + K X``; magsus.dynamics.control (like
 python-control) returns ``Kc`` for ``u = -Kc x``, so ``K = -Kc``.
 """
 
@@ -13,8 +13,8 @@ from itertools import product
 
 import numpy as np
 
-from .. import control as ctl
-from ..errors import InfeasibleError
+from magsus.dynamics import control as ctl
+from magsus.errors import InfeasibleError
 
 
 def poles_from_pairs(pairs) -> np.ndarray:
@@ -24,7 +24,7 @@ def poles_from_pairs(pairs) -> np.ndarray:
 
 def place_single_input(a, b, poles) -> np.ndarray:
     """Gain row ``K`` (E = E0 + K x) placing the eigenvalues of ``A + B K`` at ``poles`` for a
-    single-input system (Ackermann, :func:`magsus.control.place`)."""
+    single-input system (Ackermann, :func:`magsus.dynamics.control.place`)."""
     return -ctl.place(a, np.asarray(b, float).reshape(-1, 1), poles)
 
 
@@ -40,13 +40,13 @@ def place_direction(a, b, poles, direction) -> np.ndarray:
 
 def place_multi(a, b, poles) -> np.ndarray:
     """Multi-input placement (E = E0 + K x) by python-control's ``place`` (Tits-Yang robust
-    method; repeated poles up to rank B), :func:`magsus.control.place`."""
+    method; repeated poles up to rank B), :func:`magsus.dynamics.control.place`."""
     return -ctl.place(a, b, poles)
 
 
 def lqr_gain(a, b, q, r) -> tuple[np.ndarray, np.ndarray]:
     """LQR gain ``K`` (E = E0 + K x) and closed-loop poles for weights ``Q``, ``R``
-    (:func:`magsus.control.lqr`)."""
+    (:func:`magsus.dynamics.control.lqr`)."""
     k, ev = ctl.lqr(a, b, q, r)
     return -k, ev
 
@@ -112,7 +112,7 @@ def audit_gains(a, b, k_published, design_poles, swaps=(), tolerance: float = 5.
 
     Used for the printed gain matrices of Hebbale & Taylor Table 2 (two magnets) and Table 3
     (four magnets), designed on the zero-speed linearisation of eq 23
-    (:func:`magsus.rotor.dynamics.audit_published`).
+    (:func:`magsus.systems.rotor.dynamics.audit_published`).
 
     Parameters
     ----------
@@ -131,7 +131,7 @@ def audit_gains(a, b, k_published, design_poles, swaps=(), tolerance: float = 5.
         Alternative readings ``(name, perm)``: printed column ``j`` multiplies state
         ``perm[j]``. The printed order ("as printed", the identity) is always tried first.
     tolerance : float
-        Largest pole distance (:func:`magsus.control.pole_distance`, the largest distance
+        Largest pole distance (:func:`magsus.dynamics.control.pole_distance`, the largest distance
         under the best matching), 1/s, for ``places_design_poles``.
 
     Returns

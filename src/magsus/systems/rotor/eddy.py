@@ -63,7 +63,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import MU0
+from magsus.constants import MU0
 
 
 def surface_speed(rpm, diameter: float):

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..parallel import map_tasks
+from magsus.parallel import map_tasks
 
 
 @dataclass(frozen=True)
@@ -51,7 +51,7 @@ def simulate(f: Callable, x0, t_end: float, p: float = 0.0, *, jac: Callable | N
 
     A thin wrapper of ``scipy.integrate.solve_ivp`` with two optional terminal events
     (convergence to ``target``, leaving the region ``inside``). Units are those of the
-    caller's model; times are in s for the rotor models (:mod:`magsus.rotor.dynamics`).
+    caller's model; times are in s for the rotor models (:mod:`magsus.systems.rotor.dynamics`).
 
     Parameters
     ----------

@@ -13,12 +13,12 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from ..analysis import continuation as cont
-from ..control import controllability_rank
-from ..errors import InfeasibleError
-from . import design as ds
-from .models import Bearing
-from .params import RotorSystem
+from magsus.dynamics import continuation as cont
+from magsus.dynamics.control import controllability_rank
+from magsus.errors import InfeasibleError
+from magsus.systems.rotor import design as ds
+from magsus.systems.rotor.models import Bearing
+from magsus.systems.rotor.schema import RotorSystem
 
 Y_STATES = [0, 1, 4, 6]   # (ydot, y, I1, I3) inside the four-magnet state (eq 9)
 X_STATES = [2, 3, 5, 7]   # (xdot, x, I2, I4)
@@ -67,13 +67,13 @@ def design_controller(model: Bearing, poles, *, method: str = "direction",
     The design model is ``dZ/dt = A Z + B dE`` of eq 23 (:meth:`Bearing.design_model`:
     central-difference Jacobian about the centred zero-speed state, ``B`` the inverse coil
     inductances); the gains are for the paper's law ``E = E0 + K (X - X_ref)`` (eqs 6-7), so
-    the closed loop is ``A + B K`` (see :mod:`magsus.rotor.design` for the sign convention).
+    the closed loop is ``A + B K`` (see :mod:`magsus.systems.rotor.design` for the sign convention).
 
     ``method`` is ``"direction"`` (rank-one gains ``v k`` along a chosen input direction per
     axis, the paper's method; Table 2's rows are in ratio 3:1, our default), ``"place"``
     (python-control's multi-input ``place``) or ``"lqr"``. For four magnets each axis is
     designed separately (the system decouples at zero speed) and ``poles`` are per axis;
-    with ``direction_x=None`` the x axis gets :func:`~magsus.rotor.design.place_opposed_pair`.
+    with ``direction_x=None`` the x axis gets :func:`~magsus.systems.rotor.design.place_opposed_pair`.
     ``design_force="field"`` designs on the App.-B linearisation instead (a sensitivity
     check; the paper uses App. A).
 
@@ -92,7 +92,7 @@ def design_controller(model: Bearing, poles, *, method: str = "direction",
         for ``method="direction"``); None uses the opposed-pair modal design on y too.
     direction_x : array_like, shape (2,), or None
         Input direction ``(dE2, dE4)`` of the x axis (four magnets, ``method="direction"``);
-        None (default) uses :func:`~magsus.rotor.design.place_opposed_pair`.
+        None (default) uses :func:`~magsus.systems.rotor.design.place_opposed_pair`.
     lqr_weights : (Q, R), optional
         For ``method="lqr"``: ``Q`` (4, 4) and ``R`` (2, 2) applied as given to the unscaled
         axis states (m/s, m, A, A) and voltages (V); the same pair is used on both axes.
@@ -111,12 +111,12 @@ def design_controller(model: Bearing, poles, *, method: str = "direction",
         ``A + B K`` for the whole state (check them: the opposed-pair design assumes the
         common mode decoupled, and LQR does not use ``poles``); ``field_poles`` (1/s) those
         of the full App.-B model at zero speed (central differences); ``controllable`` is the
-        rank test of ``(A, B)`` (:func:`magsus.control.controllability_rank`).
+        rank test of ``(A, B)`` (:func:`magsus.dynamics.control.controllability_rank`).
 
     Raises
     ------
     InfeasibleError
-        Unknown ``method``; an uncontrollable axis (from :func:`magsus.control.place`); no
+        Unknown ``method``; an uncontrollable axis (from :func:`magsus.dynamics.control.place`); no
         real pole for the opposed-pair design.
     """
     a, b = model.design_model(design_force)
@@ -369,7 +369,7 @@ def check_limit_cycle(model: Bearing, hopf: HopfPoint, d_rpm: float = 300.0,
     """Simulate the full nonlinear model (BDF with the Jacobian) just above a Hopf point
     and compare the y amplitude with the normal-form prediction (paper Fig. 7).
 
-    The prediction is :func:`magsus.analysis.continuation.hopf_cycle_prediction`: the Hopf
+    The prediction is :func:`magsus.dynamics.continuation.hopf_cycle_prediction`: the Hopf
     normal form ``dz/dt = (mu + i w) z + w l1 z |z|^2`` with the first Lyapunov coefficient
     ``l1`` of Kuznetsov (2004) eq (3.20), giving ``|z| = sqrt(-mu / (w l1))`` and the cycle
     ``x ~ x_eq + Re(c e^{i w t})``. Two runs start on that predicted cycle scaled by each of
@@ -398,7 +398,7 @@ def check_limit_cycle(model: Bearing, hopf: HopfPoint, d_rpm: float = 300.0,
         early on the gap event (gap below 2 % of Delta) still gives its amplitude over the
         last 20 % of its (shorter) time.
     """
-    from ..analysis import simulate as sim
+    from magsus.dynamics import simulate as sim
 
     rpm = hopf.rpm + d_rpm
     f = lambda x, p: model.rhs(x, p)  # noqa: E731
@@ -426,7 +426,7 @@ def transient(model: Bearing, x_eq: np.ndarray, rpm: float, offset, t_end: float
     """Transient of the full nonlinear model from the equilibrium ``x_eq`` displaced by
     ``offset = (dx, dy)`` with currents and velocities at their equilibrium values (the
     paper's Fig. 11 experiment, domain of convergence at 2500 rpm), integrated by
-    :func:`magsus.analysis.simulate.simulate` with the Jacobian of :meth:`Bearing.jacobian`.
+    :func:`magsus.dynamics.simulate.simulate` with the Jacobian of :meth:`Bearing.jacobian`.
 
     Stops when the state is within ``converge_tol`` (scaled by the state scale) of ``x_eq``
     (unless ``stop_at_convergence`` is False; then the final state is judged) or a gap
@@ -461,13 +461,13 @@ def transient(model: Bearing, x_eq: np.ndarray, rpm: float, offset, t_end: float
 
     Returns
     -------
-    magsus.analysis.simulate.Transient
+    magsus.dynamics.simulate.Transient
         ``t`` (N,) s, ``x`` (n_states, N) and ``outcome``: "converged", "diverged",
         "undecided" (neither by ``t_end``) or "integrator failed (...)".
     """
     from dataclasses import replace as _replace
 
-    from ..analysis import simulate as sim
+    from magsus.dynamics import simulate as sim
 
     x0 = np.array(x_eq, dtype=float)
     dx, dy_ = offset
@@ -516,7 +516,7 @@ def basin_of_attraction(model: Bearing, x_eq: np.ndarray, rpm: float, half_width
     to decide, and several times faster than the transients' settings. The eddy-current
     force coefficients at this one speed are tabulated over the gap
     (:meth:`Bearing.with_force_table`, relative error ~1e-8)."""
-    from ..analysis import simulate as sim
+    from magsus.dynamics import simulate as sim
 
     u = np.linspace(-half_width, half_width, n)
     fast = model.with_force_table(rpm) if model.force_model == "field" else model

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import ConfigError
+from magsus.errors import ConfigError
 
 __all__ = ["StatorFluxMap", "section_flux_matrix", "stator_flux_map"]
 

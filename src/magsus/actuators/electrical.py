@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import ConfigError, InfeasibleError
+from magsus.errors import ConfigError, InfeasibleError
 
 
 def inductance_matrix(actuator: Any, x: np.ndarray | None = None) -> np.ndarray:

@@ -33,10 +33,10 @@ from typing import Literal
 
 import numpy as np
 
-from ..errors import ConfigError, InfeasibleError
-from . import electromagnet as em
-from .eddy import EddyModel, surface_speed
-from .params import RotorSystem
+from magsus.errors import ConfigError, InfeasibleError
+from magsus.systems.rotor import electromagnet as em
+from magsus.systems.rotor.eddy import EddyModel, surface_speed
+from magsus.systems.rotor.schema import RotorSystem
 
 ForceModel = Literal["field", "circuit"]
 
@@ -375,7 +375,7 @@ class Bearing:
     def jacobian(self, state, rpm=0.0):
         """Central-difference Jacobian of :meth:`rhs` in the state (the paper's "central
         difference scheme in each state variable"), one vectorised evaluation."""
-        from ..analysis.continuation import jacobian_fd
+        from magsus.dynamics.continuation import jacobian_fd
 
         return jacobian_fd(lambda x, p: self.rhs(x, p), np.asarray(state, float), rpm,
                            scale=self.state_scale)
@@ -385,7 +385,7 @@ class Bearing:
         """Zero-speed open-loop ``A`` (n x n) and ``B`` (n x n_magnets) of eq 23 about the
         centred state, with the magnetic-circuit force (App. A) as the paper designs its
         controller, or with the App.-B force (``force_model="field"``) for comparison."""
-        from ..analysis.continuation import jacobian_fd
+        from magsus.dynamics.continuation import jacobian_fd
 
         circ = replace(self, force_model=force_model)
         x = self.x_ref

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..constants import MU0
+from magsus.constants import MU0
 
 
 def circuit_constants(turns: float, area: float, core_path: float, core_mur: float,

@@ -14,8 +14,8 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
-from ..constants import G
-from ..config import StrictModel, load_system
+from magsus.constants import G
+from magsus.config import StrictModel, load_system
 
 Kind = Literal["single-magnet", "two-magnet", "four-magnet"]
 
@@ -25,7 +25,7 @@ INPUT_NAMES = {"single-magnet": "dE", "two-magnet": "dE_top, dE_bottom",
                "four-magnet": "dE_top, dE_right, dE_bottom, dE_left"}
 
 GAP_RANGE = (1e-6, 0.05)
-"""Admissible nominal gap Delta, m: the range in which :func:`magsus.rotor.models.balance_gap`
+"""Admissible nominal gap Delta, m: the range in which :func:`magsus.systems.rotor.models.balance_gap`
 searches the lift balance. The magnetic-circuit model (App. A) holds for gaps small against the
 pole faces; a given ``gap`` outside this range is most likely a unit slip (mm typed as m)."""
 
@@ -364,7 +364,7 @@ class RotorSystem(StrictModel):
 def _check_circuit(s: RotorSystem) -> None:
     """The circuit constants ``alpha = mu0 N^2 A`` and ``beta = L1/mu_r1 + L2/mu_r2`` of App. A
     (eqs A.2-A.4) must be finite and positive (``turns = 1e300`` overflows ``N^2``)."""
-    from . import electromagnet as em
+    from magsus.systems.rotor import electromagnet as em
 
     m, r = s.magnet, s.rotor
     try:
@@ -385,7 +385,7 @@ def _check_single_balance(s: RotorSystem) -> None:
     """The single-magnet equilibrium gap of eq 16, ``x0 = (I0 sqrt(alpha/(M g)) - beta)/2``
     with ``I0 = E0/R``, must lie in :data:`GAP_RANGE`; otherwise say why (the weight against
     the force ``alpha I0^2 / (2 x + beta)^2`` of eq A.4 at the ends of the range)."""
-    from . import electromagnet as em
+    from magsus.systems.rotor import electromagnet as em
 
     m, r = s.magnet, s.rotor
     lo, hi = GAP_RANGE
