@@ -37,6 +37,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from magsus.inverse import faults as F  # noqa: E402
+from magsus.systems.radial_bearing import sym8_model  # noqa: E402
 from magsus.parallel import single_threaded_blas  # noqa: E402
 
 PUBLISHED = dict(zip(F.PUBLISHED_CASES,
@@ -61,7 +62,7 @@ def time_to_target(model, active, target, starts_fn, cap):
 
 
 def main() -> dict:
-    model = F.sym8_model(0.5, 0.5)
+    model = sym8_model(0.5, 0.5)
     opts = F.SearchOptions(seed=0)
     t0 = time.perf_counter()
     cat = F.solve_catalogue(model, 3, opts, workers=2)
@@ -160,7 +161,7 @@ def main() -> dict:
 
 def exhaustive(polish: int, seed: int = 7) -> dict:
     """Many more starts per case (``--exhaustive N``): is a better optimum out there?"""
-    model = F.sym8_model(0.5, 0.5)
+    model = sym8_model(0.5, 0.5)
     out = {}
     with single_threaded_blas():
         for active in F.PUBLISHED_CASES:

@@ -22,7 +22,7 @@ import numpy as np
 from magsus.dynamics import simulate as sim
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.schema import load_rotor_system
-from magsus.studies.rotor import bearing_model
+from magsus.systems.rotor.analysis import bearing_model
 
 
 def main() -> None:

@@ -6,6 +6,8 @@ from __future__ import annotations
 import re
 import warnings
 from importlib import resources
+
+from magsus.config import builtin_name
 from pathlib import Path
 
 from magsus.cli import main
@@ -15,7 +17,7 @@ DATA = resources.files("magsus") / "data"
 
 def builtin_text(name: str) -> str:
     """The TOML text of built-in system ``name``."""
-    return (DATA / f"{name}.toml").read_text(encoding="utf-8")
+    return (DATA / f"{builtin_name(name)}.toml").read_text(encoding="utf-8")
 
 
 def written(tmp_path: Path, text: str, filename: str = "careless.toml") -> str:

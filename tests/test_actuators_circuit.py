@@ -10,10 +10,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 from reference import meeker_published as pub
 
-from magsus.actuators.circuit import (ReluctanceActuator, asymmetric_six_pole, load_actuator,
+from magsus.actuators.circuit import (ReluctanceActuator, asymmetric_six_pole,
                                       radial_bearing, symmetric_radial_bearing,
                                       three_dof_actuator)
 from magsus.actuators.quadratic import gram_schmidt_rows
+from magsus.systems.radial_bearing.schema import load_actuator
 from magsus.constants import MU0
 from magsus.errors import ConfigError
 

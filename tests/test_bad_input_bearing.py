@@ -48,7 +48,8 @@ def test_catalogue_never_starts_more_workers_than_tasks(monkeypatch):
     import concurrent.futures as cf
 
     import magsus.parallel as par
-    from magsus.inverse.faults import SearchOptions, solve_catalogue, sym8_model
+    from magsus.inverse.faults import SearchOptions, solve_catalogue
+    from magsus.systems.radial_bearing import sym8_model
 
     asked: list[tuple[int, int]] = []
 
@@ -134,7 +135,7 @@ def test_force_matrices_zero_or_out_of_range(tmp_path, capsys, text, words):
 def test_judge_W_discards_a_W_that_misses_eq_6_11():
     """A W whose residual max|W'M_jW - M_hat_j| (eq. 6.11; M_hat entries 1/2) exceeds 1e-6
     is not printed as a bias linearization, and a far-from-unit force scale is named."""
-    from magsus.commands.bearing import W_RESIDUAL_TOL, judge_W
+    from magsus.systems.radial_bearing import W_RESIDUAL_TOL, judge_W
 
     M = (1e299 * np.eye(3)[None].repeat(2, 0)).tolist()
     d = {"M": M, "M_unit": "1 (non-dimensional)", "W": [[1.0, 0, 0]] * 3,
@@ -196,7 +197,8 @@ def test_reference_f_max_is_never_invented():
     """Without the all-coils-on map there is no reference load capacity (App. A.1): the
     catalogue says None (it used to fall back to another map's f_max or to 1.0)."""
     from magsus.errors import InfeasibleError
-    from magsus.inverse.faults import SearchOptions, solve_catalogue, sym8_model
+    from magsus.inverse.faults import SearchOptions, solve_catalogue
+    from magsus.systems.radial_bearing import sym8_model
 
     opts = SearchOptions(newton_starts=60, polish=3, analytic_starts=0, polish_analytic=0)
     cat = solve_catalogue(sym8_model(), 1, opts, workers=1, cases=["01111111"])
@@ -211,13 +213,14 @@ def test_fault_table_without_reference_is_an_error(monkeypatch, capsys):
     """If the intact bearing cannot be linearized, --faults says so (exit 2) instead of
     printing relative load capacities against a made-up reference."""
     import magsus.inverse.faults as F
+    import magsus.systems.radial_bearing.faults as RF
 
     def no_reference(model, k, opts, **kw):
         return F.FaultCatalogue((), (), ({"active": "1" * model.n,
                                           "reason": "Theorem 5.2 fails: test"},),
                                 None, 0.0, opts)
 
-    monkeypatch.setattr(F, "solve_catalogue", no_reference)
+    monkeypatch.setattr(RF, "solve_catalogue", no_reference)
     err = run_bad(capsys, ["bearing", "--faults", "--max-failed", "0", "--fault-workers", "1",
                            "--json"])
     has(err, "intact bearing", "Theorem 5.2 fails: test", "no reference load capacity")
@@ -288,7 +291,7 @@ def test_direction_labels_accepted_iff_distinct_and_named(labels):
     is non-blank and (after stripping) distinct."""
     from pydantic import ValidationError
 
-    from magsus.actuators.circuit import ReluctanceActuatorModel
+    from magsus.systems.radial_bearing.schema import ReluctanceActuatorModel
 
     k = len(labels)
     rows = np.vstack([np.eye(k), -np.eye(k)]).tolist()
@@ -312,7 +315,7 @@ def test_pole_angles_accepted_iff_separated(angles, turns):
     on the circle; a copy of a pole shifted by a whole turn is always refused."""
     from pydantic import ValidationError
 
-    from magsus.actuators.circuit import MIN_POLE_SEPARATION_DEG, ReluctanceActuatorModel
+    from magsus.systems.radial_bearing.schema import MIN_POLE_SEPARATION_DEG, ReluctanceActuatorModel
 
     def check(ang):
         data = {"name": "p", "units": "nondimensional", "area": 1.0, "turns": 1.0, "gap": 1.0,

@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from magsus.actuators.circuit import ReluctanceActuatorModel
+from magsus.systems.radial_bearing.schema import ReluctanceActuatorModel
 from magsus.config import builtin_systems, validate, wrong_kind
 from magsus.errors import ConfigError
 from magsus.systems.stereotaxis import MSSSystem

@@ -145,7 +145,7 @@ def test_bearing_identical_gap_gradients(tmp_path, capsys):
     (["--faults", "--system", "3dof"], "2-direction radial bearings"),
     (["--direct-optimal", "--directions", "4.5"], "--directions"),
     (["--direct-optimal", "--directions", "-4"], "between 4 and 3600"),
-    (["--direct-optimal", "--back-iron", "nan"], "back-iron width must be positive"),
+    (["--direct-optimal", "--back-iron", "nan"], "--back-iron must be a positive number"),
     (["--direct-optimal", "--system", "asym6"], 'units = "nondimensional"'),
     (["--direct-optimal", "--system", "3dof"], "needs a radial bearing"),
     (["--saturation", "smooth"], "only applies with --direct-optimal"),

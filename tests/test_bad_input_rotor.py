@@ -49,10 +49,13 @@ def test_huge_unbalance(capsys):
 
 def test_unbalance_at_the_bound_is_accepted():
     """The bound itself passes the option checks (centre of mass on the rotor surface)."""
+    from magsus.systems.rotor import check_unbalance, load_rotor_system
+
     args = build_parser().parse_args(["rotor", "--unbalance", "1.17", "--speed", "100"])
-    system, source = cmd.load(args.system)
     cmd.check_options(args)
-    cmd.check_system(args, system, source)
+    check_unbalance(load_rotor_system(args.system), args.unbalance)
+    with pytest.raises(ConfigError, match="at most M D/2 = 1.17 kg m"):
+        check_unbalance(load_rotor_system(args.system), 1.1701)
 
 
 @pytest.mark.parametrize("argv, words", [
@@ -314,13 +317,18 @@ def test_integrator_failure_is_not_reported_as_divergence():
 
 
 def test_library_errors_carry_the_file(tmp_path):
-    """load() keeps the source for messages, as load_rotor_system does."""
+    """The loader names the file and key of a bad value; a built-in given by its short name
+    is named by its full name."""
+    from magsus.config import read_toml
+    from magsus.systems.rotor import load_rotor_system
+
     f = mutated(tmp_path, "rotor-two-magnet", r'^gap = "balance"', "gap = 0.1")
     with pytest.raises(ConfigError) as exc:
-        cmd.load(f)
+        load_rotor_system(f)
     assert exc.value.source == f and exc.value.key == "gap"
-    system, source = cmd.load("two-magnet")
-    assert source == "built-in system 'rotor-two-magnet'" and system.kind == "two-magnet"
+    _, source = read_toml("two-magnet")
+    assert source == "built-in system 'rotor-two-magnet'"
+    assert load_rotor_system("two-magnet").kind == "two-magnet"
 
 
 def test_workers_without_basin(capsys):

@@ -11,7 +11,7 @@ from magsus.inverse.bias import bias_residual
 from magsus.inverse.capacity import (flux_coefficients, load_capacity,
                                      load_capacity_vs_direction, normalize_bias,
                                      optimal_bias_ratio, peak_flux, rule_search)
-from magsus.inverse.faults import sym8_model
+from magsus.systems.radial_bearing import sym8_model
 from tests.reference import faults_published as pub
 
 

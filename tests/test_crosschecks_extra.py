@@ -279,7 +279,7 @@ def test_load_capacity_equals_brute_force_over_direction_and_bias_ratio(seed):
 
     from magsus.inverse.bias import solve_newton
     from magsus.inverse.capacity import load_capacity
-    from magsus.inverse.faults import sym8_model
+    from magsus.systems.radial_bearing import sym8_model
 
     mdl = sym8_model()
     rng = np.random.default_rng(seed)

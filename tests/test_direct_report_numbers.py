@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from magsus.inverse.direct import ray_directions
-from magsus.studies import direct as study
+from magsus.systems.radial_bearing import direct as study
+from magsus.studies.direct import POWER_FLUX_DIRECTIONS
 
 
 @pytest.fixture(scope="module")
@@ -23,12 +24,12 @@ def setup():
 @pytest.fixture(scope="module")
 def table_rows(setup):
     # the report's force grid and direction set; the hard / B-H laws are not needed here
-    pf = study.power_and_flux(setup, np.linspace(0, 1, 21), study.POWER_FLUX_DIRECTIONS)
+    pf = study.power_and_flux(setup, np.linspace(0, 1, 21), POWER_FLUX_DIRECTIONS)
     return study.power_flux_rows(pf)
 
 
 def test_direction_set_contains_pole_and_mid_pole_directions(setup):
-    ang = np.degrees(np.arctan2(*ray_directions(study.POWER_FLUX_DIRECTIONS).T[::-1])) % 360
+    ang = np.degrees(np.arctan2(*ray_directions(POWER_FLUX_DIRECTIONS).T[::-1])) % 360
     poles = np.degrees(setup.angles) % 360
     for a in np.concatenate([poles, (poles + 22.5) % 360]):
         assert np.min(np.abs((ang - a + 180) % 360 - 180)) < 1e-9, a

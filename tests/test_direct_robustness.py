@@ -21,7 +21,7 @@ from magsus.inverse.direct import kkt_residual, solve_direct, trace_rays
 from magsus.inverse.saturation import (HardPath, hard_slsqp, saturation_onset,
                                        trace_hard)
 from magsus.actuators.stator import stator_flux_map
-from magsus.studies import direct as study
+from magsus.systems.radial_bearing import direct as study
 
 ACT = symmetric_radial_bearing(8)
 M8 = ACT.M()
@@ -264,7 +264,7 @@ def test_half_back_iron_hard_limits_reach_the_true_maximum():
     directions agree, and the CLI runs."""
     from magsus.cli import main
     from magsus.inverse.saturation import max_load_slsqp
-    from magsus.studies.direct import bearing_setup, max_force_hard
+    from magsus.systems.radial_bearing.direct import bearing_setup, max_force_hard
 
     st = bearing_setup("sym8", 0.25, 0.5)
     mf = max_force_hard(st, 16)
@@ -282,7 +282,7 @@ def test_half_back_iron_hard_limits_reach_the_true_maximum():
 def test_max_load_slsqp_refuses_a_zero_direction():
     from magsus.errors import ConfigError
     from magsus.inverse.saturation import max_load_slsqp
-    from magsus.studies.direct import bearing_setup
+    from magsus.systems.radial_bearing.direct import bearing_setup
 
     st = bearing_setup("sym8", 0.25, 1.0)
     with pytest.raises(ConfigError, match="not all zero"):

@@ -5,7 +5,7 @@ import pytest
 
 from magsus.errors import ConfigError
 from magsus.inverse.saturation import max_load_slsqp, saturation_onset
-from magsus.studies.direct import (bearing_setup, bias_law_currents, limit_label,
+from magsus.systems.radial_bearing.direct import (bearing_setup, bias_law_currents, limit_label,
                                    load_capacity_vs_bias, max_force_hard)
 
 

@@ -13,8 +13,9 @@ from magsus.inverse.bias import bias_residual
 from magsus.inverse.capacity import load_capacity
 from magsus.inverse.faults import (SearchOptions, enumerate_failure_maps, force_error,
                                    map_string, optimize_W, parse_active, parse_failed,
-                                   position_correction, solve_catalogue, sym8_model,
+                                   position_correction, solve_catalogue,
                                    unique_failure_maps)
+from magsus.systems.radial_bearing import sym8_model
 from magsus.inverse.ring import (catalogue_ring_current, decoupled_inductance, ring_current,
                                  ring_design)
 from tests.reference import faults_published as pub
@@ -159,7 +160,7 @@ def test_position_correction_is_first_order(model, catalogue):
         for h in (1e-2, 1e-3):
             x = np.zeros(2)
             x[q] = h
-            M = model.actuator.M(x)
+            M = model.circuit.M(x)
             errs.append((bias_residual(sol.W, M), bias_residual(sol.W + h * pc.dW[q], M)))
         assert errs[1][0] == pytest.approx(errs[0][0] / 10, rel=0.05)     # O(h)
         assert errs[1][1] == pytest.approx(errs[0][1] / 100, rel=0.1)     # O(h^2)
@@ -291,9 +292,9 @@ def test_other_pole_counts(n, k, n_maps, n_unique):
     """Any pole count: the symmetric n-pole bearing has a dihedral group of order 2n; every
     map with up to k failures is linearized with residual < 1e-9 and correct forces."""
     from magsus.actuators.circuit import symmetric_radial_bearing
-    from magsus.inverse.faults import fault_model
+    from magsus.systems.radial_bearing import RadialBearing
 
-    mdl = fault_model(symmetric_radial_bearing(n), 0.5, 0.5)
+    mdl = RadialBearing(symmetric_radial_bearing(n), back_iron_width=0.5, journal_width=0.5)
     assert len(mdl.symmetry) == 2 * n
     cat = solve_catalogue(mdl, k, SearchOptions(newton_starts=150, polish=12,
                                                 analytic_starts=40, polish_analytic=4),
@@ -308,9 +309,9 @@ def test_asymmetric_bearing_has_only_identity():
     """The asymmetric 6-pole bearing of Table 3.1 has no symmetry but its own; its map
     with all coils on is still optimized."""
     from magsus.actuators.circuit import asymmetric_six_pole
-    from magsus.inverse.faults import fault_model
+    from magsus.systems.radial_bearing import RadialBearing
 
-    mdl = fault_model(asymmetric_six_pole(), 0.5, 0.5)
+    mdl = RadialBearing(asymmetric_six_pole(), back_iron_width=0.5, journal_width=0.5)
     assert len(mdl.symmetry) == 1
     s = optimize_W(mdl, "111111", SearchOptions(newton_starts=100, polish=6,
                                                 analytic_starts=0, polish_analytic=0))

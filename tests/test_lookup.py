@@ -123,7 +123,7 @@ def test_bad_build_input():
 def test_sector_symmetry_exact():
     """Tracing one sector and rotating by T = -P (NSNS, one pole pitch) reproduces the full
     table of the hard-limit law exactly; a wrong T is refused."""
-    from magsus.studies.direct import bearing_setup, sector_symmetry
+    from magsus.systems.radial_bearing.direct import bearing_setup, sector_symmetry
 
     st = bearing_setup()
     sym = sector_symmetry(st)

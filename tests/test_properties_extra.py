@@ -88,7 +88,7 @@ def test_load_capacity_invariant_under_force_frame_and_bias_scale(phi, reflect, 
     """Eq. 8.22 takes the worst case over all directions Theta, so f_max of W is unchanged by
     rotating or reflecting the force frame (eqs. 6.13-6.14) and by the scale freedom
     W diag(s, 1/s, 1/s); 1e-9 relative."""
-    from magsus.inverse.faults import sym8_model
+    from magsus.systems.radial_bearing import sym8_model
 
     mdl = sym8_model()
     W = find_W(mdl.M, rng=3).W
@@ -150,7 +150,7 @@ def test_direct_optimal_small_force_unit():
 def test_hard_limits_path_passes_a_double_event():
     """Regression: two symmetric flux limits reached together made the active set cycle."""
     from magsus.inverse.saturation import trace_hard
-    from magsus.studies.direct import bearing_setup
+    from magsus.systems.radial_bearing.direct import bearing_setup
 
     setup = bearing_setup("sym8", 0.001, 1.0)
     hp = trace_hard(setup.M, setup.bias, setup.limits, [1.0, 0.0], np.linspace(0, 1, 11))

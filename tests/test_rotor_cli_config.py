@@ -64,9 +64,9 @@ def test_config_errors_name_key(tmp_path, old, new, key, words):
 def test_toml_file_runs(tmp_path):
     p = tmp_path / "mine.toml"
     p.write_text(TWO)
-    from magsus.studies.rotor import analyse
+    from magsus.systems.rotor import analyze
 
-    res = analyse(str(p))
+    res = analyze(str(p))
     assert len(res.equilibria) == 3
 
 
@@ -121,7 +121,7 @@ def test_report_section(tmp_path):
 
 def test_pole_formatting_for_the_report():
     """Poles print as prose (conjugate pairs once, with +-), not as numpy arrays."""
-    from magsus.studies.rotor import fmt_poles
+    from magsus.systems.rotor.analysis import fmt_poles
 
     assert fmt_poles([-16442, -91.5 - 21.7j, -91.5 + 21.7j, 216.8]) == \
         "-16442, -91.5 +- 21.7j, 217"

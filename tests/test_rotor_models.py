@@ -71,7 +71,7 @@ def test_forced_response_small_unbalance_is_linear():
     """A small rotating unbalance (5 N at 2500 rpm) gives the orbit the linearisation
     predicts (within 2 %)."""
     from magsus.systems.rotor import dynamics as dy
-    from magsus.studies.rotor import bearing_model
+    from magsus.systems.rotor.analysis import bearing_model
 
     m, _, _ = bearing_model(load_rotor_system("two-magnet"))
     eq = dy.equilibria(m, 2500.0)[0]

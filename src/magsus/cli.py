@@ -17,12 +17,13 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse  # noqa: E402
 import importlib  # noqa: E402
 import pkgutil  # noqa: E402
+import re  # noqa: E402
 import sys  # noqa: E402
 
 from rich.console import Console
 
 from magsus import __version__
-from magsus.errors import MagsusError
+from magsus.errors import ConfigError, MagsusError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -42,6 +43,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def cli_message(exc: MagsusError, flags: dict[str, str]) -> str:
+    """The error text with the Python parameters it names replaced by the command's options.
+
+    Library errors name the parameters a Python caller passed (``ConfigError.param``, one name
+    or a tuple, e.g. ``"iron_width"``); a command lists its option per parameter in ``flags``
+    (the parser default ``_flags``), so the same error reads ``--iron-width must be ...``
+    here. The first whole-word occurrence of each named parameter is replaced (the
+    message names it before any prose that might use the same word).
+    """
+    params = getattr(exc, "param", None)
+    if not (params and flags and isinstance(exc, ConfigError)):
+        return str(exc)
+    msg = exc.message
+    for param in (params,) if isinstance(params, str) else params:
+        if param in flags:
+            msg = re.sub(rf"(?<![\w.-]){re.escape(param)}(?![\w])", flags[param], msg, count=1)
+    return str(ConfigError(msg, exc.source, exc.key))
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -53,8 +73,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args, console) or 0)
     except MagsusError as exc:
-        err.print(f"error: {exc}", style="bold red", highlight=False, markup=False,
-                  soft_wrap=True)
+        err.print(f"error: {cli_message(exc, getattr(args, '_flags', None) or {})}",
+                  style="bold red", highlight=False, markup=False, soft_wrap=True)
         return 2
     except KeyboardInterrupt:
         err.print("interrupted")

@@ -94,8 +94,22 @@ class StrictModel(BaseModel):
         return v
 
 
+BUILTIN_ALIASES: dict[str, str] = {
+    "sym8": "bearing-sym8", "asym6": "bearing-asym6", "sym4": "bearing-sym4",
+    "3dof": "bearing-3dof", "single-magnet": "rotor-single-magnet",
+    "two-magnet": "rotor-two-magnet", "four-magnet": "rotor-four-magnet",
+}
+"""Short names accepted for built-in systems (the names the commands have always taken)."""
+
+
+def builtin_name(name: str) -> str:
+    """The file name (without ``.toml``) of a built-in system given by name or alias."""
+    return BUILTIN_ALIASES.get(name, name)
+
+
 def builtin_systems(prefix: str = "") -> list[str]:
-    """Names of the built-in systems (TOML files shipped in ``magsus/data``)."""
+    """Names of the built-in systems (TOML files shipped in ``magsus/data``); the short
+    aliases of :data:`BUILTIN_ALIASES` are accepted too."""
     files = resources.files("magsus") / "data"
     names = sorted(p.name[:-5] for p in files.iterdir() if p.name.endswith(".toml"))
     return [n for n in names if n.startswith(prefix)]
@@ -138,8 +152,8 @@ def read_toml(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
         except OSError as exc:
             raise ConfigError(f"cannot read file ({exc.strerror})", source=source) from None
     else:
-        res = resources.files("magsus") / "data" / f"{name_or_path}.toml"
-        source = f"built-in system '{name_or_path}'"
+        res = resources.files("magsus") / "data" / f"{builtin_name(str(name_or_path))}.toml"
+        source = f"built-in system '{builtin_name(str(name_or_path))}'"
         if not res.is_file():
             known = ", ".join(builtin_systems()) or "none"
             raise ConfigError(

@@ -22,12 +22,17 @@ class ConfigError(MagsusError, ValueError):
         The file (or built-in system name) the description came from.
     key : str, optional
         Dotted path of the offending key, e.g. ``coils.inner_radius``.
+    param : str or tuple of str, optional
+        The Python parameter(s) the message names (e.g. ``"bias_level must be positive"``);
+        the CLI shows its options instead.
     """
 
-    def __init__(self, message: str, source: str | None = None, key: str | None = None):
+    def __init__(self, message: str, source: str | None = None, key: str | None = None,
+                 param: str | tuple[str, ...] | None = None):
         self.message = message
         self.source = source
         self.key = key
+        self.param = param
         super().__init__(str(self))
 
     def __str__(self) -> str:

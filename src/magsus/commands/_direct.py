@@ -77,7 +77,7 @@ def run_direct(args: argparse.Namespace, console) -> int:
     """
     from magsus.errors import ConfigError
     from magsus.report.build import to_json
-    from magsus.studies.direct import direct_analysis
+    from magsus.systems.radial_bearing import direct_analysis
 
     failed = (getattr(args, "failed", "") or "").strip()
     if failed:

@@ -17,8 +17,8 @@ owns the invocation; the default mode (one failure map) runs last. Shared option
 Checks before dispatch: a mode's option given without its mode is refused even when given
 with its default value (:func:`track_given`, :func:`check_mode_options`); ``--failed ""`` is
 refused; ``--direct-optimal`` needs the non-dimensional form of App. A
-(:func:`check_direct_system`). The plain mode prints a W only when it satisfies eq. 6.11 to
-:data:`W_RESIDUAL_TOL` (:func:`judge_W`).
+(:func:`check_direct_system`). The plain mode prints the standard analysis of
+:func:`magsus.systems.radial_bearing.analyze_bearing` (a W only when it satisfies eq. 6.11).
 """
 
 from __future__ import annotations
@@ -89,7 +89,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     for add_args, _ in MODES:
         add_args(p)
     track_given(p, {d for opts in MODE_OPTIONS.values() for d in opts} | {"failed"})
-    p.set_defaults(func=run, _given_options=(), _mode_defaults={
+    p.set_defaults(func=run, _flags=FLAGS, _given_options=(), _mode_defaults={
         dest: p.get_default(dest) for opts in MODE_OPTIONS.values() for dest in opts})
 
 
@@ -117,6 +117,12 @@ def track_given(p: argparse.ArgumentParser, dests: set[str]) -> None:
         if action.dest in dests and action.option_strings:
             action.__class__ = _tracked_class(type(action))
 
+
+FLAGS = {"iron_width": "--iron-width", "max_failed": "--max-failed", "workers": "--fault-workers",
+         "polish": "--fault-starts", "bias": "--bias", "bias_level": "--bias",
+         "back_iron": "--back-iron", "saturation": "--saturation", "failed": "--failed"}
+"""The Python parameters of :mod:`magsus.systems.radial_bearing` and the options that set
+them (for :func:`magsus.cli.cli_message`)."""
 
 MODE_OPTIONS: dict[str, tuple[str, ...]] = {
     "faults": ("max_failed", "ring_free", "iron_width", "fault_starts", "fault_workers"),
@@ -199,38 +205,13 @@ def check_failed_given(args: argparse.Namespace) -> None:
 
 
 def check_direct_system(args: argparse.Namespace) -> None:
-    """ConfigError unless the system is in the non-dimensional form --direct-optimal assumes.
+    """ConfigError unless --system is in the non-dimensional form --direct-optimal assumes
+    (:meth:`magsus.systems.radial_bearing.RadialBearing.require_unit_form`), checked before
+    the other options."""
+    from magsus.systems.radial_bearing import RadialBearing
 
-    The direct-optimal law (Meeker 1996 ch. 7, 9) works in the units of App. A: currents in
-    g_o b_sat/(mu0 N), flux densities in b_sat (the bias i_o = c NSNS and the saturation limit
-    |b| <= 1 are absolute), forces in a b_sat^2/mu0, and equal pole legs in the stator map.
-    That needs units = "nondimensional" with area = turns = gap = 1 on every pole; other files
-    would give a false verdict (e.g. "not symmetric enough" from an absolute tolerance).
-    """
-    from magsus.actuators.circuit import load_actuator
-    from magsus.errors import ConfigError
-    from magsus.studies.actuators import resolve_system
-
-    system = getattr(args, "system", "sym8") or "sym8"
-    act, model = load_actuator(resolve_system(system))
-    need = ("--direct-optimal works in the non-dimensional form of App. A (currents in "
-            "g_o b_sat/(mu0 N), flux in b_sat, forces in a b_sat^2/mu0): give the system with "
-            'units = "nondimensional" and area = turns = gap = 1 on every pole')
-    if act.mu0 != 1.0:
-        raise ConfigError(f"{need}; this file is in SI units", source=system)
-    for key in ("area", "turns", "gap"):
-        v = np.asarray(getattr(act, key), dtype=float)
-        bad = np.flatnonzero(np.abs(v - 1.0) > 1e-12)
-        if bad.size:
-            j = int(bad[0])
-            raise ConfigError(f"{need}; pole {j + 1} has {key} = {v[j]:g}", source=system,
-                              key=toml_key(model, j, key))
-
-
-def toml_key(model, j: int, key: str) -> str:
-    """The TOML key holding ``key`` (area, turns, gap) of pole j (0-based): the pole's own
-    ``poles[j].key`` or the top-level default."""
-    return f"poles[{j}].{key}" if getattr(model.poles[j], key) is not None else key
+    bearing = RadialBearing.load(getattr(args, "system", "sym8") or "sym8")
+    bearing.require_unit_form("the direct-optimal law")
 
 
 def failed_list(args: argparse.Namespace) -> list[int]:
@@ -255,56 +236,15 @@ def failed_list(args: argparse.Namespace) -> list[int]:
 def run_single(args: argparse.Namespace, console) -> int:
     """One system and failure map: print tables or one JSON object."""
     from magsus.report.build import to_json
-    from magsus.studies.actuators import analyze_bearing
+    from magsus.systems.radial_bearing import analyze_bearing
 
     res = analyze_bearing(args.system, failed_list(args), seed=args.seed)
-    d = judge_W(res.to_dict())
+    d = res.to_dict()
     if args.json:
         print(to_json(d))
         return 0
     print_analysis(d, console)
     return 0
-
-
-W_RESIDUAL_TOL = 1e-6
-"""Largest max|W'M_jW - M_hat_j| (eq. 6.11) of a W that counts as a bias linearization. The
-residual is relative to the force scale: the entries of M_hat_j are 1/2 whatever the units of
-M_j (a W linearizing M_j scales as |M_j|^-1/2), so round-off leaves ~1e-15."""
-
-UNIT_SCALE = (1e-3, 1e6)
-"""Range of max|M_j| in which the Newton searches (unit-size random starts, absolute
-tolerances, eqs. 6.19-6.24) are known to work; outside it "no W found" may be a scale effect."""
-
-
-def judge_W(d: dict) -> dict:
-    """Discard a W (numerical or analytic) that does not satisfy eq. 6.11 to
-    :data:`W_RESIDUAL_TOL` and say so in the notes; note when the force scale is far from the
-    one the searches assume. Returns the updated copy of a BearingAnalysis.to_dict()."""
-    d = dict(d, notes=list(d.get("notes", [])))
-    for key, res_key, what in (("W", "W_residual", "the Newton W (eqs. 6.19-6.24)"),
-                               ("W_analytic", "W_analytic_residual",
-                                "the analytic W (Theorem 6.2)")):
-        r = d.get(res_key)
-        if d.get(key) is not None and not (r is not None and np.isfinite(r)
-                                           and r <= W_RESIDUAL_TOL):
-            d["notes"].append(f"{what} misses eq. 6.11 by max|W'M_jW - M_hat_j| = {r:.3g} "
-                              f"(M_hat entries are 1/2; at most {W_RESIDUAL_TOL:g} is "
-                              "accepted): it is not a bias linearization and was discarded")
-            d[key] = None
-            d[res_key] = None
-            if key == "W":
-                d["W_method"] = None
-    scale = float(np.max(np.abs(np.asarray(d["M"], dtype=float)))) if d.get("M") else 0.0
-    lo, hi = UNIT_SCALE
-    if d.get("W") is None and not lo <= scale <= hi:
-        unit = str(d.get("M_unit", ""))
-        unit = "(non-dimensional)" if unit.startswith("1") else unit
-        d["notes"].append(f"the force matrices are of order {scale:.3g} {unit}, "
-                          f"far from the unit scale the W search assumes ({lo:g} to {hi:g}: "
-                          "unit-size random starts, absolute tolerances): no W found may "
-                          "only reflect the scale; rescale the system (e.g. the "
-                          "non-dimensional form of App. A)")
-    return d
 
 
 def _matrix_table(title: str, A: np.ndarray, rows: list[str], cols: list[str]):

@@ -17,7 +17,9 @@ import numpy as np
 
 from magsus.config import read_toml, validate
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.systems.rotor.schema import N_MAGNETS, RotorSystem, normalised_direction
+from magsus.systems.rotor.analysis import (MAX_BASIN, MAX_RPM, MAX_SIMULATE, _RPM_WHY,
+                                           check_unbalance)
+from magsus.systems.rotor.schema import RotorSystem, normalised_direction
 
 
 def _sweep(text: str) -> tuple[float, float]:
@@ -44,58 +46,21 @@ def _direction(text: str) -> tuple[float, float]:
     return normalised_direction((a, b))
 
 
-MAX_BASIN = 100
-"""Largest --basin grid: N x N = 10^4 transients. Measured ~12.7 s for N = 30 on two cores
-(~12 ms per transient), so N = 100 takes an estimated ~2.5 min; the former cap 1000 meant
-~3 h."""
-
-MAX_RPM = 1e6
-"""Largest speed, rpm (--speed and the --sweep upper limit): at 1e6 rpm the surface of even a
-1 cm rotor moves at 520 m/s (the 0.15 m rotor of the paper: 7.9 km/s), beyond the bursting
-speed of steel; 1e300 rpm overflows Omega^2."""
-_RPM_WHY = ("at 1e6 rpm the surface of even a 1 cm rotor moves at 520 m/s, beyond the bursting "
-            "speed of steel")
-
-MAX_SIMULATE = 10.0
-"""Longest --simulate time, s: the built-in closed loops settle within ~0.1 s (slowest design
-pole -100 1/s) and the paper's transients last under 1.5 s; longer runs only repeat a steady state
-or a limit cycle (and 1e300 s made the integrator fail, reported as "diverged")."""
+FLAGS = {p: f"--{p}" for p in ("speed", "simulate", "basin", "workers", "unbalance", "gains",
+                                "sweep", "direction", "method")}
+"""The parameters of :func:`magsus.systems.rotor.analyze` and their options."""
 
 
 def check_options(args: argparse.Namespace) -> None:
-    """ConfigError for any out-of-range option, before any computation starts."""
-    from magsus.parallel import default_workers
+    """ConfigError for any out-of-range option, before any computation starts (the ranges
+    are the library's, :func:`magsus.systems.rotor.check_request`; the combinations of options
+    are checked here)."""
+    from magsus.systems.rotor.analysis import check_request
 
-    if not np.isfinite(args.speed) or args.speed < 0:
-        raise ConfigError(f"--speed must be a non-negative number of rpm, got {args.speed}")
-    if args.speed > MAX_RPM:
-        raise ConfigError(f"--speed {args.speed:g} rpm is beyond any rotor: at most "
-                          f"{MAX_RPM:g} rpm ({_RPM_WHY})")
-    if args.simulate is not None and not (np.isfinite(args.simulate) and args.simulate > 0):
-        raise ConfigError(f"--simulate needs a positive, finite time in seconds, got "
-                          f"{args.simulate}")
-    if args.simulate is not None and args.simulate > MAX_SIMULATE:
-        raise ConfigError(f"--simulate {args.simulate:g} s: at most {MAX_SIMULATE:g} s (the "
-                          "built-in designs settle within ~0.1 s and the paper's transients last "
-                          "under 1.5 s; a longer run only repeats a steady state or a limit "
-                          "cycle)")
-    if args.basin is not None and not 2 <= args.basin <= MAX_BASIN:
-        raise ConfigError(f"--basin needs 2 <= N <= {MAX_BASIN} (N x N transients, ~12 ms "
-                          f"each: N = {MAX_BASIN} takes minutes, N = 1000 would take hours), "
-                          f"got {args.basin}")
     if args.workers is not None and args.basin is None:
         raise ConfigError("--workers sets the processes of the --basin grid; it does nothing "
                           "without --basin N")
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError("--workers needs a positive count")
-    if args.workers is not None and args.workers > default_workers():
-        n = default_workers()
-        raise ConfigError(f"--workers {args.workers}: this machine has {n} CPU"
-                          f"{'s' if n > 1 else ''}; give at most {n}")
-    if args.unbalance is not None and not (np.isfinite(args.unbalance)
-                                           and args.unbalance >= 0):
-        raise ConfigError(f"--unbalance needs a non-negative, finite m e in kg m, got "
-                          f"{args.unbalance}")
+    check_request(args.speed, args.simulate, args.basin, args.workers, args.unbalance)
     if args.gains == "published":
         given = [o for o, v in (("--method", args.method), ("--direction", args.direction))
                  if v is not None]
@@ -104,19 +69,6 @@ def check_options(args: argparse.Namespace) -> None:
                               "our pole-placement design (--gains placed); with --gains "
                               "published the printed gains are used as they are: drop "
                               f"{' and '.join(given)} or use --gains placed")
-
-
-def check_system(args: argparse.Namespace, system: RotorSystem, source: str) -> None:
-    """Option checks that need the system (ConfigError naming the option)."""
-    r = system.rotor
-    if args.unbalance is not None and r.diameter is not None:
-        top = r.mass * r.diameter / 2
-        if args.unbalance > top:
-            raise ConfigError(
-                f"--unbalance {args.unbalance:g} kg m is outside any physical range: the "
-                f"unbalance m e of the {r.mass:g} kg rotor of diameter {r.diameter:g} m in "
-                f"{source} is at most M D/2 = {top:.3g} kg m (its centre of mass lies inside "
-                "the rotor)")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -154,107 +106,21 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="rotating unbalance m e (kg m, at most M D/2): steady orbit at "
                         "--speed")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, _flags=FLAGS)
 
 
-def load(name_or_path: str) -> tuple[RotorSystem, str]:
-    """The validated system and where it came from (file path or built-in name), for error
-    messages (:func:`magsus.systems.rotor.schema.load_rotor_system` with the source kept)."""
-    s = str(name_or_path)
-    if s in N_MAGNETS:
-        s = f"rotor-{s}"
-    data, source = read_toml(s)
-    return validate(RotorSystem, data, source), source
+def _analyze(system: RotorSystem, source: str, args, method: str, progress):
+    """:func:`magsus.systems.rotor.analyze`, with model failures re-raised as one ConfigError
+    naming the file (the library explains the physical reason)."""
+    from magsus.systems.rotor.analysis import analyze
 
-
-def _bias_currents(system: RotorSystem) -> tuple[float, float]:
-    """Bias currents E0/R of the top and bottom magnets, A (eqs 17, 22)."""
-    v, r = system.voltages, system.magnet.resistance
-    return v[0] / r, v[1 if system.kind == "two-magnet" else 2] / r
-
-
-def no_balance_reason(system: RotorSystem) -> str:
-    """Why no nominal gap balances the weight: the weight M g against the net lift
-    (top minus bottom magnet, App. B force of the bias currents E0/R) at the two ends of the
-    gap range searched by :func:`magsus.systems.rotor.models.balance_gap` (eqs 22, 25)."""
-    from dataclasses import replace
-
-    from magsus.systems.rotor.models import Bearing
-    from magsus.systems.rotor.schema import GAP_RANGE
-
-    if system.kind == "single-magnet":
-        return ("the single-magnet balance (eq 16) has no positive gap: check rotor.mass, "
-                "gravity, voltages and the magnet values (SI units)")
-    w = system.rotor.mass * system.gravity
-    i_top, i_bot = _bias_currents(system)
-    lifts = []
-    with np.errstate(all="ignore"):
-        model = Bearing.from_system(system, gap=1e-3)
-        for g in GAP_RANGE:
-            fa, _ = replace(model, gap=g).magnet_forces(np.array([g, g]),
-                                                        np.array([i_top, i_bot]), 0.0)
-            lifts.append(float(fa[0] - fa[1]))
-    lo, hi = GAP_RANGE
-    cur = f"bias currents E0/R = {i_top:.3g} A (top), {i_bot:.3g} A (bottom)"
-    keys = ("check rotor.mass, gravity, voltages, magnet.turns, magnet.resistance and the "
-            "lengths (SI units: kg, m, V, ohm)")
-    if not all(np.isfinite(lifts)):
-        return f"the magnet forces are not finite (overflow) for these values; {keys}"
-    if lifts[0] < w:
-        return (f"the weight M g = {w:.4g} N exceeds the largest net lift the magnets can "
-                f"give, {lifts[0]:.4g} N (top minus bottom magnet at a {lo * 1e6:g} um gap, "
-                f"{cur}); {keys}")
-    if lifts[1] > w:
-        return (f"the magnets lift {lifts[1]:.4g} N even at a {hi * 1e3:g} mm gap, more than "
-                f"the weight M g = {w:.4g} N ({cur}): the rotor would need a gap beyond the "
-                f"model's range; {keys}")
-    return f"the lift balance has no root between {lo * 1e6:g} um and {hi * 1e3:g} mm; {keys}"
-
-
-def uncontrollable_reason(system: RotorSystem, direction, method: str) -> str:
-    """Why the zero-speed design model (App. A linearisation, eq 23) is not controllable
-    for this system and input direction."""
-    if system.kind == "single-magnet":
-        return (f"the linearisation of eq 13 loses rank for these values (voltages "
-                f"{list(system.voltages)} V): check them")
-    v = direction if direction is not None else (system.control.input_direction_y
-                                                 or (3.0, 1.0))
-    i_top, i_bot = _bias_currents(system)
-    if method == "direction":
-        # with dI = (v1, v2) w the combination z = v2 I_top - v1 I_bot gets no input; its
-        # back-emf term is ~ (v2 I_top + v1 I_bot) ydot, so z is decoupled when that vanishes
-        c = v[1] * i_top + v[0] * i_bot
-        if abs(c) <= 1e-6 * np.hypot(*v) * np.hypot(i_top, i_bot):
-            return (f"the input direction ({v[0]:g}, {v[1]:g}) is proportional to "
-                    f"(I_top, -I_bottom) = ({i_top:.4g}, {-i_bot:.4g}) A: the current "
-                    "combination the input cannot reach then has no back-emf coupling to the "
-                    "motion, so no gain moves its pole; choose another direction "
-                    "(--direction or control.input_direction_y)")
-    e = system.voltages
-    if system.kind == "four-magnet" and e[1] == 0 and e[3] == 0:
-        return ("the right and left magnets have no bias (voltages[1] = voltages[3] = 0): "
-                "the force ~ I^2 has no first-order change with the current about I = 0, so "
-                "the x axis cannot be controlled (eq 27); give them a bias voltage")
-    return (f"the zero-speed linearisation (eq 23) loses rank for these values (voltages "
-            f"{list(system.voltages)} V, gap {system.gap}, pole angle "
-            f"{system.magnet.pole_angle_deg:g} deg, method {method}): check them")
-
-
-def _analyse(analyse, system: RotorSystem, source: str, args, method: str, progress):
-    """:func:`magsus.studies.rotor.analyse`, with model failures re-raised as one ConfigError
-    naming the file and the physical reason."""
     try:
-        return analyse(system, gains=args.gains, speed=args.speed, sweep=args.sweep,
+        return analyze(system, gains=args.gains, speed=args.speed, sweep=args.sweep,
                        simulate=args.simulate, basin=args.basin, direction=args.direction,
                        method=method, workers=args.workers, unbalance=args.unbalance,
                        progress=progress)
     except InfeasibleError as exc:
-        msg = str(exc)
-        if "no nominal gap balances" in msg:
-            msg = f"{msg}: {no_balance_reason(system)}"
-        elif "not controllable" in msg:
-            msg = f"{msg}: {uncontrollable_reason(system, args.direction, method)}"
-        raise ConfigError(msg, source=source) from None
+        raise ConfigError(str(exc), source=source) from None
     except ConfigError as exc:
         if exc.source == system.name and exc.source != source:
             raise ConfigError(exc.message, source=source, key=exc.key) from None
@@ -271,11 +137,11 @@ def run(args: argparse.Namespace, console) -> int:
     from rich.table import Table
 
     from magsus.report.build import to_json
-    from magsus.studies.rotor import analyse
 
     check_options(args)
-    system, source = load(args.system)
-    check_system(args, system, source)
+    data, source = read_toml(args.system)
+    system = validate(RotorSystem, data, source)
+    check_unbalance(system, args.unbalance, source)
     method = args.method or "direction"
     long_work = bool(args.sweep or args.basin or args.simulate or args.unbalance)
     if long_work and not args.json:
@@ -289,9 +155,9 @@ def run(args: argparse.Namespace, console) -> int:
                     tasks[stage] = prog.add_task(stage, total=total)
                 prog.update(tasks[stage], completed=done, total=total)
 
-            res = _analyse(analyse, system, source, args, method, progress)
+            res = _analyze(system, source, args, method, progress)
     else:
-        res = _analyse(analyse, system, source, args, method, None)
+        res = _analyze(system, source, args, method, None)
     if args.json:
         console.print_json(to_json(res))
         return 0

@@ -38,14 +38,14 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.parallel import single_threaded_blas
-from magsus.actuators.stator import StatorFluxMap, stator_flux_map
+from magsus.actuators.stator import StatorFluxMap
 from magsus.inverse.capacity import (_min_over_zeta, load_capacity, load_capacity_vs_direction,
                        optimal_bias_ratio)
 from magsus.inverse.failure_maps import (SymmetryOp, UniqueMap, canonical_map, enumerate_failure_maps,
@@ -53,7 +53,7 @@ from magsus.inverse.failure_maps import (SymmetryOp, UniqueMap, canonical_map, e
                            unique_failure_maps)
 
 __all__ = [
-    "FaultModel", "SymmetryOp", "fault_model", "sym8_model", "symmetry_group",
+    "FaultModel", "SymmetryOp", "symmetry_group",
     "map_string", "parse_active", "parse_failed", "enumerate_failure_maps", "canonical_map",
     "UniqueMap", "unique_failure_maps", "SearchOptions", "FaultSolution", "optimize_W",
     "map_solution", "force_error", "FaultCatalogue", "solve_catalogue", "PUBLISHED_CASES",
@@ -72,85 +72,36 @@ _MHAT[1, 0, 2] = _MHAT[1, 2, 0] = 0.5
 
 
 # ============================================================================ model
-@dataclass(frozen=True)
-class FaultModel:
-    """A radial bearing prepared for fault analysis.
+class FaultModel(Protocol):
+    """What the fault search needs of a radial bearing (2 force directions, pole angles).
+
+    :class:`magsus.systems.radial_bearing.RadialBearing` is the model every command and report
+    passes; any object with these attributes works.
 
     Attributes
     ----------
     M : ndarray (2, n, n)
-        Force matrices M_x, M_y at the centred rotor (D's reluctance model, eq. 3.14).
+        Force matrices M_x, M_y at the centred rotor (the reluctance model, eq. 3.14).
     stator : StatorFluxMap
         V_s of eq. 8.16 over all n coil currents.
     angles_deg : tuple of float
         Pole angles from the x axis.
-    dM : ndarray (2, 2, n, n) or None
+    dM : ndarray (2, 2, n, n)
         dM[q, j] = dM_j/dx_q (eqs. 3.36-3.39), for section 8.6.
     symmetry : tuple of SymmetryOp
         The verified symmetry group (identity first).
+    n : int
+        Number of coils (= poles).
     name : str
     """
 
     M: np.ndarray
     stator: StatorFluxMap
     angles_deg: tuple[float, ...]
-    dM: np.ndarray | None = None
-    symmetry: tuple[SymmetryOp, ...] = ()
-    name: str = ""
-    inductance: np.ndarray | None = field(default=None, compare=False, repr=False)
-    actuator: Any = field(default=None, compare=False, repr=False)
-
-    @property
-    def n(self) -> int:
-        """Number of coils (= poles)."""
-        return int(self.M.shape[1])
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "n": self.n, "angles_deg": list(self.angles_deg),
-                "M": self.M.tolist(), "back_iron_width": self.stator.back_iron_width,
-                "journal_width": self.stator.journal_width,
-                "symmetry": [s.label for s in self.symmetry]}
-
-
-def fault_model(actuator, back_iron_width: float = 0.5, journal_width: float | None = 0.5,
-                name: str = "") -> FaultModel:
-    """Fault model of a radial bearing from D's :class:`ReluctanceActuator` (2 directions).
-
-    Parameters
-    ----------
-    actuator : magsus.actuators.circuit.ReluctanceActuator
-        Radial bearing with pole angles (``angles_deg``) and a coil on every pole.
-    back_iron_width, journal_width : float
-        Section widths relative to the pole-leg width (Appendix A: 1/2).
-    """
-    if getattr(actuator, "k", 2) != 2:
-        raise ConfigError("fault analysis is for 2-direction radial bearings (x, y)")
-    angles = getattr(actuator, "angles_deg", None)
-    if angles is None:
-        raise ConfigError("the bearing needs pole angles (angles_deg) for fault analysis")
-    M = np.asarray(actuator.M(), dtype=float)
-    V = np.asarray(actuator.V(), dtype=float)
-    area = np.asarray(actuator.area, dtype=float)
-    st = stator_flux_map(V, back_iron_width, journal_width, pole_width=area / area.max())
-    try:
-        dM = np.asarray(actuator.dM(), dtype=float)
-    except Exception:  # pragma: no cover - a model without position derivatives
-        dM = None
-    try:
-        L = np.asarray(actuator.inductance(), dtype=float)
-    except Exception:  # pragma: no cover
-        L = None
-    sym = symmetry_group(M, st.Vs, angles)
-    return FaultModel(M, st, tuple(float(a) for a in angles), dM, sym,
-                      name or getattr(actuator, "name", ""), L, actuator)
-
-
-def sym8_model(back_iron_width: float = 0.5, journal_width: float | None = 0.5) -> FaultModel:
-    """The non-dimensional symmetric 8-pole bearing of Appendix A (pole 1 at 22.5 deg)."""
-    from magsus.actuators.circuit import symmetric_radial_bearing
-
-    return fault_model(symmetric_radial_bearing(8), back_iron_width, journal_width,
-                       "symmetric 8-pole (App. A, non-dimensional)")
+    dM: np.ndarray
+    symmetry: tuple[SymmetryOp, ...]
+    n: int
+    name: str
 
 
 # ======================================================================== optimizer

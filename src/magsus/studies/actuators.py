@@ -8,170 +8,17 @@ beside the published values.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from magsus.actuators.circuit import ReluctanceActuator, load_actuator
-from magsus.actuators.quadratic import QuadraticActuator, failed_coil_matrix, row_space
-from magsus.config import builtin_systems
-from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.bias import (BiasLinearization, analytic_W, bias_residual, find_W,
-                            is_symmetric_bearing, opposed_pole_P, rescale_bias)
+from magsus.actuators.quadratic import QuadraticActuator, row_space
+from magsus.inverse.bias import (analytic_W, bias_residual, find_W)
 from magsus.inverse.realizability import RealizabilityReport, assess
 
 REPORT_ORDER = 20
 REPORT_TITLE = "Quadratic actuators (Meeker 1996)"
-
-
-def resolve_system(name: str) -> str:
-    """Map a CLI system name to a built-in or path: ``asym6`` -> ``bearing-asym6``."""
-    builtins = builtin_systems()
-    if name in builtins or Path(name).suffix == ".toml" or Path(name).exists():
-        return name
-    if f"bearing-{name}" in builtins:
-        return f"bearing-{name}"
-    return name
-
-
-@dataclass(frozen=True, eq=False)
-class BearingAnalysis:
-    """Everything ``magsus bearing`` shows for one actuator and failure map.
-
-    Attributes
-    ----------
-    circuit : ReluctanceActuator
-    actuator : QuadraticActuator       full (all coils) at the centred rotor
-    failed : tuple of int              failed coils, 1-based
-    K : ndarray (n, m)                 failed-coil and null-space reduction, i = K iota
-    realizability : RealizabilityReport   for the reduced actuator
-    W : BiasLinearization              numerical W (Newton), in full coil currents
-    W_analytic : BiasLinearization or None   Theorem 6.2 with the P of eq. 8.1 (symmetric,
-                                       even pole count)
-    inductance : ndarray (n, n)        eq. 3.7, H (non-dimensional for mu0 = 1)
-    """
-
-    name: str
-    circuit: ReluctanceActuator
-    actuator: QuadraticActuator
-    failed: tuple[int, ...]
-    K: np.ndarray
-    realizability: RealizabilityReport
-    W: BiasLinearization | None
-    W_analytic: BiasLinearization | None
-    inductance: np.ndarray
-    notes: tuple[str, ...] = field(default_factory=tuple)
-
-    def to_dict(self) -> dict[str, Any]:
-        rz = self.realizability.to_dict()
-        t52 = next((v for v in self.realizability.verdicts if v.condition == "Theorem 5.2"),
-                   None)
-        bias = None
-        if t52 is not None and t52.holds:
-            bias = (self.K @ np.asarray(t52.evidence["i_o"])).tolist()
-        return {
-            "system": self.name,
-            "units": "non-dimensional (App. A)" if self.circuit.mu0 == 1.0 else "SI",
-            "directions": list(self.actuator.directions),
-            "n_coils": self.actuator.n,
-            "failed": list(self.failed),
-            "M": self.actuator.M.tolist(),
-            "M_unit": self.actuator.unit,
-            "realizable": {"verdict": rz["verdict"], "reason": rz["reason"],
-                           "bias_linearization_possible": rz["bias_linearization_possible"],
-                           "conditions": rz["conditions"]},
-            "bias_vector": bias,
-            "W": None if self.W is None else self.W.W.tolist(),
-            "W_residual": None if self.W is None else bias_residual(self.W.W, self.actuator.M),
-            "W_method": None if self.W is None else self.W.method,
-            "W_analytic": None if self.W_analytic is None else self.W_analytic.W.tolist(),
-            "W_analytic_residual": (None if self.W_analytic is None else
-                                    bias_residual(self.W_analytic.W, self.actuator.M)),
-            "inductance": self.inductance.tolist(),
-            "inductance_unit": ("mu0 N^2 a / g_o (non-dimensional)" if self.circuit.mu0 == 1.0
-                                else "H"),
-            "notes": list(self.notes),
-        }
-
-
-def parse_failed(text: str | Sequence[int] | None, n: int) -> tuple[int, ...]:
-    """1-based failed-coil numbers from "1,3" (or a sequence), checked against n coils."""
-    if text is None or text == "":
-        return ()
-    if isinstance(text, str):
-        try:
-            vals = [int(t) for t in text.replace(" ", "").split(",") if t]
-        except ValueError:
-            raise ConfigError(f"--failed expects comma-separated coil numbers, got {text!r}"
-                              ) from None
-    else:
-        vals = [int(v) for v in text]
-    bad = [v for v in vals if not 1 <= v <= n]
-    if bad:
-        raise ConfigError(f"failed coil numbers must be in 1..{n}; got "
-                          f"{', '.join(map(str, bad))}")
-    return tuple(sorted(set(vals)))
-
-
-def analyze_bearing(system: str, failed: Sequence[int] = (), starts: int = 40,
-                    seed: int = 0) -> BearingAnalysis:
-    """M matrices, realizability, a W and the inductance of a reluctance actuator.
-
-    Parameters
-    ----------
-    system : str
-        Built-in name (``sym8``, ``asym6``, ``sym4``, ``act3dof``/``3dof``) or a TOML path.
-    failed : sequence of int
-        Failed coils, 1-based.
-    starts, seed :
-        Random starts and seed of the Newton searches (Theorem 5.2 and W).
-
-    Raises
-    ------
-    InfeasibleError
-        The remaining coils cannot produce all forces (names the failing condition), or no
-        W was found although Theorem 6.1 holds.
-    """
-    name = resolve_system(system)
-    circ, model = load_actuator(name)
-    act = circ.actuator()
-    failed = parse_failed(list(failed), circ.n)
-    K1 = failed_coil_matrix(circ.n, [f - 1 for f in failed])
-    red = act.reduce(K1)
-    # remove the common null space (e.g. (1, ..., 1) with a coil on every pole), which makes
-    # no force and only costs power (section 3, eq. 3.24)
-    K2 = row_space(red.M.reshape(-1, red.n), 1e-10)
-    K = K1 @ K2
-    red2 = act.reduce(K)
-    rz = assess(red2.M, starts=starts, rng=seed)
-    notes: list[str] = []
-    if not rz.realizable:
-        what = f"with coil(s) {', '.join(map(str, failed))} failed, " if failed else ""
-        raise InfeasibleError(f"{model.name or name}: {what}the actuator cannot produce all "
-                              f"forces with a finite slew rate: {rz.reason()}")
-    W = None
-    try:
-        Wr = find_W(red2.M, starts=starts, rng=seed)
-        Wf = K @ Wr.W
-        Wf = rescale_bias(Wf, 1.0 / np.linalg.norm(Wf[:, 0]))
-        W = BiasLinearization(Wf, bias_residual(Wf, act.M), Wr.method, Wr.iterations,
-                              Wr.converged, Wr.message + "; bias column scaled to unit norm")
-    except InfeasibleError as exc:
-        t61 = next(v for v in rz.verdicts if v.condition == "Theorem 6.1")
-        notes.append(f"no bias linearization: {exc}" +
-                     ("" if t61.holds is not False else f" (Theorem 6.1 fails: {t61.reason})"))
-    Wa = None
-    if circ.k == 2 and circ.n % 2 == 0 and is_symmetric_bearing(
-            circ.angles_deg, circ.area, circ.turns, circ.gap):
-        try:
-            Wa = analytic_W(act.M, opposed_pole_P(circ.n), failed=[f - 1 for f in failed])
-        except InfeasibleError as exc:
-            notes.append(f"analytic W (eq. 8.1 P): {exc}")
-    return BearingAnalysis(model.name or name, circ, act, failed, K, rz, W, Wa,
-                           circ.inductance(), tuple(notes))
 
 
 # ======================================================================= report
@@ -360,8 +207,6 @@ def tables() -> list[dict[str, Any]]:
           "note": "W is not unique (eq 6.11 has a manifold of solutions); both satisfy "
                   "eqs 8.6-8.7: residuals "
                   f"{ex['W83'].residual:.2e} (ours) and {ex['res88']:.2e} (eq 8.8)."}
-    from magsus.actuators.quadratic import QuadraticActuator
-    from magsus.inverse.realizability import assess
 
     act = QuadraticActuator(ex["M8"])
     rows2 = []
@@ -397,7 +242,6 @@ def pencil_cases() -> list[tuple[str, str, np.ndarray]]:
     (non-dimensional, a mu0 N^2/g_o^2 with mu0 = 1): Theorem 5.1 holds for the first two and
     fails for the third.
     """
-    from magsus.actuators.quadratic import QuadraticActuator
 
     ex = worked_examples()
     act = QuadraticActuator(ex["M8"])

@@ -171,9 +171,10 @@ def build_section(figdir: Path, progress=None, catalogue=None):
     from magsus.inverse.capacity import load_capacity, rule_search
     from magsus.errors import InfeasibleError
     from magsus.inverse.faults import (SearchOptions, minimize_ring_current, optimize_W,
-                                  position_correction, solve_catalogue, sym8_model,
+                                  position_correction, solve_catalogue,
                                   unique_failure_maps)
     from magsus.inverse.ring import catalogue_ring_current, ring_current, ring_design
+    from magsus.systems.radial_bearing import sym8_model
     from magsus.report.model import Comparison, Figure, Section, Table
 
     say = progress or (lambda msg: None)

@@ -1,7 +1,7 @@
 """Rotor on attractive magnetic bearings (Hebbale & Taylor): the study behind
 ``magsus rotor`` and the report section "Rotor dynamics".
 
-:func:`analyse` runs one system (single, two or four magnets) with either our zero-speed pole
+:func:`magsus.systems.rotor.analyze` runs one system (single, two or four magnets) with either our zero-speed pole
 placement or the published gains: equilibria at a speed, an optional continuation in speed
 with folds and Hopf points, an optional transient and an optional basin grid.
 :func:`report_section` reproduces the paper's numbers and figures beside the published ones.
@@ -10,249 +10,20 @@ with folds and Hopf points, an optional transient and an optional basin grid.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from magsus.errors import ConfigError
 from magsus.systems.rotor import design as ds
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.eddy import EddyModel, surface_speed
 from magsus.systems.rotor.models import Bearing, SingleMagnet, balance_gap, magnetic_pressure_check
-from magsus.systems.rotor.schema import RotorSystem, load_rotor_system
+from magsus.systems.rotor.analysis import bearing_model, fmt_poles
+from magsus.systems.rotor.schema import load_rotor_system
 
 REPORT_ORDER = 50
 REPORT_TITLE = "Rotor dynamics (Hebbale & Taylor)"
-
-
-@dataclass(frozen=True)
-class RotorAnalysis:
-    """Everything :func:`analyse` computed for one system (JSON via :meth:`to_dict`)."""
-
-    system: str
-    gains_source: str
-    gains: np.ndarray
-    design_poles: np.ndarray
-    closed_loop_poles: np.ndarray
-    speed_rpm: float
-    equilibria: tuple
-    hopf: tuple = ()
-    folds: tuple = ()
-    audit: Any = None
-    nominal_gap: float | None = None
-    sweep: Any = None
-    transient: Any = None
-    basin: Any = None
-    forced: Any = None
-    notes: tuple[str, ...] = ()
-    extra: dict = field(default_factory=dict)
-
-    def to_dict(self) -> dict:
-        out = {
-            "system": self.system, "gains_source": self.gains_source, "gains": self.gains,
-            "design_poles": self.design_poles, "closed_loop_poles": self.closed_loop_poles,
-            "speed_rpm": self.speed_rpm, "nominal_gap": self.nominal_gap,
-            "equilibria": [e.to_dict() for e in self.equilibria],
-            "hopf": [h.to_dict() for h in self.hopf],
-            "folds": [{"speed_rpm": f} for f in self.folds],
-            "notes": list(self.notes),
-        }
-        if self.audit is not None:
-            out["audit"] = self.audit.to_dict()
-        if self.sweep is not None:
-            br = self.sweep
-            out["sweep"] = {"speed_rpm": br.p, "y": br.x[:, 1], "stable": br.stable,
-                            "stop_reason": br.stop_reason}
-        if self.transient is not None:
-            tr = self.transient
-            out["transient"] = {"t": tr.t, "y": tr.x[1], "outcome": tr.outcome}
-        if self.basin is not None:
-            out["basin"] = self.basin.to_dict()
-        if self.forced is not None:
-            out["forced_response"] = self.forced.to_dict()
-        out.update(self.extra)
-        return out
-
-
-@dataclass(frozen=True)
-class _SingleEq:
-    state: np.ndarray
-    eigenvalues: np.ndarray
-
-    @property
-    def stable(self) -> bool:
-        return bool(np.max(self.eigenvalues.real) < 0)
-
-    def to_dict(self) -> dict:
-        return {"state": self.state, "eigenvalues": self.eigenvalues, "stable": self.stable,
-                "n_unstable": int(np.sum(self.eigenvalues.real > 0))}
-
-
-def _single(system: RotorSystem, gains: str) -> RotorAnalysis:
-    from magsus.dynamics.continuation import jacobian_fd
-
-    sm = SingleMagnet.from_system(system)
-    a, b = sm.linear_model()
-    poles = ds.poles_from_pairs(system.control.poles)
-    if gains == "published":
-        if not system.control.published_gains:
-            raise ConfigError("this system has no published gains", source=system.name)
-        k = np.asarray(system.control.published_gains, float)
-    else:
-        k = ds.place_single_input(a, b, poles)
-    m = sm.with_gains(k[0])
-    eqs = []
-    for x in m.equilibria():
-        ev = np.linalg.eigvals(jacobian_fd(lambda s, p: m.rhs(s), x, 0.0,
-                                           scale=[1e-4, 0.1, 1.0]))
-        eqs.append(_SingleEq(x, ev[np.lexsort((ev.imag, ev.real))]))
-    cond = m.stability_conditions()
-    return RotorAnalysis(system.name, gains, k, poles, ds.closed_loop_poles(a, b, k), 0.0,
-                         tuple(eqs), nominal_gap=sm.x0,
-                         extra={"stability_conditions_eq20": list(cond),
-                                "A": a, "B": b})
-
-
-def bearing_model(system: RotorSystem, gains: str = "placed", direction=None,
-                  method: str = "direction", harmonics: int | None = None
-                  ) -> tuple[Bearing, Any, np.ndarray]:
-    """The closed-loop bearing with our design (``"placed"``) or the printed gains
-    (``"published"``, used as printed: E = E0 + K X in the state order of eq 9/24).
-    Returns (model, design or audit, design poles)."""
-    plant = Bearing.from_system(system, harmonics=harmonics)
-    poles = ds.poles_from_pairs(system.control.poles)
-    if gains == "published":
-        if not system.control.published_gains:
-            raise ConfigError("this system has no published gains", source=system.name)
-        audit = dy.audit_published(plant, system)
-        return plant.with_gains(dy.published_gains(system)), audit, poles
-    dir_y = direction if direction is not None else (system.control.input_direction_y
-                                                     or (3.0, 1.0))
-    des = dy.design_controller(plant, poles, method=method, direction_y=dir_y,
-                               direction_x=system.control.input_direction_x)
-    return plant.with_gains(des.gains), des, poles
-
-
-def analyse(system: str | RotorSystem, *, gains: str = "placed", speed: float = 0.0,
-            sweep: tuple[float, float] | None = None, simulate: float | None = None,
-            basin: int | None = None, basin_half_width: float | None = None,
-            direction=None, method: str = "direction", workers: int | None = None,
-            unbalance: float | None = None,
-            progress: Callable[[str, float, float], None] | None = None) -> RotorAnalysis:
-    """Run the rotor study for one system.
-
-    Parameters
-    ----------
-    system : str or RotorSystem
-        ``single-magnet``, ``two-magnet``, ``four-magnet`` or a TOML path.
-    gains : "placed" or "published"
-    speed : float
-        Spin speed for equilibria, transient and basin, rpm.
-    sweep : (float, float), optional
-        Speed range (rpm) of the continuation of the central equilibrium.
-    simulate : float, optional
-        Length (s) of a transient from a 10 um offset in y (and x).
-    basin : int, optional
-        Grid size N of an N x N basin of initial (x, y) offsets.
-    unbalance : float, optional
-        Rotating unbalance m e (kg m): steady orbit at ``speed`` beside the linear
-        prediction.
-    direction : (float, float), optional
-        Input direction (dE_top, dE_bottom) of the y-axis design.
-    progress : callable, optional
-        ``progress(stage, done, total)``.
-    """
-    sysm = system if isinstance(system, RotorSystem) else load_rotor_system(system)
-    if gains not in ("placed", "published"):
-        raise ConfigError(f"gains must be 'placed' or 'published', got {gains!r}")
-    if speed < 0 or not np.isfinite(speed):
-        raise ConfigError(f"speed must be a non-negative number of rpm, got {speed}")
-    if sweep is not None and not (len(sweep) == 2 and np.all(np.isfinite(sweep))
-                                  and 0 <= sweep[0] < sweep[1]):
-        raise ConfigError(f"sweep must be LO:HI with 0 <= LO < HI rpm (finite), got "
-                          f"{sweep[0]}:{sweep[1]}" if len(sweep) == 2 else
-                          f"sweep must be LO:HI in rpm, got {sweep}")
-    if simulate is not None and not (np.isfinite(simulate) and simulate > 0):
-        raise ConfigError(f"--simulate needs a positive, finite time in seconds, got "
-                          f"{simulate}")
-    if basin is not None and basin < 2:
-        raise ConfigError("--basin needs N >= 2")
-    if unbalance is not None and not (np.isfinite(unbalance) and unbalance >= 0):
-        raise ConfigError(f"--unbalance needs a non-negative, finite m e (kg m), got "
-                          f"{unbalance}")
-    if direction is not None and not (len(direction) == 2
-                                      and np.all(np.isfinite(direction))
-                                      and np.any(np.asarray(direction, float) != 0)):
-        raise ConfigError(f"input direction must be two finite numbers, not both zero, got "
-                          f"{direction}")
-    if sysm.kind == "single-magnet":
-        if speed or sweep or simulate or basin or unbalance:
-            raise ConfigError("the single-magnet model has no speed, sweep, simulation or "
-                              "basin (no eddy currents); use two-magnet or four-magnet")
-        if direction is not None or method != "direction":
-            raise ConfigError("the single-magnet model has one input: --direction and "
-                              "--method apply to the two- and four-magnet designs only")
-        return _single(sysm, gains)
-    model, des, poles = bearing_model(sysm, gains, direction, method)
-    notes = []
-    if gains == "published":
-        audit = des
-        a, b = model.design_model()
-        cl = ds.closed_loop_poles(a, b, model.gains)
-        notes.append(
-            f"published gains used as printed: the closed-loop poles of the design model "
-            f"are {fmt_poles(cl)}, not the stated "
-            f"{fmt_poles(poles)}; no reading (state order, sign) places "
-            f"them (best distance {audit.readings[0].distance:.0f} 1/s; trace of A+BK "
-            f"{audit.readings[0].trace:.0f} versus the design sum {audit.design_trace:.0f}).")
-    else:
-        audit = None
-        cl = des.circuit_poles
-    eqs = tuple(dy.equilibria(model, speed))
-    hopf, folds, br = (), (), None
-    if sweep is not None:
-        lo, hi = sweep
-        if not (0 <= lo < hi):
-            raise ConfigError(f"sweep must be LO:HI with 0 <= LO < HI rpm, got {lo}:{hi}")
-        start = dy.equilibria(model, lo)
-        if not start:
-            raise ConfigError(f"no equilibrium at {lo} rpm to start the sweep from")
-        cb = (lambda p: progress("sweep", min(max(p - lo, 0.0), hi - lo), hi - lo)) \
-            if progress else None
-        br = dy.continue_in_speed(model, start[0].state, hi, rpm0=lo, rpm_min=lo - 1.0,
-                                  progress=cb)
-        hopf = tuple(dy.hopf_points(br))
-        folds = tuple(b.p for b in br.bifurcations if b.kind == "fold")
-    tr = None
-    if simulate:
-        if simulate <= 0:
-            raise ConfigError("--simulate needs a positive time in seconds")
-        if not eqs:
-            raise ConfigError(f"no equilibrium at {speed} rpm to simulate around")
-        tr = dy.transient(model, eqs[0].state, speed, (1e-5, 1e-5), simulate,
-                          stop_at_convergence=False)
-    bas = None
-    if basin:
-        if basin < 2:
-            raise ConfigError("--basin needs N >= 2")
-        if not eqs:
-            raise ConfigError(f"no equilibrium at {speed} rpm for a basin")
-        hw = basin_half_width or 0.2 * model.clearance
-        cb = (lambda k, n: progress("basin", k, n)) if progress else None
-        bas = dy.basin_of_attraction(model, eqs[0].state, speed, hw, basin, workers=workers,
-                                     progress=cb)
-    forced = None
-    if unbalance is not None:
-        if unbalance < 0 or speed <= 0:
-            raise ConfigError("--unbalance needs a non-negative m e (kg m) and --speed > 0")
-        if not eqs:
-            raise ConfigError(f"no equilibrium at {speed} rpm for a forced response")
-        forced = dy.forced_response(model, eqs[0].state, speed, unbalance)
-    return RotorAnalysis(sysm.name, gains, model.gains, poles, cl, float(speed), eqs, hopf,
-                         folds, audit, model.gap, br, tr, bas, forced, tuple(notes))
 
 
 # ============================================================================ report
@@ -266,38 +37,6 @@ def _central_hopf(branch) -> list:
         if b.kind == "hopf":
             out.append(b)
     return out
-
-
-def _num(v: float) -> str:
-    """One real number for prose: integers from 100 up, 3 significant figures below, no
-    round-off noise."""
-    v = float(v)
-    if abs(v) < 5e-3:
-        return "0"
-    return f"{v:.0f}" if abs(v) >= 100 else f"{v:.3g}"
-
-
-def fmt_poles(poles) -> str:
-    """Eigenvalues (1/s) as prose, conjugate pairs merged, sorted by real part:
-    ``"-16442, -91.5 +- 21.7j, 216.8"``."""
-    ev = np.asarray(poles, dtype=complex).ravel()
-    ev = ev[np.lexsort((-ev.imag, ev.real))]
-    out, used = [], np.zeros(ev.size, bool)
-    for i, z in enumerate(ev):
-        if used[i]:
-            continue
-        used[i] = True
-        if abs(z.imag) < 1e-9 * max(1.0, abs(z)):
-            out.append(_num(z.real))
-            continue
-        j = next((j for j in range(ev.size) if not used[j]
-                  and abs(ev[j] - np.conj(z)) <= 1e-6 * max(1.0, abs(z))), None)
-        if j is None:
-            out.append(f"{_num(z.real)} {'+' if z.imag > 0 else '-'} {_num(abs(z.imag))}j")
-        else:
-            used[j] = True
-            out.append(f"{_num(z.real)} +- {_num(abs(z.imag))}j")
-    return ", ".join(out)
 
 
 def _cmp(q, ours, pub, tol, ok, unit="", note=""):

@@ -1,2 +1,75 @@
-"""Rotor on attractive magnetic bearings (Hebbale & Taylor): magnetic-circuit electromagnet
-(App. A), eddy-current lift and drag (App. B), 1/2/4-magnet models and their control."""
+"""A conducting rotor on 1, 2 or 4 attractive electromagnets with state feedback (Hebbale &
+Taylor): one home for the system kind ``"rotor"``.
+
+=================  ============================================================================
+module             what it holds
+=================  ============================================================================
+``schema``         the file format (rotor, magnet, eddy, control) and ``load_rotor_system``
+``electromagnet``  the magnetic circuit of one electromagnet (App. A)
+``eddy``           eddy-current lift and drag of the spinning rotor (App. B)
+``models``         the single-magnet model and the 2/4-magnet bearing (equations of motion)
+``design``         pole placement, LQR and the audit of the printed gains
+``dynamics``       equilibria, continuation in speed, Hopf and fold, transients, basins
+``analysis``       the standard analysis :func:`analyze` and its input checks
+=================  ============================================================================
+"""
+
+from magsus.systems.rotor.schema import (
+    ControlSpec,
+    DIRECTION_SCALE,
+    EddySpec,
+    GAP_RANGE,
+    INPUT_NAMES,
+    MAX_HARMONICS,
+    MAX_POLE,
+    MIN_POLE_RATE,
+    MagnetSpec,
+    N_MAGNETS,
+    N_STATES,
+    RotorSpec,
+    RotorSystem,
+    load_rotor_system,
+    normalised_direction,
+)
+from magsus.systems.rotor.analysis import (
+    MAX_BASIN,
+    MAX_RPM,
+    MAX_SIMULATE,
+    RotorAnalysis,
+    analyze,
+    bearing_model,
+    check_request,
+    check_unbalance,
+    fmt_poles,
+    no_balance_reason,
+    uncontrollable_reason,
+)
+
+__all__ = [
+    "ControlSpec",
+    "DIRECTION_SCALE",
+    "EddySpec",
+    "GAP_RANGE",
+    "INPUT_NAMES",
+    "MAX_HARMONICS",
+    "MAX_POLE",
+    "MIN_POLE_RATE",
+    "MagnetSpec",
+    "N_MAGNETS",
+    "N_STATES",
+    "RotorSpec",
+    "RotorSystem",
+    "load_rotor_system",
+    "normalised_direction",
+    "MAX_BASIN",
+    "MAX_RPM",
+    "MAX_SIMULATE",
+    "RotorAnalysis",
+    "analyze",
+    "bearing_model",
+    "check_request",
+    "check_unbalance",
+    "fmt_poles",
+    "no_balance_reason",
+    "uncontrollable_reason",
+]

@@ -417,7 +417,4 @@ def _check_single_balance(s: RotorSystem) -> None:
 def load_rotor_system(name_or_path: str | Path) -> RotorSystem:
     """Load a built-in rotor system (``single-magnet``, ``two-magnet``, ``four-magnet`` or
     the full name ``rotor-...``) or a TOML file; raise ConfigError naming file and key."""
-    s = str(name_or_path)
-    if s in N_MAGNETS:
-        s = f"rotor-{s}"
-    return load_system(RotorSystem, s)
+    return load_system(RotorSystem, name_or_path)
