@@ -4,7 +4,9 @@
 form of every command shown in the README and stores the JSON in DIR;
 ``python benchmarks/behaviour_snapshot.py compare OLD NEW`` compares two snapshots number by
 number (timings and paths excepted) and prints every difference. Exit status 1 when any number
-differs by more than ``--rtol`` (default 1e-9 relative, 1e-12 absolute).
+differs by more than ``--rtol`` (default 1e-9 relative, 1e-12 absolute) or a key is
+missing; keys only the new snapshot has (new outputs) are listed, not counted.
+``save --only a,b`` saves some of the snapshots; ``compare --common`` compares those.
 """
 
 from __future__ import annotations
@@ -43,14 +45,18 @@ IGNORED_KEYS = {"elapsed_s", "seconds", "time_s", "wall_s", "generated", "timing
                 "path", "out", "duration_s", "runtime_s"}
 
 
-def save(folder: pathlib.Path) -> None:
+def save(folder: pathlib.Path, only: list[str] | None = None) -> None:
     folder.mkdir(parents=True, exist_ok=True)
     env = dict(os.environ, MPLBACKEND="Agg", OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
     for name, args in COMMANDS.items():
+        if only is not None and name not in only:
+            continue
         out = subprocess.run(["magsus", *args, "--json"], capture_output=True, text=True,
                              env=env, check=True)
         (folder / f"{name}.json").write_text(out.stdout)
         print(f"saved {name}", flush=True)
+    if only is not None and "report" not in only:
+        return
     report = folder / "report"
     subprocess.run(["magsus", "report", "--out", str(report)], env=env, check=True,
                    capture_output=True)
@@ -58,13 +64,20 @@ def save(folder: pathlib.Path) -> None:
     print("saved report", flush=True)
 
 
+added: list[str] = []
+"""Keys only the new snapshot has (new outputs; reported, not counted as differences)."""
+
+
 def _walk(a, b, where, out, rtol, atol):
     if isinstance(a, dict) and isinstance(b, dict):
         for k in sorted(set(a) | set(b)):
             if k in IGNORED_KEYS:
                 continue
-            if k not in a or k not in b:
-                out.append(f"{where}/{k}: only in {'old' if k in a else 'new'}")
+            if k not in b:
+                out.append(f"{where}/{k}: missing in the new snapshot")
+                continue
+            if k not in a:
+                added.append(f"{where}/{k}")
                 continue
             _walk(a[k], b[k], f"{where}/{k}", out, rtol, atol)
     elif isinstance(a, list) and isinstance(b, list):
@@ -84,9 +97,10 @@ def _walk(a, b, where, out, rtol, atol):
         out.append(f"{where}: {a!r} -> {b!r}"[:300])
 
 
-def compare(old: pathlib.Path, new: pathlib.Path, rtol: float, atol: float) -> int:
+def compare(old: pathlib.Path, new: pathlib.Path, rtol: float, atol: float,
+            only_common: bool = False) -> int:
     diffs: list[str] = []
-    names = sorted(p.name for p in old.glob("*.json"))
+    names = sorted(p.name for p in old.glob("*.json") if (new / p.name).exists() or not only_common)
     numbers = 0
     for name in names:
         a = json.loads((old / name).read_text())
@@ -98,7 +112,10 @@ def compare(old: pathlib.Path, new: pathlib.Path, rtol: float, atol: float) -> i
         _walk(a, b, name, diffs, rtol, atol)
     for d in diffs:
         print(d)
-    print(f"{len(names)} snapshots, {numbers} numbers compared, {len(diffs)} differences")
+    kinds = sorted({a.split("/")[-1] for a in added})
+    print(f"{len(names)} snapshots, {numbers} numbers compared, {len(diffs)} differences; "
+          f"{len(added)} keys only in the new snapshot ({', '.join(kinds[:12])}"
+          f"{' ...' if len(kinds) > 12 else ''})")
     return 1 if diffs else 0
 
 
@@ -115,16 +132,20 @@ def main() -> int:
     sub = p.add_subparsers(dest="verb", required=True)
     s = sub.add_parser("save")
     s.add_argument("folder", type=pathlib.Path)
+    s.add_argument("--only", help="comma-separated snapshot names (default: all, and the "
+                   f"report): {', '.join(COMMANDS)}, report")
     c = sub.add_parser("compare")
     c.add_argument("old", type=pathlib.Path)
     c.add_argument("new", type=pathlib.Path)
     c.add_argument("--rtol", type=float, default=1e-9)
     c.add_argument("--atol", type=float, default=1e-12)
+    c.add_argument("--common", action="store_true",
+                   help="compare only the snapshots both folders hold")
     a = p.parse_args()
     if a.verb == "save":
-        save(a.folder)
+        save(a.folder, a.only.split(",") if a.only else None)
         return 0
-    return compare(a.old, a.new, a.rtol, a.atol)
+    return compare(a.old, a.new, a.rtol, a.atol, a.common)
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-from hypothesis import HealthCheck, settings  # noqa: E402
+from hypothesis import HealthCheck, settings
 
 # Tests must never fail because a machine is slow: no per-example deadline.
 # Under CI (CI=true) the examples are derandomized, so a run is reproducible; locally every

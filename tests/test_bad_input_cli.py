@@ -260,12 +260,12 @@ def test_mss_no_solution_prints_no_nan(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("target, words", [
-    ("/proc/magsus-x", "cannot create"),
+    ("/proc/magsus-x", "cannot write in /proc"),
     (".", "refusing"),
     ("", "refusing"),
     ("FILE", "not a folder"),
     ("NONEMPTY", "not empty"),
-    ("SITE", "not part of a magsus report (photos, precious.txt)"),
+    ("SITE", "holds no earlier report"),
 ])
 def test_report_bad_out(tmp_path, capsys, monkeypatch, target, words):
     monkeypatch.chdir(tmp_path)

@@ -1,5 +1,7 @@
 """Generic TOML loading: clear errors naming the file and key."""
 
+from importlib import resources
+
 import pytest
 from pydantic import field_validator
 
@@ -51,3 +53,24 @@ def test_not_toml(tmp_path):
 def test_unknown_builtin():
     with pytest.raises(ConfigError, match="no such built-in system"):
         load_system(Thing, "no-such-system")
+
+
+def test_a_misspelt_key_is_named_first_with_a_suggestion(tmp_path):
+    """A typo in a key is reported before the "required key is missing" it causes, with the
+    closest key of its table; every problem of the file is listed, none masked."""
+    from magsus.systems.planar_array import load_lgmss
+
+    text = (resources.files("magsus") / "data" / "lgmss-5coil.toml").read_text(encoding="utf-8")
+    f = tmp_path / "typo.toml"
+    f.write_text(text.replace("mass =", "mas =", 1).replace("height =", "hieght =", 1))
+    with pytest.raises(ConfigError) as exc:
+        load_lgmss(f)
+    msg = str(exc.value)
+    assert exc.value.key == "core.mas"
+    assert "unknown key 'mas' in [core]: did you mean 'mass'?" in msg
+    assert "unknown key 'hieght' in [core]: did you mean 'height'?" in msg
+    assert "key 'core.mass': required key is missing" in msg
+    assert msg.index("did you mean 'mass'") < msg.index("required key is missing")
+    f.write_text(text.replace("[core]", "[core]\nzzzz = 1", 1))
+    with pytest.raises(ConfigError, match=r"unknown key 'zzzz' in \[core\] \(keys here: "):
+        load_lgmss(f)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from magsus.report import Comparison, Figure, Section, Table, build
-from magsus.report.build import to_json
+from magsus.results import to_json
 
 
 def _fake_study(fail=False):

@@ -14,11 +14,13 @@ import os
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-import argparse  # noqa: E402
-import importlib  # noqa: E402
-import pkgutil  # noqa: E402
-import re  # noqa: E402
-import sys  # noqa: E402
+import argparse
+import importlib
+import pkgutil
+import re
+import signal
+import sys
+import threading
 
 from rich.console import Console
 
@@ -62,7 +64,18 @@ def cli_message(exc: MagsusError, flags: dict[str, str]) -> str:
     return str(ConfigError(msg, exc.source, exc.key))
 
 
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that the clean-up of an interrupted run (temporary
+    folders, worker processes) happens as for Ctrl-C."""
+
+
+def _terminate(signum, frame) -> None:
+    raise Terminated(signum)
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run the command line; the exit status: 0 done, 2 bad input or an infeasible request
+    (one line on stderr, no traceback), 130 interrupted (Ctrl-C), 143 terminated (SIGTERM)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
@@ -70,8 +83,13 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     console = Console()
     err = Console(stderr=True)
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _terminate)
     try:
-        return int(args.func(args, console) or 0)
+        status = int(args.func(args, console) or 0)
+        sys.stdout.flush()
+        return status
     except MagsusError as exc:
         err.print(f"error: {cli_message(exc, getattr(args, '_flags', None) or {})}",
                   style="bold red", highlight=False, markup=False, soft_wrap=True)
@@ -79,6 +97,23 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         err.print("interrupted")
         return 130
+    except Terminated:
+        err.print("terminated")
+        return 143
+    except BrokenPipeError:
+        # the reader went away (e.g. | head): nothing more to say, and nothing to flush later
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 0
+    except OSError as exc:
+        where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
+        what = exc.strerror or str(exc)
+        err.print(f"error: {what}{where}", style="bold red", highlight=False, markup=False,
+                  soft_wrap=True)
+        return 2
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -8,6 +8,7 @@ that names the file, the offending key and what is wrong.
 
 from __future__ import annotations
 
+import difflib
 import re
 import tomllib
 import types
@@ -118,6 +119,65 @@ def builtin_systems(prefix: str = "") -> list[str]:
 MAX_TOML_BYTES = 10_000_000
 """Largest system file read (a coil table of thousands of entries is far below this)."""
 
+MAX_TOML_DEPTH = 32
+"""Deepest nesting of arrays and inline tables read (the built-in files nest 3 deep; Python's
+TOML parser recurses per level and fails near a thousand)."""
+
+
+def _shorten(text: str, limit: int = 120) -> str:
+    """``text`` cut to ``limit`` characters for a message (a 4000-character name says no more
+    than its start and end)."""
+    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-limit // 2:]}"
+
+
+def _nesting_depth(text: str) -> int:
+    """The deepest nesting of ``[``/``{`` in TOML ``text`` outside strings and comments (table
+    headers such as ``[[coil]]`` count their brackets too, which only adds 2)."""
+    depth = worst = 0
+    quote = None
+    i, n = 0, len(text)
+    while i < n:
+        c = text[i]
+        if quote:
+            if c == "\\" and quote == '"':
+                i += 2
+                continue
+            if c == quote:
+                quote = None
+        elif c in "\"'":
+            quote = c
+        elif c == "#":
+            j = text.find("\n", i)
+            i = n if j < 0 else j
+            continue
+        elif c in "[{":
+            depth += 1
+            worst = max(worst, depth)
+        elif c in "]}":
+            depth = max(0, depth - 1)
+        i += 1
+    return worst
+
+
+def _read_file(p: Path, source: str) -> str:
+    """The text of system file ``p``, or a ConfigError saying why it cannot be read."""
+    source = _shorten(source)
+    try:
+        if p.exists() and not p.is_file() and not p.is_dir():
+            raise ConfigError("not a regular file (a pipe, socket or device): give a TOML "
+                              "file", source=source)
+        if p.exists() and p.stat().st_size > MAX_TOML_BYTES:
+            raise ConfigError(f"{p.stat().st_size} bytes: far larger than any system "
+                              f"description (limit {MAX_TOML_BYTES} bytes)", source=source)
+        return p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError("file not found", source=source) from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"not a UTF-8 text file (byte {exc.start}): TOML files are "
+                          "UTF-8 text", source=source) from None
+    except OSError as exc:
+        raise ConfigError(f"cannot read file ({exc.strerror})", source=source) from None
+
 
 def read_toml(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
     """Read a built-in system by name or a TOML file by path.
@@ -134,23 +194,14 @@ def read_toml(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
         raise ConfigError("no system given: name a built-in system or a TOML file "
                           f"(built-in systems: {', '.join(builtin_systems()) or 'none'})")
     p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists():
-        source = str(p)
-        if p.exists() and not p.is_file() and not p.is_dir():
-            raise ConfigError("not a regular file (a pipe, socket or device): give a TOML "
-                              "file", source=source)
-        if p.exists() and p.stat().st_size > MAX_TOML_BYTES:
-            raise ConfigError(f"{p.stat().st_size} bytes: far larger than any system "
-                              f"description (limit {MAX_TOML_BYTES} bytes)", source=source)
-        try:
-            text = p.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ConfigError("file not found", source=source) from None
-        except UnicodeDecodeError as exc:
-            raise ConfigError(f"not a UTF-8 text file (byte {exc.start}): TOML files are "
-                              "UTF-8 text", source=source) from None
-        except OSError as exc:
-            raise ConfigError(f"cannot read file ({exc.strerror})", source=source) from None
+    try:
+        is_file_name = p.suffix == ".toml" or p.exists()
+    except OSError as exc:  # e.g. a name longer than the file system allows
+        raise ConfigError(f"not a usable file name ({exc.strerror})",
+                          source=_shorten(str(p))) from None
+    if is_file_name:
+        source = _shorten(str(p))
+        text = _read_file(p, source)
     else:
         res = resources.files("magsus") / "data" / f"{builtin_name(str(name_or_path))}.toml"
         source = f"built-in system '{builtin_name(str(name_or_path))}'"
@@ -158,12 +209,18 @@ def read_toml(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
             known = ", ".join(builtin_systems()) or "none"
             raise ConfigError(
                 f"no such built-in system and no such file (built-in systems: {known})",
-                source=str(name_or_path))
+                source=_shorten(str(name_or_path)))
         text = res.read_text(encoding="utf-8")
+    depth = _nesting_depth(text)
+    if depth > MAX_TOML_DEPTH:
+        raise ConfigError(f"arrays or tables nested {depth} levels deep: far deeper than any "
+                          f"system description (limit {MAX_TOML_DEPTH})", source=source)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"not valid TOML ({exc})", source=source) from None
+    except RecursionError:  # pragma: no cover - the depth check comes first
+        raise ConfigError("nested too deeply to read", source=source) from None
     return data, source
 
 
@@ -184,26 +241,79 @@ def _format_loc(loc: tuple[Any, ...]) -> str:
     return out
 
 
-def validation_error(exc: ValidationError, source: str) -> ConfigError:
-    """Turn a pydantic ValidationError into one ConfigError naming the first bad key."""
-    errs = exc.errors(include_url=False)
-    first = errs[0]
-    key = _format_loc(tuple(first.get("loc", ())))
-    msg = first.get("msg", "invalid value")
+MAX_LISTED_PROBLEMS = 8
+"""At most this many problems of one file are spelled out in its error (the count of the rest
+is given)."""
+
+
+def _model_at(model: type[BaseModel] | None, loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The pydantic model that holds the key at ``loc`` (a location of a validation error,
+    without its last part), following nested models, lists and optional values."""
+    for part in loc:
+        if model is None:
+            return None
+        if isinstance(part, int):
+            continue
+        field = model.model_fields.get(str(part))
+        if field is None:
+            return None
+        model = _inner_model(field.annotation)
+    return model
+
+
+def _inner_model(tp: Any) -> type[BaseModel] | None:
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        return tp
+    for arg in typing.get_args(tp):
+        found = _inner_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _problem(err: dict[str, Any], model: type[BaseModel] | None) -> tuple[str, str]:
+    """(key, what is wrong) of one pydantic error, in the words of a file's author."""
+    loc = tuple(err.get("loc", ()))
+    key = _format_loc(loc)
+    msg = err.get("msg", "invalid value")
     # pydantic prefixes custom errors with "Value error, "; drop it for readability
     msg = msg.removeprefix("Value error, ").removeprefix("Assertion failed, ")
-    if first.get("type") == "missing":
+    kind = err.get("type")
+    if kind == "missing":
         msg = "required key is missing"
-    elif first.get("type") == "finite_number":
+    elif kind == "finite_number":
         msg = "must be a finite number (nan and inf are not allowed)"
-    elif first.get("type") == "extra_forbidden":
-        msg = "unknown key"
-    elif "input" in first and first.get("type") not in ("value_error",):
-        inp = first["input"]
+    elif kind == "extra_forbidden":
+        name = str(loc[-1]) if loc else key
+        where = _format_loc(tuple(p for p in loc[:-1] if not isinstance(p, int)))
+        parent = _model_at(model, tuple(p for p in loc[:-1] if isinstance(p, str)))
+        known = [k for k in (parent.model_fields if parent else {}) if k != "toml_kind"]
+        close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+        msg = (f"unknown key '{name}'" + (f" in [{where}]" if where else "")
+               + (f": did you mean '{close[0]}'?" if close else
+                  (f" (keys here: {', '.join(known)})" if known else "")))
+    elif "input" in err and kind not in ("value_error",):
+        inp = err["input"]
         if not isinstance(inp, dict | list):
             msg = f"{msg} (got {inp!r})"
-    if len(errs) > 1:
-        msg += f" (and {len(errs) - 1} more problem{'s' if len(errs) > 2 else ''})"
+    return key, msg
+
+
+def validation_error(exc: ValidationError, source: str,
+                     model: type[BaseModel] | None = None) -> ConfigError:
+    """One ConfigError listing every problem of a file (the first one's key as its ``key``):
+    an unknown key with the closest known key of its table, a missing key, a bad value."""
+    errs = exc.errors(include_url=False)
+    # a misspelt key first: it explains the "required key is missing" that comes with it
+    errs = sorted(errs, key=lambda e: e.get("type") != "extra_forbidden")
+    problems = [_problem(e, model) for e in errs]
+    key, msg = problems[0]
+    rest = problems[1:MAX_LISTED_PROBLEMS]
+    if rest:
+        msg += "; and " + "; ".join(f"key '{k}': {m}" if k else m for k, m in rest)
+    if len(problems) > MAX_LISTED_PROBLEMS:
+        n = len(problems) - MAX_LISTED_PROBLEMS
+        msg += f"; and {n} more problem{'s' if n > 1 else ''}"
     return ConfigError(msg, source=source, key=key or None)
 
 
@@ -238,7 +348,8 @@ def validate(model: type[M], data: dict[str, Any], source: str) -> M:
             raise ConfigError(f"the description is empty: a {kind} description needs the "
                               f"key(s) {', '.join(repr(k) for k in need)}",
                               source=source) from None
-        raise (wrong_kind(model, data, source) or validation_error(exc, source)) from None
+        raise (wrong_kind(model, data, source)
+               or validation_error(exc, source, model)) from None
 
 
 def load_system(model: type[M], name_or_path: str | Path) -> M:

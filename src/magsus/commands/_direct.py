@@ -76,7 +76,7 @@ def run_direct(args: argparse.Namespace, console) -> int:
     |f|: min/mean/max over directions per law), ``table_error``, ``slew_gain``.
     """
     from magsus.errors import ConfigError
-    from magsus.report.build import to_json
+    from magsus.results import to_json
     from magsus.systems.radial_bearing import direct_analysis
 
     failed = (getattr(args, "failed", "") or "").strip()

@@ -129,7 +129,7 @@ def run_faults(args: argparse.Namespace, console) -> int:
     """Print the fault table (rich, with a progress bar) or, with --json, one JSON object."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from magsus.report.build import to_json
+    from magsus.results import to_json
 
     if getattr(args, "failed", ""):
         return run_failed_map(args, console)
@@ -151,7 +151,7 @@ def run_faults(args: argparse.Namespace, console) -> int:
 
 def run_failed_map(args: argparse.Namespace, console) -> int:
     """One failure map (--failed 2,5): optimal W, f_max, relative capacity; --json or text."""
-    from magsus.report.build import to_json
+    from magsus.results import to_json
 
     d = failed_map_result(args)
     if getattr(args, "json", False):

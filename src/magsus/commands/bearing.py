@@ -235,7 +235,7 @@ def failed_list(args: argparse.Namespace) -> list[int]:
 
 def run_single(args: argparse.Namespace, console) -> int:
     """One system and failure map: print tables or one JSON object."""
-    from magsus.report.build import to_json
+    from magsus.results import to_json
     from magsus.systems.radial_bearing import analyze_bearing
 
     res = analyze_bearing(args.system, failed_list(args), seed=args.seed)

@@ -44,7 +44,7 @@ def run(args: argparse.Namespace, console) -> int:
     from rich.table import Table
 
     from magsus.errors import ConfigError
-    from magsus.report.build import to_json
+    from magsus.results import to_json
     from magsus.systems.planar_array import (FIELD_NAMES, STATE_NAMES, analyze,
                                              coil_limit_verdict, table_geometry_check)
     from magsus.systems.planar_array.schema import load_lgmss

@@ -41,7 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace, console) -> int:
     from magsus.errors import ConfigError
     from magsus.systems import stereotaxis as mw
-    from magsus.report.build import to_json
+    from magsus.results import to_json
 
     system = mw.load_mss(args.system)
     if args.table and (args.point is not None or args.direction is not None

@@ -136,7 +136,7 @@ def run(args: argparse.Namespace, console) -> int:
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
     from rich.table import Table
 
-    from magsus.report.build import to_json
+    from magsus.results import to_json
 
     check_options(args)
     data, source = read_toml(args.system)

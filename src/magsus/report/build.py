@@ -4,12 +4,8 @@ from __future__ import annotations
 
 import html
 import importlib
-import json
-import math
-import os
 import pkgutil
 import shutil
-import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -20,6 +16,8 @@ import numpy as np
 
 from magsus import __version__
 from magsus.report.model import Section, tally
+from magsus.report.output import install, new_build_folder, write_manifest
+from magsus.results import to_json
 
 
 def discover_studies() -> list[ModuleType]:
@@ -33,29 +31,6 @@ def discover_studies() -> list[ModuleType]:
             mods.append(mod)
     mods.sort(key=lambda m: (getattr(m, "REPORT_ORDER", 100), m.__name__))
     return mods
-
-
-def _jsonable(obj: Any) -> Any:
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return _jsonable(obj.item())
-    if isinstance(obj, complex):
-        return {"real": _jsonable(obj.real), "imag": _jsonable(obj.imag)}
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
-    if hasattr(obj, "to_dict"):
-        return _jsonable(obj.to_dict())
-    return obj
-
-
-def to_json(obj: Any, **kw: Any) -> str:
-    """JSON text of results holding numpy arrays, complex numbers and dataclasses."""
-    return json.dumps(_jsonable(obj), **kw)
 
 
 def _fmt(v: Any) -> str:
@@ -183,8 +158,9 @@ def build_report(out: Path, on_start: Callable[[str, int, int], None] | None = N
                  progress: Callable[[str], None] | None = None) -> list[Section]:
     """Run every discovered study and write ``out/index.html``, ``results.json``, figures.
 
-    The report is assembled in a temporary folder beside ``out`` and moved into place only
-    when complete, so an interrupted run never leaves a half-written report.
+    The report is assembled in a temporary folder beside ``out`` and swapped into place only
+    when complete (:mod:`magsus.report.output`): an interrupted run never leaves a
+    half-written report, and files of the user's under ``out`` are kept.
 
     Parameters
     ----------
@@ -199,8 +175,7 @@ def build_report(out: Path, on_start: Callable[[str, int, int], None] | None = N
 
     matplotlib.use("Agg")
     out = Path(out).resolve()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
+    tmp = new_build_folder(out)
     try:
         figdir = tmp / "figures"
         figdir.mkdir()
@@ -218,14 +193,8 @@ def build_report(out: Path, on_start: Callable[[str, int, int], None] | None = N
         results = {"magsus_version": __version__,
                    "studies": {s.title: s.to_dict() for s in sections}}
         (tmp / "results.json").write_text(to_json(results, indent=1), encoding="utf-8")
-        os.chmod(tmp, 0o755)
-        if out.exists():
-            old = out.with_name(f".{out.name}.old-{os.getpid()}")
-            out.rename(old)
-            tmp.rename(out)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            tmp.rename(out)
+        write_manifest(tmp)
+        install(tmp, out)
         return sections
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
