@@ -64,6 +64,10 @@ def cli_message(exc: MagsusError, flags: dict[str, str]) -> str:
     return str(ConfigError(msg, exc.source, exc.key))
 
 
+PIPE_WIDTH = 100_000
+"""Console width when the output is not a terminal (tables and lines are never cut)."""
+
+
 class Terminated(BaseException):
     """SIGTERM, raised in the main thread so that the clean-up of an interrupted run (temporary
     folders, worker processes) happens as for Ctrl-C."""
@@ -81,8 +85,9 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 0
-    console = Console()
-    err = Console(stderr=True)
+    # piped or redirected output is printed at full width: no table is cut to 80 columns
+    console = Console() if sys.stdout.isatty() else Console(width=PIPE_WIDTH)
+    err = Console(stderr=True) if sys.stderr.isatty() else Console(stderr=True, width=PIPE_WIDTH)
     previous = None
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _terminate)

@@ -19,7 +19,6 @@ from typing import Any
 
 import numpy as np
 
-
 MAX_DIRECTIONS = 3600
 """Largest --directions (0.1 degree spacing): the ray tracing stores every direction's
 continuation path, so far more directions only exhaust memory."""
@@ -92,7 +91,7 @@ def run_direct(args: argparse.Namespace, console) -> int:
     if getattr(args, "json", False):
         print(to_json(d))
         return 0
-    from rich.table import Table
+    from magsus.commands import Table
 
     t = Table(title=f"Direct-optimal current law: {d['system']} "
               f"(saturation {d['saturation']}, back iron {d['back_iron_width']:g})")

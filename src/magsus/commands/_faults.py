@@ -23,7 +23,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-
 __all__ = ["add_fault_arguments", "run_faults", "run_failed_map", "fault_handler",
            "BEARING_MODE", "fault_table", "failed_map_result"]
 
@@ -93,7 +92,7 @@ def _pct(v: float | None) -> str:
 
 
 def _print_table(d: dict[str, Any], console) -> None:
-    from rich.table import Table
+    from magsus.commands import Table
 
     t = Table(title=f"Fault tolerance of {d['system']} (Meeker 1996, App. A.1): "
               f"load-capacity-optimal W, up to {d['max_failed']} failed coils")
@@ -127,8 +126,7 @@ def _print_table(d: dict[str, Any], console) -> None:
 
 def run_faults(args: argparse.Namespace, console) -> int:
     """Print the fault table (rich, with a progress bar) or, with --json, one JSON object."""
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
+    from magsus.commands import progress_bar
     from magsus.results import to_json
 
     if getattr(args, "failed", ""):
@@ -136,14 +134,7 @@ def run_faults(args: argparse.Namespace, console) -> int:
     if getattr(args, "json", False):
         print(to_json(fault_table(args)))
         return 0
-    with Progress(TextColumn("unique failure maps"), BarColumn(),
-                  TextColumn("{task.completed}/{task.total}"), TimeElapsedColumn(),
-                  console=console, transient=True) as prog:
-        task = prog.add_task("faults", total=None)
-
-        def progress(done: int, total: int) -> None:
-            prog.update(task, completed=done, total=total)
-
+    with progress_bar(console, "unique failure maps") as progress:
         d = fault_table(args, progress)
     _print_table(d, console)
     return 0
@@ -157,7 +148,7 @@ def run_failed_map(args: argparse.Namespace, console) -> int:
     if getattr(args, "json", False):
         print(to_json(d))
         return 0
-    from rich.table import Table
+    from magsus.commands import Table
 
     c = d["fault_case"]
     console.print(f"[bold]{d['system']}[/bold], coils on {c['active']} (failed "

@@ -248,7 +248,7 @@ def run_single(args: argparse.Namespace, console) -> int:
 
 
 def _matrix_table(title: str, A: np.ndarray, rows: list[str], cols: list[str]):
-    from rich.table import Table
+    from magsus.commands import Table
 
     t = Table(title=title, show_lines=False)
     t.add_column("")
@@ -272,7 +272,8 @@ def print_analysis(d: dict, console) -> None:
         console.print(_matrix_table(f"M_{name} ({d['M_unit']}, eq. 3.14)", np.array(M),
                                     coils, coils))
     from rich.markup import escape
-    from rich.table import Table
+
+    from magsus.commands import Table
 
     t = Table(title="Realizability (Meeker 1996 ch. 5-6)")
     t.add_column("condition")

@@ -41,12 +41,17 @@ def _fmt_complex(z: complex) -> str:
 
 def run(args: argparse.Namespace, console) -> int:
     from rich.markup import escape
-    from rich.table import Table
 
+    from magsus.commands import Table
     from magsus.errors import ConfigError
     from magsus.results import to_json
-    from magsus.systems.planar_array import (FIELD_NAMES, STATE_NAMES, analyze,
-                                             coil_limit_verdict, table_geometry_check)
+    from magsus.systems.planar_array import (
+        FIELD_NAMES,
+        STATE_NAMES,
+        analyze,
+        coil_limit_verdict,
+        table_geometry_check,
+    )
     from magsus.systems.planar_array.schema import load_lgmss
 
     system = load_lgmss(args.system)

@@ -40,8 +40,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace, console) -> int:
     from magsus.errors import ConfigError
-    from magsus.systems import stereotaxis as mw
     from magsus.results import to_json
+    from magsus.systems import stereotaxis as mw
 
     system = mw.load_mss(args.system)
     if args.table and (args.point is not None or args.direction is not None
@@ -87,7 +87,7 @@ def run(args: argparse.Namespace, console) -> int:
     if args.json:
         print(to_json(out))
         return 0
-    from rich.table import Table
+    from magsus.commands import Table
 
     fd = ", ".join(f"{v:.4f}" for v in sol.force_direction)
     pt = ", ".join(f"{v:g}" for v in args.point)
@@ -123,7 +123,7 @@ def _fmt(v) -> str:
 
 
 def print_tables(data: dict, console) -> None:
-    from rich.table import Table
+    from magsus.commands import Table
 
     order = data["coil_order"]
     for key, title in (("10.3", "Table 10.3: no skid (A/N)"),

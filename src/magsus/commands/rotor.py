@@ -17,8 +17,13 @@ import numpy as np
 
 from magsus.config import read_toml, validate
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.systems.rotor.analysis import (MAX_BASIN, MAX_RPM, MAX_SIMULATE, _RPM_WHY,
-                                           check_unbalance)
+from magsus.systems.rotor.analysis import (
+    _RPM_WHY,
+    MAX_BASIN,
+    MAX_RPM,
+    MAX_SIMULATE,
+    check_unbalance,
+)
 from magsus.systems.rotor.schema import RotorSystem, normalised_direction
 
 
@@ -133,9 +138,15 @@ def _fmt_c(z) -> str:
 
 
 def run(args: argparse.Namespace, console) -> int:
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-    from rich.table import Table
+    from rich.progress import (
+        BarColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
+    from magsus.commands import Table
     from magsus.results import to_json
 
     check_options(args)
@@ -147,7 +158,8 @@ def run(args: argparse.Namespace, console) -> int:
     if long_work and not args.json:
         with Progress(TextColumn("{task.description}"), BarColumn(),
                       TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(),
-                      console=console, transient=True) as prog:
+                      TextColumn("left"), TimeRemainingColumn(), console=console,
+                      transient=True) as prog:
             tasks: dict[str, int] = {}
 
             def progress(stage: str, done: float, total: float) -> None:
