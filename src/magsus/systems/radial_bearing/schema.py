@@ -23,6 +23,9 @@ from magsus.constants import MU0
 from magsus.errors import ConfigError
 from pydantic import field_validator, model_validator
 
+MAX_CURRENT = 1e5
+"""Largest |current| of a coil, A."""
+
 MAX_POLES = 64
 """Largest pole count of a TOML actuator (128 poles take seconds, 256 half a minute)."""
 
@@ -90,6 +93,106 @@ class PoleModel(StrictModel):
         return self
 
 
+B_SAT_RANGE = (0.05, 5.0)
+"""Accepted saturation flux density, T (soft ferrites ~0.4 T, silicon iron ~1.6 T, cobalt iron
+~2.4 T; the App. A form uses b_sat = 1 in its own unit)."""
+
+MAX_BIAS_FLUX = 5.0
+"""Largest bias flux density accepted, T."""
+
+
+class OperatingPointModel(StrictModel):
+    """``[operating_point]``: the bias and the current law of a bearing (Meeker 1996 eq. 6.12;
+    Schweitzer & Maslen ch. 4).
+
+    Give ``bias_currents`` (A, one per coil) or ``bias_flux`` (T, the largest pole-face flux
+    density of the bias) with ``bias_pattern`` (``"NSNS"``, ``"NNSS"`` or one N/S letter per
+    pole). ``wiring`` says how the control inputs u drive the coils, ``i = i_bias + W u``:
+    ``"bias-linearization"`` (the generalized bias linearization for this bias: u in newtons,
+    W in A/N) or a matrix of one row per coil and one column per input (A per A, e.g.
+    differential driving of opposed horseshoes). ``b_sat`` (T) bounds the load capacity;
+    ``coil_resistance`` (ohm, one value or one per coil) gives the copper loss.
+    """
+
+    bias_currents: list[float] | None = None
+    bias_flux: float | None = None
+    bias_pattern: str | None = None
+    wiring: str | list[list[float]] = "bias-linearization"
+    b_sat: float | None = None
+    coil_resistance: float | list[float] | None = None
+
+    @field_validator("bias_currents")
+    @classmethod
+    def _currents(cls, v):
+        if v is not None:
+            if not v:
+                raise ValueError("bias_currents is empty: give one current per coil (A)")
+            big = [c for c in v if not abs(c) <= MAX_CURRENT]
+            if big:
+                raise ValueError(f"|{big[0]:g}| A is outside any physical range (at most "
+                                 f"{MAX_CURRENT:g} A per coil)")
+        return v
+
+    @field_validator("bias_flux")
+    @classmethod
+    def _flux(cls, v):
+        if v is not None and not 0 < v <= MAX_BIAS_FLUX:
+            raise ValueError(f"must be between 0 and {MAX_BIAS_FLUX:g} T (got {v:g})")
+        return v
+
+    @field_validator("bias_pattern")
+    @classmethod
+    def _pattern(cls, v):
+        if v is not None and (not v or set(v.upper()) - {"N", "S"}):
+            raise ValueError(f"must be letters N and S, e.g. 'NSNS' (got {v!r})")
+        return v
+
+    @field_validator("wiring")
+    @classmethod
+    def _wiring(cls, v):
+        if isinstance(v, str):
+            if v != "bias-linearization":
+                raise ValueError("must be \"bias-linearization\" or a matrix with one row per "
+                                 f"coil and one column per control input (got {v!r})")
+            return v
+        if not v or not v[0] or any(len(r) != len(v[0]) for r in v):
+            raise ValueError("a wiring matrix needs one row per coil, every row with the same "
+                             "number of columns (one per control input)")
+        if any(not abs(x) <= 1e6 for r in v for x in r):
+            raise ValueError("wiring entries are amperes per ampere of control input: "
+                             "at most 1e6 in size")
+        return v
+
+    @field_validator("b_sat")
+    @classmethod
+    def _bsat(cls, v):
+        if v is not None and not B_SAT_RANGE[0] <= v <= B_SAT_RANGE[1]:
+            raise ValueError(f"must be between {B_SAT_RANGE[0]:g} and {B_SAT_RANGE[1]:g} T "
+                             f"(silicon iron saturates near 1.6 T; got {v:g})")
+        return v
+
+    @field_validator("coil_resistance")
+    @classmethod
+    def _resistance(cls, v):
+        vals = v if isinstance(v, list) else ([] if v is None else [v])
+        if any(not 0 < r <= 1e6 for r in vals):
+            raise ValueError("coil resistances must be positive (ohm, at most 1e6)")
+        return v
+
+    @model_validator(mode="after")
+    def _one_bias(self):
+        if (self.bias_currents is None) == (self.bias_flux is None):
+            raise ValueError("give either bias_currents (A, one per coil) or bias_flux (T) "
+                             "with bias_pattern")
+        if self.bias_flux is not None and self.bias_pattern is None:
+            raise ValueError("bias_flux needs bias_pattern (e.g. \"NSNS\": the sign of the "
+                             "bias current of each pole)")
+        if self.bias_currents is not None and self.bias_pattern is not None:
+            raise ValueError("bias_pattern scales a pattern to bias_flux; with bias_currents "
+                             "leave it out")
+        return self
+
+
 class ReluctanceActuatorModel(StrictModel):
     """A reluctance actuator / radial bearing described in TOML (Meeker 1996 ch. 3).
 
@@ -116,6 +219,7 @@ class ReluctanceActuatorModel(StrictModel):
     turns: float | None = None
     gap: float | None = None
     poles: list[PoleModel]
+    operating_point: OperatingPointModel | None = None
 
     @field_validator("units")
     @classmethod
@@ -195,6 +299,22 @@ class ReluctanceActuatorModel(StrictModel):
                 if getattr(p, key) is None and getattr(self, key) is None:
                     raise ValueError(f"pole {j + 1}: no {key} (give it per pole or at the "
                                      "top level)")
+        op = self.operating_point
+        n = len(self.poles)
+        if op is not None:
+            if op.bias_currents is not None and len(op.bias_currents) != n:
+                raise ValueError(f"operating_point.bias_currents has {len(op.bias_currents)} "
+                                 f"values for {n} coils: give one per coil")
+            if op.bias_pattern is not None and n % len(op.bias_pattern):
+                raise ValueError(f"operating_point.bias_pattern {op.bias_pattern!r} does not "
+                                 f"repeat evenly over {n} poles: give one letter per pole or "
+                                 "a pattern whose length divides the pole count")
+            if not isinstance(op.wiring, str) and len(op.wiring) != n:
+                raise ValueError(f"operating_point.wiring has {len(op.wiring)} rows for {n} "
+                                 "coils: give one row per coil")
+            if isinstance(op.coil_resistance, list) and len(op.coil_resistance) != n:
+                raise ValueError(f"operating_point.coil_resistance has "
+                                 f"{len(op.coil_resistance)} values for {n} coils")
         return self
 
     def build(self) -> ReluctanceActuator:
