@@ -37,11 +37,11 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
 from magsus.inverse import faults as F  # noqa: E402
+from magsus.reference import meeker1996 as pub  # noqa: E402
 from magsus.systems.radial_bearing import sym8_model  # noqa: E402
 from magsus.parallel import single_threaded_blas  # noqa: E402
 
-PUBLISHED = dict(zip(F.PUBLISHED_CASES,
-                     (100.0, 100.0, 48.0, 44.0, 51.3, 56.5, 14.0, 26.0, 36.7, 41.0, 31.3)))
+PUBLISHED = dict(zip(pub.APP_A_1_CASES, pub.APP_A_1_RELATIVE_LOAD_CAPACITY))
 PLAIN_CAP = 400
 SEEDS = (1, 2, 3)
 
@@ -87,7 +87,7 @@ def main() -> dict:
 
     per_case = []
     with single_threaded_blas():
-        for active in F.PUBLISHED_CASES:
+        for active in pub.APP_A_1_CASES:
             act = F.parse_active(active)
             target = best[active] - 1e-4
             row = {"active": active, "f_max": best[active],
@@ -164,7 +164,7 @@ def exhaustive(polish: int, seed: int = 7) -> dict:
     model = sym8_model(0.5, 0.5)
     out = {}
     with single_threaded_blas():
-        for active in F.PUBLISHED_CASES:
+        for active in pub.APP_A_1_CASES:
             t0 = time.perf_counter()
             o = F.SearchOptions(seed=seed, newton_starts=3 * polish, polish=polish,
                                 analytic_starts=polish // 2, polish_analytic=polish // 4)

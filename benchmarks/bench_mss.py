@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from magsus.reference.meeker1996 import TABLE_10_2_POINTS_CM
 from magsus.systems import stereotaxis as mw
 from magsus.inverse import skid as st
 
@@ -60,7 +61,7 @@ def main() -> dict:
                        key='end_to_end')
     n_sing = int(np.sum(r.rank < 6))
 
-    B1, D1 = mw.dipole_matrices(system, mw.TABLE_10_2_POINTS_CM[1] / 100)
+    B1, D1 = mw.dipole_matrices(system, TABLE_10_2_POINTS_CM[1] / 100)
     F2 = rng.standard_normal((100_000, 3))
     t_dirs, r2 = best_of(lambda: st.no_skid_batch(B1[0], D1[0], g, F2), key='dirs')
 

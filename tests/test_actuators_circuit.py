@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from reference import meeker_published as pub
 
 from magsus.actuators.circuit import (ReluctanceActuator, asymmetric_six_pole,
                                       radial_bearing, symmetric_radial_bearing,
                                       three_dof_actuator)
 from magsus.actuators.quadratic import gram_schmidt_rows
+from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing.schema import load_actuator
 from magsus.constants import MU0
 from magsus.errors import ConfigError
@@ -76,8 +76,8 @@ def test_eq_3_29_and_3_33_35_three_dof():
 def test_section_8_1_1_four_pole_M():
     """Section 8.1.1: M_x, M_y of the symmetric 4-pole bearing in units of c (exact)."""
     b = symmetric_radial_bearing(4, first_angle_deg=0.0)
-    np.testing.assert_allclose(b.M()[0], pub.S811_MX, atol=1e-12)
-    np.testing.assert_allclose(b.M()[1], pub.S811_MY, atol=1e-12)
+    np.testing.assert_allclose(b.M()[0], pub.SEC_8_1_1_MX, atol=1e-12)
+    np.testing.assert_allclose(b.M()[1], pub.SEC_8_1_1_MY, atol=1e-12)
 
 
 def test_appendix_A_M_matrices():
@@ -90,18 +90,18 @@ def test_appendix_A_M_matrices():
     (removed), column 8 entries 3-5 are garbled (covered by row 8 of the other columns)."""
     b = symmetric_radial_bearing(8)
     Mx, My = b.M()
-    cols = pub.APPA_MX_COLS_3_8_PRINTED.copy()
+    cols = pub.APP_A_MX_COLS_3_8_PRINTED.copy()
     bad = np.abs(Mx[:, 2:] - cols) > pub.TOL6
-    assert {(int(i), int(j) + 2) for i, j in zip(*np.nonzero(bad))} == set(pub.APPA_MX_REPAIRS)
-    for (i, j), v in pub.APPA_MX_REPAIRS.items():
+    assert {(int(i), int(j) + 2) for i, j in zip(*np.nonzero(bad))} == set(pub.APP_A_MX_REPAIRS)
+    for (i, j), v in pub.APP_A_MX_REPAIRS.items():
         cols[i, j - 2] = v
     np.testing.assert_allclose(Mx[:, 2:], cols, atol=pub.TOL6)
-    np.testing.assert_allclose(Mx[:2, :2], pub.APPA_MX_TOPLEFT, atol=pub.TOL6)
-    np.testing.assert_allclose(My[:, :7], pub.APPA_MY_COLS_1_7, atol=pub.TOL6)
-    assert My[7, 7] == pytest.approx(pub.APPA_MY_88, abs=pub.TOL6)
+    np.testing.assert_allclose(Mx[:2, :2], pub.APP_A_MX_TOPLEFT, atol=pub.TOL6)
+    np.testing.assert_allclose(My[:, :7], pub.APP_A_MY_COLS_1_7, atol=pub.TOL6)
+    assert My[7, 7] == pytest.approx(pub.APP_A_MY_88, abs=pub.TOL6)
     # the printed g_j formula (pole 1 at 67.5 deg) does not reproduce the matrices
     wrong = symmetric_radial_bearing(8, first_angle_deg=67.5).M()[0]
-    assert np.max(np.abs(wrong[:2, :2] - pub.APPA_MX_TOPLEFT)) > 0.1
+    assert np.max(np.abs(wrong[:2, :2] - pub.APP_A_MX_TOPLEFT)) > 0.1
 
 
 def test_appendix_A_position_derivatives():
@@ -110,11 +110,11 @@ def test_appendix_A_position_derivatives():
     dM_y/dx rows 1-6 are damaged by the extraction; rows 7-8 are compared, and the whole
     matrix equals dM_x/dy (reciprocity of the energy method, f = -dE/dx)."""
     d = symmetric_radial_bearing(8).dM()
-    np.testing.assert_allclose(d[0, 0], pub.APPA_DMX_DX, atol=pub.TOL6)
-    np.testing.assert_allclose(d[1, 0], pub.APPA_DMX_DY, atol=pub.TOL6)
-    np.testing.assert_allclose(d[0, 1][6:], pub.APPA_DMY_DX_ROWS_7_8, atol=pub.TOL6)
+    np.testing.assert_allclose(d[0, 0], pub.APP_A_DMX_DX, atol=pub.TOL6)
+    np.testing.assert_allclose(d[1, 0], pub.APP_A_DMX_DY, atol=pub.TOL6)
+    np.testing.assert_allclose(d[0, 1][6:], pub.APP_A_DMY_DX_ROWS_7_8, atol=pub.TOL6)
     np.testing.assert_allclose(d[0, 1], d[1, 0], atol=1e-12)
-    np.testing.assert_allclose(d[1, 1], pub.APPA_DMY_DY, atol=pub.TOL6)
+    np.testing.assert_allclose(d[1, 1], pub.APP_A_DMY_DY, atol=pub.TOL6)
 
 
 def _angles(n):

@@ -116,3 +116,32 @@ def test_basin_grid_unit_disc():
     inside = np.hypot(*np.meshgrid(u, u)) < 1
     assert np.array_equal(res.outcome == "converged", inside)
     assert calls[-1] == 64
+
+
+def test_newton_branch_and_transient_follow_the_result_protocol():
+    """NewtonResult ("converged"/"not-converged"), Branch (from stop_reason) and Transient
+    (from outcome): ``ok``, ``status`` in STATUSES and ``message``, success and failure."""
+    n = c.solve_equilibrium(fold_field, [2.0, 1.0], 1.0)
+    assert n.ok and n.status == "converged" and n.status in n.STATUSES
+    assert n.message.startswith("Newton converged") and n.to_dict()["ok"] is True
+    n = c.solve_equilibrium(fold_field, [2.0, 1.0], -1.0)        # p < 0: no equilibrium
+    assert not n.ok and n.status == "not-converged" and not n.converged
+    assert n.message.startswith("Newton did not converge in 40 iterations")
+    br = c.continue_equilibria(fold_field, np.array([1.0, 0.0]), 1.0, 2.0, p_min=-1.0,
+                               direction=-1, ds=0.1, ds_max=0.2)
+    assert br.ok and br.stop_reason == "parameter bound" and br.status == "parameter-bound"
+    assert br.status in br.STATUSES and "parameter range" in br.message
+    assert br.to_dict()["stop_reason"] == "parameter bound" and br.to_dict()["ok"] is True
+    br = c.continue_equilibria(fold_field, np.array([1.0, 0.0]), 1.0, 2.0, p_min=-1.0,
+                               direction=-1, ds=0.1, ds_max=0.2, max_steps=3)
+    assert not br.ok and br.status == "max-steps" and "step limit" in br.message
+    f = lambda x, p: -np.asarray(x)  # noqa: E731
+    tr = sim.simulate(f, np.array([1.0, 1.0]), 50.0, target=np.zeros(2), converge_tol=1e-3)
+    assert tr.ok and tr.status == "converged" and tr.status in tr.STATUSES
+    assert tr.message.startswith("the state reached the target") and tr.to_dict()["ok"]
+    g = lambda x, p: np.asarray(x)  # noqa: E731
+    tr = sim.simulate(g, np.array([1.0, 1.0]), 50.0, inside=lambda x: 10 - np.max(x))
+    assert not tr.ok and tr.status == "diverged" and tr.outcome == "diverged"
+    assert "left the admissible region" in tr.message
+    tr = sim.simulate(g, np.array([1.0, 1.0]), 1.0)
+    assert not tr.ok and tr.status == "undecided" and tr.status in tr.STATUSES

@@ -54,7 +54,7 @@ def test_catalogue_never_starts_more_workers_than_tasks(monkeypatch):
     asked: list[tuple[int, int]] = []
 
     class Inline(cf.Executor):
-        def __init__(self, max_workers=None):
+        def __init__(self, max_workers=None, **kw):
             self.max_workers = max_workers
             self.tasks = 0
 

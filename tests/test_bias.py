@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from reference import meeker_published as pub
 
 from magsus.actuators.circuit import (asymmetric_six_pole, radial_bearing,
                                       symmetric_radial_bearing)
@@ -16,6 +15,7 @@ from magsus.inverse.bias import (CurrentLaw, M_hat, analytic_W, bias_residual, c
                                  constraint_jacobian, constraints, find_isotropic_space, find_W,
                                  isotropic_decomposition, opposed_pole_P, rescale_bias,
                                  solve_newton)
+from magsus.reference import meeker1996 as pub
 
 
 def asym_reduced():
@@ -49,20 +49,20 @@ def test_section_8_1_1_analytic_W_four_pole():
     exact for q = 1.3, c = 1 (the printed W is a function of q and c)."""
     b = symmetric_radial_bearing(4, first_angle_deg=0.0)
     M = b.M()
-    dec = isotropic_decomposition(M, pub.S811_P)
-    np.testing.assert_allclose(dec.A[0], pub.S811_AX, atol=1e-12)
-    np.testing.assert_allclose(dec.A[1], pub.S811_AY, atol=1e-12)
-    np.testing.assert_allclose(dec.B, pub.S811_B, atol=1e-12)
-    np.testing.assert_allclose(dec.D[0], pub.S811_DX, atol=1e-12)
-    np.testing.assert_allclose(dec.D[1], pub.S811_DY, atol=1e-12)
+    dec = isotropic_decomposition(M, pub.SEC_8_1_1_P)
+    np.testing.assert_allclose(dec.A[0], pub.SEC_8_1_1_AX, atol=1e-12)
+    np.testing.assert_allclose(dec.A[1], pub.SEC_8_1_1_AY, atol=1e-12)
+    np.testing.assert_allclose(dec.B, pub.SEC_8_1_1_B, atol=1e-12)
+    np.testing.assert_allclose(dec.D[0], pub.SEC_8_1_1_DX, atol=1e-12)
+    np.testing.assert_allclose(dec.D[1], pub.SEC_8_1_1_DY, atol=1e-12)
     for q in (1.0, 1.3, -0.7):
-        r = analytic_W(M, pub.S811_P, q=[q], failed=[0])
-        np.testing.assert_allclose(r.W, pub.s811_W(q, 1.0), atol=1e-12)
+        r = analytic_W(M, pub.SEC_8_1_1_P, q=[q], failed=[0])
+        np.testing.assert_allclose(r.W, pub.sec_8_1_1_W(q, 1.0), atol=1e-12)
         assert r.residual < 1e-12
     # a dimensional c: M scales by c, W's control columns by 1/c
     c = 5.0265
-    r = analytic_W(c * M, pub.S811_P, q=[1.0], failed=[0])
-    np.testing.assert_allclose(r.W, pub.s811_W(1.0, c), atol=1e-12)
+    r = analytic_W(c * M, pub.SEC_8_1_1_P, q=[1.0], failed=[0])
+    np.testing.assert_allclose(r.W, pub.sec_8_1_1_W(1.0, c), atol=1e-12)
 
 
 def test_eight_pole_ready_made_P_and_failed_coils():
@@ -267,3 +267,18 @@ def test_find_W_with_a_start_tries_random_starts_after_it():
     bad = np.zeros((8, 3))                  # W = 0: the Newton step is undefined there
     r = find_W(M, starts=5, W0=bad, use_fallback=False)
     assert r.converged and r.residual < 1e-12 and "start 1 of" not in r.message
+
+
+def test_bias_linearization_follows_the_result_protocol():
+    """BiasLinearization: ``ok``/``status`` follow ``converged``, ``message`` says what
+    happened; a run stopped after one Newton step is "not-converged" and not ok."""
+    M = symmetric_radial_bearing(8).M()
+    r = solve_newton(M, rng=0)
+    assert r.converged and r.ok and r.status == "converged" and r.status in r.STATUSES
+    assert r.message == "converged" and r.to_dict()["ok"] is True
+    bad = solve_newton(M, rng=0, max_iter=1, fallback=False)
+    assert bad.residual > 1e-6
+    assert not bad.converged and not bad.ok and bad.status == "not-converged"
+    assert bad.status in bad.STATUSES and bad.message == "did not converge"
+    d = bad.to_dict()
+    assert d["ok"] is False and d["converged"] is False and "extra" not in d

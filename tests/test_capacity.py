@@ -11,22 +11,22 @@ from magsus.inverse.bias import bias_residual
 from magsus.inverse.capacity import (flux_coefficients, load_capacity,
                                      load_capacity_vs_direction, normalize_bias,
                                      optimal_bias_ratio, peak_flux, rule_search)
+from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing import sym8_model
-from tests.reference import faults_published as pub
 
 
 @pytest.fixture(scope="module")
 def model():
-    return sym8_model(pub.BACK_IRON_WIDTH, pub.JOURNAL_WIDTH)
+    return sym8_model(pub.APP_A_1_BACK_IRON_WIDTH, pub.APP_A_1_JOURNAL_WIDTH)
 
 
 def test_sample_run_case11_f_max(model):
     """App. A.2.5: the printed W of case 11 gives f_max = 0.290706 (tolerance 1e-4; the W is
     printed to 6 decimals, which alone moves f_max by ~1e-5)."""
-    W = pub.SAMPLE_CASE11_W
+    W = pub.APP_A_2_5_W
     assert bias_residual(W, model.M) < 2e-6          # a solution to the printed precision
     lc = load_capacity(model.stator, W)
-    assert lc.f_max == pytest.approx(pub.SAMPLE_CASE11_F_MAX, abs=1e-4)
+    assert lc.f_max == pytest.approx(pub.APP_A_2_5_F_MAX, abs=1e-4)
 
 
 def test_appendix_b_case2_f_max(model):
@@ -38,22 +38,22 @@ def test_appendix_b_case2_f_max(model):
     change of those along (1..1) is possible without breaking eq. 6.11 (coils 1 and 5 off).
     So the ring carries no bias flux but some control flux.
     """
-    W = pub.APPB_CASE2_W
+    W = pub.APP_B_2_W
     assert bias_residual(W, model.M) < 2e-6
     assert W[:, 0].sum() == pytest.approx(0.0, abs=1e-6)
     assert W[:, 1].sum() == pytest.approx(0.12192, abs=1e-5)
     assert W[:, 2].sum() == pytest.approx(-0.294344, abs=1e-5)
     lc = load_capacity(model.stator, W)
-    assert lc.f_max == pytest.approx(pub.APPB_CASE2_F_MAX, abs=1e-4)
+    assert lc.f_max == pytest.approx(pub.APP_B_2_F_MAX, abs=1e-4)
 
 
 def test_full_width_back_iron_gives_other_value(model):
     """The published numbers need the half-width back iron: full width changes f_max."""
     full = sym8_model(1.0, 1.0)
-    assert load_capacity(full.stator, pub.SAMPLE_CASE11_W).f_max > 0.3
+    assert load_capacity(full.stator, pub.APP_A_2_5_W).f_max > 0.3
 
 
-@pytest.mark.parametrize("W", [pub.SAMPLE_CASE11_W, pub.APPB_CASE2_W])
+@pytest.mark.parametrize("W", [pub.APP_A_2_5_W, pub.APP_B_2_W])
 def test_published_W_are_normalized_like_findw(model, W):
     """findw.c prints W so that i_o = 1 is optimal at f = f_max: zeta* = 1/sqrt(f_max)."""
     lc = load_capacity(model.stator, W)
@@ -61,7 +61,7 @@ def test_published_W_are_normalized_like_findw(model, W):
     assert np.allclose(lc.W_normalized, W, atol=5e-3)
 
 
-@pytest.mark.parametrize("W", [pub.SAMPLE_CASE11_W, pub.APPB_CASE2_W])
+@pytest.mark.parametrize("W", [pub.APP_A_2_5_W, pub.APP_B_2_W])
 def test_exact_zeta_beats_rule_and_grid(model, W):
     """The exact minimum over zeta is no worse than the C routine Rule's search and a dense
     grid, and agrees with both to 1e-6."""
@@ -78,13 +78,13 @@ def test_exact_zeta_beats_rule_and_grid(model, W):
 def test_rule_search_reproduces_printed_digits(model):
     """With findw.c's own zeta search the printed W of case 11 gives the printed
     f_max = 0.290706 to 5e-6 (the exact optimum over zeta is 0.290717: Rule stops short)."""
-    _, br = rule_search(model.stator, pub.SAMPLE_CASE11_W)
-    assert 1 / br ** 2 == pytest.approx(pub.SAMPLE_CASE11_F_MAX, abs=5e-6)
-    lc = load_capacity(model.stator, pub.SAMPLE_CASE11_W)
+    _, br = rule_search(model.stator, pub.APP_A_2_5_W)
+    assert 1 / br ** 2 == pytest.approx(pub.APP_A_2_5_F_MAX, abs=5e-6)
+    lc = load_capacity(model.stator, pub.APP_A_2_5_W)
     assert lc.f_max >= 1 / br ** 2
 
 
-@pytest.mark.parametrize("W", [pub.SAMPLE_CASE11_W, pub.APPB_CASE2_W])
+@pytest.mark.parametrize("W", [pub.APP_A_2_5_W, pub.APP_B_2_W])
 def test_getmaxb_is_exact_over_theta(model, W):
     """GetMaxB's closed form equals the maximum over densely sampled Theta (eq. 8.22)."""
     zeta = 1.3
@@ -95,7 +95,7 @@ def test_getmaxb_is_exact_over_theta(model, W):
 
 
 def test_polar_curve_minimum_is_f_max(model):
-    W = pub.SAMPLE_CASE11_W
+    W = pub.APP_A_2_5_W
     lc = load_capacity(model.stator, W)
     th = np.linspace(0, 2 * np.pi, 20001)
     f = load_capacity_vs_direction(model.stator, W, th)
@@ -111,7 +111,7 @@ def test_scale_freedom_leaves_f_max(s):
     m = sym8_model()
     K = np.eye(8)[:, [1, 3, 4, 6, 7]]
     Mr = np.einsum("am,jab,bp->jmp", K, m.M, K)
-    W = K @ solve_newton(Mr, W0=pub.SAMPLE_CASE11_W[[1, 3, 4, 6, 7]]).W   # exact solution
+    W = K @ solve_newton(Mr, W0=pub.APP_A_2_5_W[[1, 3, 4, 6, 7]]).W   # exact solution
     Ws = normalize_bias(W, s)
     assert bias_residual(W, m.M) < 1e-11 and bias_residual(Ws, m.M) < 1e-10
     assert load_capacity(m.stator, Ws).f_max == pytest.approx(
@@ -131,23 +131,23 @@ def test_min_over_zeta_random(seed):
 
 
 def test_stack_of_W(model):
-    Ws = np.stack([pub.SAMPLE_CASE11_W, pub.APPB_CASE2_W])
+    Ws = np.stack([pub.APP_A_2_5_W, pub.APP_B_2_W])
     z, b = optimal_bias_ratio(model.stator, Ws)
     assert z.shape == (2,)
-    assert 1 / b[1] ** 2 == pytest.approx(pub.APPB_CASE2_F_MAX, abs=1e-4)
+    assert 1 / b[1] ** 2 == pytest.approx(pub.APP_B_2_F_MAX, abs=1e-4)
 
 
 def test_bad_input(model):
-    W = pub.SAMPLE_CASE11_W.copy()
+    W = pub.APP_A_2_5_W.copy()
     W[:, 0] = 0
     with pytest.raises(InfeasibleError):
         load_capacity(model.stator, W)
     with pytest.raises(ConfigError):
         load_capacity(model.stator, np.ones((7, 3)))
     with pytest.raises(ConfigError):
-        peak_flux(model.stator, pub.SAMPLE_CASE11_W, -1.0)
+        peak_flux(model.stator, pub.APP_A_2_5_W, -1.0)
     with pytest.raises(ConfigError):
-        load_capacity(model.stator, pub.SAMPLE_CASE11_W, b_sat=0)
+        load_capacity(model.stator, pub.APP_A_2_5_W, b_sat=0)
 
 
 def test_nan_limits_are_refused():

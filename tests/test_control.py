@@ -60,3 +60,15 @@ def test_rank_test_does_not_depend_on_units():
 def test_pole_distance_matches_best_pairing():
     assert ctl.pole_distance([1, 2, 3], [3, 1, 2]) == 0.0
     assert ctl.pole_distance([1j, -1j], [-1j, 1.5j]) == pytest.approx(0.5)
+
+
+def test_rank_result_follows_the_result_protocol():
+    """RankResult: "full-rank" (ok) or "rank-deficient"; the message gives the ranks."""
+    a = np.array([[0.0, 1.0], [4.0e3, 0.0]])
+    r = ctl.controllability_rank(a, np.array([[0.0], [1.0]]))
+    assert r.ok and r.status == "full-rank" and r.status in r.STATUSES
+    assert r.message.startswith("rank 2 of 2") and r.to_dict()["ok"] is True
+    bad = ctl.observability_rank(a, np.array([[0.0, 0.0]]))
+    assert not bad.ok and bad.status == "rank-deficient" and bad.status in bad.STATUSES
+    assert bad.message.startswith("rank 0 of 2")
+    assert bad.to_dict()["ok"] is False and bad.to_dict()["is_full"] is False

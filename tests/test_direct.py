@@ -12,12 +12,12 @@ from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.direct import (bias_direction_search, kkt_residual, one_dof_exact,
                                    ray_directions, reduced_curvature, scaled_solution,
                                    slew_gain, slew_matrix, solve_direct, trace_rays)
-from tests.reference import direct_published as pub
+from magsus.reference import meeker1996 as pub
 
 M8 = symmetric_radial_bearing(8).M()
 NSNS = (-1.0) ** np.arange(8)
 NNSS = np.array([1, 1, -1, -1, 1, 1, -1, -1.0])
-IO = pub.SYM8_BIAS * NSNS
+IO = pub.SEC_9_2_BIAS * NSNS
 ONE_DOF = np.diag([1.0, -1.0])[None]
 
 
@@ -29,7 +29,7 @@ def path8():
 # ------------------------------------------------------------------ 1-dof example, sec 7.2
 def test_one_dof_matches_closed_form():
     """Continuation of eq. 7.15 equals the closed-form root of eq. 7.12 to 1e-10."""
-    for c in pub.ONE_DOF_BIAS_LEVELS:
+    for c in pub.SEC_7_2_BIAS_LEVELS:
         p = trace_rays(ONE_DOF, [c, c], [[1.0], [-1.0]], np.linspace(0, 1, 41))
         assert p.ok
         for r, sgn in enumerate((1, -1)):
@@ -46,7 +46,7 @@ def test_one_dof_converges_to_eq_1_9():
     """
     f = np.linspace(-1, 1, 201)
     errs = []
-    for c in pub.ONE_DOF_BIAS_LEVELS:
+    for c in pub.SEC_7_2_BIAS_LEVELS:
         i1, _ = solve_direct(ONE_DOF, [c, c], f[:, None])
         i1 = i1[:, 0]
         target = np.sqrt(np.clip(f, 0, None))

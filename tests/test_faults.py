@@ -15,15 +15,15 @@ from magsus.inverse.faults import (SearchOptions, enumerate_failure_maps, force_
                                    map_string, optimize_W, parse_active, parse_failed,
                                    position_correction, solve_catalogue,
                                    unique_failure_maps)
+from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing import sym8_model
 from magsus.inverse.ring import (catalogue_ring_current, decoupled_inductance, ring_current,
                                  ring_design)
-from tests.reference import faults_published as pub
 
 
 @pytest.fixture(scope="module")
 def model():
-    return sym8_model(pub.BACK_IRON_WIDTH, pub.JOURNAL_WIDTH)
+    return sym8_model(pub.APP_A_1_BACK_IRON_WIDTH, pub.APP_A_1_JOURNAL_WIDTH)
 
 
 @pytest.fixture(scope="module")
@@ -46,9 +46,9 @@ def test_93_maps_and_11_unique_cases(model):
     """App. A.1: 93 ways to fail 0-3 coils, 11 unique maps; our representatives (smallest
     string of each orbit) are exactly the published list, in the published order."""
     maps = enumerate_failure_maps(8, 3)
-    assert len(maps) == pub.N_MAPS_0_TO_3 == len(set(maps))
+    assert len(maps) == pub.APP_A_1_N_MAPS_0_TO_3 == len(set(maps))
     uniq = unique_failure_maps(8, 3, model.symmetry)
-    assert tuple(u.string for u in uniq) == pub.UNIQUE_CASES
+    assert tuple(u.string for u in uniq) == pub.APP_A_1_CASES
     assert sum(len(u.orbit) for u in uniq) == 93
 
 
@@ -68,8 +68,8 @@ def test_unique_case_meets_published_capacity(catalogue, k):
     """App. A.1 table: f_max >= published relative capacity - 0.5 points (of 0.923782),
     residual of eq. 6.11 below 1e-9."""
     sol = catalogue.unique[k]
-    assert sol.active == pub.UNIQUE_CASES[k]
-    need = (pub.RELATIVE_LOAD_CAPACITY[k] - 0.5) / 100 * pub.F_MAX_CASE1
+    assert sol.active == pub.APP_A_1_CASES[k]
+    need = (pub.APP_A_1_RELATIVE_LOAD_CAPACITY[k] - 0.5) / 100 * pub.APP_A_1_F_MAX_CASE1
     assert sol.f_max >= need
     assert sol.residual < 1e-9
     # the reported f_max is the evaluation of the returned W
@@ -83,7 +83,7 @@ def catalogue_model(_):
 
 def test_case1_reference_value(catalogue):
     """App. A.1.1: f_max = 0.923782 with all coils on (we find the same optimum, 1e-4)."""
-    assert catalogue.reference_f_max == pytest.approx(pub.F_MAX_CASE1, abs=1e-4)
+    assert catalogue.reference_f_max == pytest.approx(pub.APP_A_1_F_MAX_CASE1, abs=1e-4)
 
 
 def test_all_93_maps_via_symmetry(catalogue, model):
@@ -190,9 +190,9 @@ def test_ring_decouples_inductance(model):
 def test_ring_current_of_published_W(model):
     """App. B W: no bias in the ring, only control flux; case-11 sample W: 3.68 (< 4.4, the
     published worst case without the one-coil map)."""
-    assert ring_current(model.stator, pub.APPB_CASE2_W) == pytest.approx(
+    assert ring_current(model.stator, pub.APP_B_2_W) == pytest.approx(
         np.sqrt(0.554178) * np.hypot(0.12192, 0.294344) / (1 / np.sqrt(0.554178)), rel=2e-3)
-    assert ring_current(model.stator, pub.SAMPLE_CASE11_W) < pub.RING_I_MAX_WITHOUT_ONE_COIL
+    assert ring_current(model.stator, pub.APP_A_2_5_W) < pub.APP_B_2_RING_I_MAX_WITHOUT_ONE_COIL
 
 
 def test_catalogue_ring_current(catalogue, model):
@@ -202,7 +202,7 @@ def test_catalogue_ring_current(catalogue, model):
     assert i_all >= i_no1 > 0
     # App. B.2: i_max = 7.7 over all cases, reached on a one-coil-failed map (0.05 abs)
     i_all, where = catalogue_ring_current(model.stator, pairs)
-    assert i_all == pytest.approx(pub.RING_I_MAX_ALL, abs=0.05)
+    assert i_all == pytest.approx(pub.APP_B_2_RING_I_MAX_ALL, abs=0.05)
     assert where.count("0") == 1
     # without the one-coil maps the published 4.4 rests on the dissertation's (unprinted)
     # W; ours differ where they beat it, so only an order-of-magnitude check here
@@ -218,7 +218,7 @@ def test_ring_free_case2_beats_appendix_b(model):
                                                     polish=30))
     assert np.allclose(s.W.sum(axis=0), 0.0, atol=1e-9)
     assert s.residual < 1e-9
-    assert s.f_max > pub.APPB_CASE2_F_MAX
+    assert s.f_max > pub.APP_B_2_F_MAX
     assert ring_current(model.stator, s.W) < 1e-8
 
 
@@ -353,7 +353,8 @@ def test_bad_search_options():
 
 def test_report_section(catalogue, tmp_path):
     """The report section: every checked comparison holds, figures are written, JSON works."""
-    from magsus.report.build import render_html, to_json
+    from magsus.report.html import render_html
+    from magsus.results import to_json
     from magsus.studies import faults as study
 
     assert study.REPORT_ORDER == 30 and study.REPORT_TITLE.startswith("Fault tolerance")

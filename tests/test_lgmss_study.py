@@ -1,22 +1,39 @@
 """The planar-array report section (magsus report): numbers beside the published values,
-figures written, and the study's copy of the published values equal to the test
-reference transcription (tests/reference/lgmss_published.py)."""
+figures written, and the study's view of the published values equal to the single
+transcription in magsus.reference.tp3229."""
 
 import numpy as np
 import pytest
-from reference.lgmss_published import BX_NULL, EQ_CURRENTS, MODES, UNCONTROLLED
 
+from magsus.reference.tp3229 import (
+    BX_NULL_CURRENTS,
+    BX_NULL_SOURCE,
+    EIGENVECTOR_UNREADABLE,
+    EQUILIBRIUM_CURRENTS,
+    EQUILIBRIUM_CURRENTS_SOURCE,
+    MODES,
+    UNCONTROLLED,
+    UNCONTROLLED_SOURCE,
+)
 from magsus.studies import lgmss
 
 
-def test_published_copy_matches_reference():
-    for n, (_, cur) in lgmss.PUBLISHED["currents"].items():
-        assert cur == EQ_CURRENTS[n]
-    for n, (_, cur) in lgmss.PUBLISHED["bx_null"].items():
-        assert cur == BX_NULL[n]
-    for n, (_, vals) in lgmss.PUBLISHED["uncontrolled"].items():
+def test_published_view_matches_reference():
+    """lgmss.PUBLISHED (what the report compares against) is the reference rearranged: every
+    configuration and table, the same numbers and sources, the garbled eigenvector entries
+    marked None (not compared)."""
+    assert set(lgmss.PUBLISHED["currents"]) == set(EQUILIBRIUM_CURRENTS)
+    for n, (src, cur) in lgmss.PUBLISHED["currents"].items():
+        assert cur == EQUILIBRIUM_CURRENTS[n] and src == EQUILIBRIUM_CURRENTS_SOURCE[n]
+    assert set(lgmss.PUBLISHED["bx_null"]) == set(BX_NULL_CURRENTS)
+    for n, (src, cur) in lgmss.PUBLISHED["bx_null"].items():
+        assert cur == BX_NULL_CURRENTS[n] and src == BX_NULL_SOURCE[n]
+    assert set(lgmss.PUBLISHED["uncontrolled"]) == set(UNCONTROLLED)
+    for n, (src, vals) in lgmss.PUBLISHED["uncontrolled"].items():
+        assert src == UNCONTROLLED_SOURCE[n]
         for k, v in vals.items():
             assert UNCONTROLLED[n][k] == v
+    assert set(lgmss.PUBLISHED["modes"]) == set(MODES) == set(lgmss.PUBLISHED["eigenvectors"])
     for table, (_, _, modes) in lgmss.PUBLISHED["modes"].items():
         ref = MODES[table]
         assert len(modes) == len(ref)
@@ -24,8 +41,10 @@ def test_published_copy_matches_reference():
             assert label == rlabel and mag == pytest.approx(abs(lam), abs=1e-12)
             assert (kind == "imag") == (abs(lam.imag) > 0)
     for table, vecs in lgmss.PUBLISHED["eigenvectors"].items():
-        for printed, (_, _, ref) in zip(vecs, MODES[table]):
-            assert {k: v for k, v in printed.items() if v is not None} == ref
+        for k, (printed, (_, _, ref)) in enumerate(zip(vecs, MODES[table])):
+            assert {s: v for s, v in printed.items() if v is not None} == ref
+            assert {s for s, v in printed.items() if v is None} == \
+                EIGENVECTOR_UNREADABLE.get((table, k), set())
 
 
 @pytest.fixture(scope="module")

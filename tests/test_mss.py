@@ -24,9 +24,9 @@ from hypothesis import strategies as hs
 from magsus.cli import main
 from magsus.config import load_system
 from magsus.errors import ConfigError
+from magsus.reference import meeker1996 as ref
 from magsus.systems import stereotaxis as mw
 from magsus.inverse import skid as st
-from reference import mss_published as ref
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +41,7 @@ def tabset(system):
 
 @pytest.fixture(scope="module")
 def BD(system):
-    return mw.dipole_matrices(system, np.array(ref.POINTS_CM) / 100)
+    return mw.dipole_matrices(system, np.array(ref.TABLE_10_2_POINTS_CM) / 100)
 
 
 # ---------------------------------------------------------------------------------------
@@ -73,9 +73,12 @@ def test_positive_current_points_to_centre(system):
         assert B[0, :, c] @ (-outward[c]) > 0.99 * np.linalg.norm(B[0, :, c])
 
 
-def test_published_copies_agree():
-    """The package's copy of the tables (used by the CLI/report) matches tests/reference."""
+def test_published_view_matches_reference():
+    """mw.PUBLISHED (the tables by column, used by the CLI/report) holds the reference
+    Tables 10.3-10.5 as printed (row 3.2 of 10.5 keeps +Z = 2290). The reference itself is
+    checked against the seed text in tests/test_reference.py."""
     P = mw.PUBLISHED
+    assert set(P) == {"10.3", "10.4", "10.5"}
     for k, key in enumerate(ref.TABLE_10_3):
         cur, a = ref.TABLE_10_3[key]
         assert P["10.3"]["currents"][k] == (None if cur is None else list(cur))
@@ -85,8 +88,7 @@ def test_published_copies_agree():
             cur, a, sk = tab[key]
             assert P[name]["currents"][k] == list(cur)
             assert P[name]["alpha"][k] == a and P[name]["skid_deg"][k] == sk
-    assert np.allclose(mw.TABLE_10_2_POINTS_CM, ref.POINTS_CM)
-    assert np.allclose(mw.TABLE_10_2_DIRECTIONS, ref.DIRECTIONS)
+    assert P["10.5"]["currents"][1][5] == 2290
 
 
 @pytest.mark.parametrize("edit, key, words", [
@@ -151,10 +153,10 @@ def test_table_10_3_example_1_1(tabset):
 def test_table_10_3_rounding_sensitivity_1_1(system):
     """Why 1.1 cannot be held to 3 %: moving the printed point by its rounding (0.005 cm)
     changes our -Y current by more than 3 %."""
-    p0 = np.array(ref.POINTS_CM[0]) / 100
+    p0 = np.array(ref.TABLE_10_2_POINTS_CM[0]) / 100
     pts = np.array([p0 + d * 5e-5 for d in np.vstack([np.zeros(3), np.eye(3), -np.eye(3)])])
     B, D = mw.dipole_matrices(system, pts)
-    r = st.no_skid_batch(B, D, system.seed_moment, ref.DIRECTIONS[0])
+    r = st.no_skid_batch(B, D, system.seed_moment, ref.TABLE_10_2_DIRECTIONS[0])
     iy = r.currents[:, 2]
     assert (iy.max() - iy.min()) / iy[0] > 0.03
 
@@ -169,8 +171,8 @@ def test_table_10_3_example_1_6(tabset):
     assert "no properly aligned solution" in s.reason
     # alpha_opt of eq 10.13 converges to eq 10.15 as G becomes singular: with a rank
     # tolerance below sigma_min/sigma_max the regular route gives alpha_opt ~ the same value
-    B, D = mw.dipole_matrices(mw.load_mss(), np.array(ref.POINTS_CM[5]) / 100)
-    r = st.no_skid(B[0], D[0], 0.016, ref.DIRECTIONS[5], rank_rtol=1e-9)
+    B, D = mw.dipole_matrices(mw.load_mss(), np.array(ref.TABLE_10_2_POINTS_CM[5]) / 100)
+    r = st.no_skid(B[0], D[0], 0.016, ref.TABLE_10_2_DIRECTIONS[5], rank_rtol=1e-9)
     assert r.status == st.STATUS_OK and r.sigma_ratio < 1e-4
     assert r.alpha_opt == pytest.approx(s.alpha, abs=1e-3)
     assert r.alpha == 0.0 and np.max(np.abs(r.currents)) > 1e5    # the meaningless number
@@ -188,7 +190,7 @@ def test_table_10_4(tabset, BD, k):
     cur, a, sk = ref.TABLE_10_4[f"2.{k + 1}"]
     s = tabset.limited[k]
     B, D = BD[0][k], BD[1][k]
-    f = st.unit_vectors(ref.DIRECTIONS[k])
+    f = st.unit_vectors(ref.TABLE_10_2_DIRECTIONS[k])
     assert s.cost <= 1.01 * float(np.sum(np.square(cur)))
     assert np.allclose(st.seed_force(B, D, 0.016, s.currents) if s.alpha > 0 else
                        st.force_rows(D, -0.016 * st.skid_direction(f, *np.radians(s.eps_deg)))
@@ -216,7 +218,7 @@ def test_table_10_5_row_3_2_print_error(BD):
     """Table 10.5 row 3.2 prints +Z = 2290; the physics gives ~290: the printed vector does
     not produce the unit force on the aligned seed, the repaired one does (to 3 %)."""
     B, D = BD[0][1], BD[1][1]
-    f = st.unit_vectors(ref.DIRECTIONS[1])
+    f = st.unit_vectors(ref.TABLE_10_2_DIRECTIONS[1])
     printed = np.array(ref.TABLE_10_5["3.2"][0], float)
     repaired = np.array(ref.TABLE_10_5_REPAIRED["3.2"][0], float)
     assert np.linalg.norm(st.seed_force(B, D, 0.016, printed) - f) > 0.5
@@ -249,14 +251,14 @@ def test_table_10_5(tabset, BD, k):
     # force on the aligned seed: exact
     B, D = BD[0][k], BD[1][k]
     assert np.allclose(st.seed_force(B, D, 0.016, s.currents),
-                       st.unit_vectors(ref.DIRECTIONS[k]), atol=1e-9)
+                       st.unit_vectors(ref.TABLE_10_2_DIRECTIONS[k]), atol=1e-9)
 
 
 def test_unlimited_newton_agrees_with_sphere(BD):
     """Independent check: the orientation-sphere form of the unlimited problem gives the
     same optimum as Newton on eqs 10.4 (example 3.1; cost 1e-6 rel, currents 1e-3 rel)."""
     B, D = BD[0][0], BD[1][0]
-    f = ref.DIRECTIONS[0]
+    f = ref.TABLE_10_2_DIRECTIONS[0]
     s = st.unlimited_skid(B, D, 0.016, f, n_starts=120)
     sph = st.unlimited_skid_sphere(B, D, 0.016, f, n_grid=6000)
     c, _ = mw.sign_matched(sph["currents"], s.currents)
@@ -470,7 +472,7 @@ def _table_misses(B, D, n_starts=40):
     Table 10.5 (non-zero entries, sign of the whole vector matched, 3.2 repaired)."""
     e11 = e3 = e5 = 0.0
     for k in range(5):
-        s = st.no_skid(B[k], D[k], 0.016, ref.DIRECTIONS[k])
+        s = st.no_skid(B[k], D[k], 0.016, ref.TABLE_10_2_DIRECTIONS[k])
         rel = np.max(np.abs(s.currents / np.array(ref.TABLE_10_3[f"1.{k + 1}"][0]) - 1))
         if k == 0:
             e11 = rel
@@ -478,7 +480,7 @@ def _table_misses(B, D, n_starts=40):
             e3 = max(e3, rel)
     for k in range(6):
         pub = np.array(ref.TABLE_10_5_REPAIRED[f"3.{k + 1}"][0], float)
-        u = st.unlimited_skid(B[k], D[k], 0.016, ref.DIRECTIONS[k], n_starts=n_starts)
+        u = st.unlimited_skid(B[k], D[k], 0.016, ref.TABLE_10_2_DIRECTIONS[k], n_starts=n_starts)
         c, _ = mw.sign_matched(u.currents, pub)
         nz = pub != 0
         e5 = max(e5, float(np.max(np.abs(c[nz] / pub[nz] - 1))))
@@ -488,7 +490,7 @@ def _table_misses(B, D, n_starts=40):
 def test_independent_loop_sum_reproduces_engine(system, BD):
     """The thick-winding filament sum (independent of magsus.fields) gives the engine's B to
     1e-12 and D to 1e-8 relative at the Table 10.2 points."""
-    B, D = _loop_sum_BD(system, "thick", np.array(ref.POINTS_CM) / 100)
+    B, D = _loop_sum_BD(system, "thick", np.array(ref.TABLE_10_2_POINTS_CM) / 100)
     assert np.max(np.abs(B - BD[0])) <= 1e-12 * np.max(np.abs(BD[0]))
     assert np.max(np.abs(D - BD[1])) <= 1e-8 * np.max(np.abs(BD[1]))
 
@@ -521,9 +523,9 @@ def _moved(system, dxy, dz):
         pos = np.array(c.position)
         coils.append(replace(c, position=tuple(pos + d * np.sign(pos))))
     try:
-        ft = field_tensors(coils, np.array(ref.POINTS_CM) / 100, order=1)
+        ft = field_tensors(coils, np.array(ref.TABLE_10_2_POINTS_CM) / 100, order=1)
     except TypeError:                 # a field engine without the order keyword
-        ft = field_tensors(coils, np.array(ref.POINTS_CM) / 100)
+        ft = field_tensors(coils, np.array(ref.TABLE_10_2_POINTS_CM) / 100)
     N = system.turns
     return np.einsum("cpi,c->pic", ft.B, N), np.einsum("cpij,c->pjic", ft.grad, N)
 
@@ -559,7 +561,7 @@ def test_no_alternative_reading_fits_all(system, BD, printed_misses, reading):
     else:
         model = {"filament at mean radius": "filament", "current sheet": "sheet",
                  "flat disc": "disc"}[reading]
-        B, D = _loop_sum_BD(system, model, np.array(ref.POINTS_CM) / 100)
+        B, D = _loop_sum_BD(system, model, np.array(ref.TABLE_10_2_POINTS_CM) / 100)
     e11, e3, e5 = _table_misses(B, D)
     worst = max(e11 / 0.03, e3 / 0.03, e5 / 0.02)
     assert worst > 1.0
@@ -576,7 +578,7 @@ def test_least_squares_diagnostic_is_not_a_reading(system, BD):
     B, D = _scaled((B, D), system.turns[0], system.turns[4] * (1 - 0.006), system)
     e11, e3, e5 = _table_misses(B, D)
     assert e11 < 0.02 and e3 < 0.01 and 0.03 < e5 < 0.035
-    assert st.no_skid(B[4], D[4], 0.016, ref.DIRECTIONS[4]).alpha == pytest.approx(0.85,
+    assert st.no_skid(B[4], D[4], 0.016, ref.TABLE_10_2_DIRECTIONS[4]).alpha == pytest.approx(0.85,
                                                                                    abs=0.01)
 
 
@@ -584,8 +586,8 @@ def test_table_10_5_rounding_sensitivity_3_6(system):
     """Why 3.6 -Z (88 vs 91) is not held to 2 %: moving the printed point by its rounding
     (0.005 cm) or the printed direction by its rounding (0.0005) along one coordinate changes
     our -Z current by more than 2 %."""
-    p0 = np.array(ref.POINTS_CM[5]) / 100
-    f0 = np.array(ref.DIRECTIONS[5])
+    p0 = np.array(ref.TABLE_10_2_POINTS_CM[5]) / 100
+    f0 = np.array(ref.TABLE_10_2_DIRECTIONS[5])
     E = np.vstack([np.eye(3), -np.eye(3)])
     pts = np.vstack([p0, p0 + 5e-5 * E, np.repeat(p0[None], 6, 0)])
     dirs = np.vstack([f0, np.repeat(f0[None], 6, 0), f0 + 5e-4 * E])

@@ -19,6 +19,7 @@ from magsus.actuators.dipole import aligned_force
 from magsus.cli import main
 from magsus.config import validate
 from magsus.errors import ConfigError
+from magsus.reference.meeker1996 import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
 from magsus.systems import stereotaxis as mw
 from magsus.inverse import skid as st
 
@@ -66,17 +67,17 @@ def test_corner_helmet_solves_the_table_cases():
     helmet, producing the force exactly, including 1.6, which has none with the six-coil MSS.
     Example 1.5 (seed and force in the plane x = y, z = 0) lies on a symmetry plane of this
     helmet too: G is rank deficient there as for the MSS, and realigned by eqs 10.15-10.16."""
-    P = mw.TABLE_10_2_POINTS_CM / 100
+    P = TABLE_10_2_POINTS_CM / 100
     B, D = mw.dipole_matrices(CORNERS, P)
     for k in range(6):
-        f = st.unit_vectors(mw.TABLE_10_2_DIRECTIONS[k])
+        f = st.unit_vectors(TABLE_10_2_DIRECTIONS[k])
         sol = st.no_skid(B[k], D[k], GAMMA, f)
         assert sol.currents.shape == (8,)
         assert sol.status == ("singular-realigned" if k == 4 else "ok"), (k, sol.reason)
         _check_no_skid(B[k], D[k], f, sol)
     # while the six-coil MSS has no aligned solution for 1.6
     B6, D6 = mw.dipole_matrices(MSS, P[5])
-    assert st.no_skid(B6[0], D6[0], GAMMA, mw.TABLE_10_2_DIRECTIONS[5]).status == \
+    assert st.no_skid(B6[0], D6[0], GAMMA, TABLE_10_2_DIRECTIONS[5]).status == \
         "no-aligned-solution"
 
 
@@ -111,9 +112,9 @@ def test_extra_coils_never_cost_more(seed, extra):
     symmetric gradient) at a random Table 10.2 point."""
     rng = np.random.default_rng(seed)
     k = int(rng.integers(0, 5))           # 1.1-1.5 (1.6 has no six-coil solution)
-    B, D = mw.dipole_matrices(MSS, mw.TABLE_10_2_POINTS_CM[k] / 100)
+    B, D = mw.dipole_matrices(MSS, TABLE_10_2_POINTS_CM[k] / 100)
     B, D = B[0], D[0]
-    f = st.unit_vectors(mw.TABLE_10_2_DIRECTIONS[k])
+    f = st.unit_vectors(TABLE_10_2_DIRECTIONS[k])
     six = st.no_skid(B, D, GAMMA, f)
     scale_b, scale_d = np.abs(B).max(), np.abs(D).max()
     Bx = rng.normal(size=(3, extra)) * scale_b
@@ -130,9 +131,9 @@ def test_extra_coils_never_cost_more(seed, extra):
 def test_idle_extra_coils_change_nothing():
     """Coils with no field at the seed (zero columns) get zero current and leave the
     six-coil solution, alpha and status unchanged; the rank-5 route of example 1.5 too."""
-    B, D = mw.dipole_matrices(MSS, mw.TABLE_10_2_POINTS_CM / 100)
+    B, D = mw.dipole_matrices(MSS, TABLE_10_2_POINTS_CM / 100)
     for k in range(6):
-        f = mw.TABLE_10_2_DIRECTIONS[k]
+        f = TABLE_10_2_DIRECTIONS[k]
         six = st.no_skid(B[k], D[k], GAMMA, f)
         Bn = np.concatenate([B[k], np.zeros((3, 2))], axis=1)
         Dn = np.concatenate([D[k], np.zeros((3, 3, 2))], axis=2)

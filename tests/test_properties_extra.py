@@ -189,7 +189,7 @@ def test_no_skid_small_seed_moment_mss_point():
     """Regression (found by the property test above): the rank of G is decided on the
     row-scaled G, so a 100x smaller seed moment gives the same solution, 100x the currents
     (Table 10.2 point 3 was 'no-aligned-solution' at 1.6e-4 A m^2 before)."""
-    from magsus.systems.stereotaxis import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
+    from magsus.reference.meeker1996 import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
     from magsus.systems.stereotaxis import load_mss, solve
 
     s0 = load_mss()

@@ -148,3 +148,30 @@ def test_one_direction_pencil_is_exact():
     assert ind.holds and ind.exact and "k = 1: exact" in ind.reason
     semi = pencil_test([np.diag([1.0, 2.0])])
     assert semi.holds is False
+
+
+def test_verdicts_and_report_follow_the_result_protocol():
+    """Verdict: status "holds"/"fails"/"not-applicable" from ``holds`` (ok only for
+    "holds"), message = reason; RealizabilityReport: "realizable"/"not-realizable", message
+    = reason(); the JSON keeps verdict, reason, bias_linearization_possible, conditions."""
+    from magsus.actuators.quadratic import QuadraticActuator
+
+    M = symmetric_radial_bearing(8).M()
+    rep = assess(M)
+    assert rep.ok and rep.status == "realizable" and rep.status in rep.STATUSES
+    assert rep.message == rep.reason() and rep.message.startswith("all forces realizable")
+    d = rep.to_dict()
+    assert d["ok"] is True and d["verdict"] is True and d["reason"] == rep.reason()
+    assert d["bias_linearization_possible"] is True and len(d["conditions"]) == 4
+    for v, dv in zip(rep.verdicts, d["conditions"]):
+        assert v.status in v.STATUSES and v.message == v.reason and v.ok is (v.holds is True)
+        assert dv["holds"] is v.holds and dv["reason"] == v.reason and dv["status"] == v.status
+    prop = rep.verdicts[0]                 # the bearing's M_j are not diagonal
+    assert prop.condition == "Prop 5.3" and prop.holds is None
+    assert prop.status == "not-applicable" and not prop.ok
+    red, _ = QuadraticActuator(M).without_coils([0, 1, 2, 3, 4, 5])
+    bad = assess(red.M)
+    assert not bad.ok and bad.status == "not-realizable"
+    assert bad.message.startswith("Theorem 5.1 fails") and bad.to_dict()["ok"] is False
+    f = bad.first_failure
+    assert f.status == "fails" and not f.ok and f.message == f.reason

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from reference import rotor_published as pub
 
 from magsus.constants import MU0
+from magsus.reference import hebbale_taylor as pub
 from magsus.systems.rotor import eddy
 from magsus.systems.rotor.models import Bearing, balance_gap
 from magsus.systems.rotor.schema import load_rotor_system

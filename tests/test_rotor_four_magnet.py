@@ -2,8 +2,8 @@
 
 import numpy as np
 import pytest
-from reference import rotor_published as pub
 
+from magsus.reference import hebbale_taylor as pub
 from magsus.systems.rotor import design as d
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.models import Bearing

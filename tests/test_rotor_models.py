@@ -91,3 +91,21 @@ def test_force_table_matches_series(x, y, rpm):
     b = tab.magnet_forces(g, FOUR.i0, rpm)
     np.testing.assert_allclose(b[0], a[0], rtol=1e-6)
     np.testing.assert_allclose(b[1], a[1], rtol=1e-6, atol=1e-9 * np.abs(a[0]).max())
+
+
+def test_forced_response_result_protocol():
+    """A small unbalance gives a steady orbit (ok); one of 2000 N closes a gap (not ok)."""
+    from magsus.systems.rotor import dynamics as dy
+    from magsus.systems.rotor.analysis import bearing_model
+
+    m, _, _ = bearing_model(load_rotor_system("two-magnet"))
+    eq = dy.equilibria(m, 2500.0)[0]
+    om = 2500 * 2 * np.pi / 60
+    r = dy.forced_response(m, eq.state, 2500.0, 5.0 / om**2, revolutions=5)
+    assert r.ok and r.status == "steady" == r.outcome and r.status in r.STATUSES
+    assert r.message.startswith("steady orbit")
+    d = r.to_dict()
+    assert d["ok"] is True and d["outcome"] == "steady" and "t" not in d and "x" not in d
+    bad = dy.forced_response(m, eq.state, 2500.0, 2000.0 / om**2, revolutions=5)
+    assert not bad.ok and bad.status == "diverged" == bad.outcome
+    assert "a gap closed" in bad.message

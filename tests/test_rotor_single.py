@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from reference import rotor_published as pub
 
 from magsus.dynamics.continuation import jacobian_fd
+from magsus.reference import hebbale_taylor as pub
 from magsus.systems.rotor import design as d
 from magsus.systems.rotor import electromagnet as em
 from magsus.systems.rotor.models import SingleMagnet
@@ -65,21 +65,21 @@ def test_eq13_matches_jacobian(sm):
 def test_pole_placement_reproduces_table1(sm):
     """Our placement gives the published K within 0.05 % (Table 1)."""
     a, b = sm.linear_model()
-    k = d.place_single_input(a, b, pub.SINGLE_POLES)[0]
-    np.testing.assert_allclose(k, pub.SINGLE_GAINS, rtol=5e-4)
+    k = d.place_single_input(a, b, pub.TABLE_1_POLES)[0]
+    np.testing.assert_allclose(k, pub.TABLE_1_GAINS, rtol=5e-4)
 
 
 def test_published_gains_place_poles(sm):
     """The published K puts the poles within 0.5 1/s of -1000, -100 +- 100j."""
     a, b = sm.linear_model()
-    ev = d.closed_loop_poles(a, b, np.array([pub.SINGLE_GAINS]))
-    assert d.pole_distance(ev, np.array(pub.SINGLE_POLES)) < 0.5
+    ev = d.closed_loop_poles(a, b, np.array([pub.TABLE_1_GAINS]))
+    assert d.pole_distance(ev, np.array(pub.TABLE_1_POLES)) < 0.5
 
 
 def test_second_equilibrium_is_saddle(sm):
     """The second equilibrium (smaller gap, negative current) exists and is unstable with a
     one-dimensional unstable manifold (saddle in 2-D, stable third direction, Fig. 3)."""
-    m = sm.with_gains(pub.SINGLE_GAINS)
+    m = sm.with_gains(pub.TABLE_1_GAINS)
     eqs = m.equilibria()
     assert len(eqs) == 2
     x2 = eqs[1]

@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
-from reference import rotor_published as pub
 
 from magsus.dynamics import continuation as cont
+from magsus.reference import hebbale_taylor as pub
 from magsus.systems.rotor import design as d
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.models import Bearing
@@ -119,11 +119,16 @@ def test_fold_after_hopf_near_published(sweep):
     assert br.x[-1, 1] < br.x[np.argmax(br.p), 1]
 
 
-def test_stable_limit_cycle_simulated(model, sweep):
+@pytest.fixture(scope="module")
+def limit_cycle(model, sweep):
+    _, hopf, _ = sweep
+    return dy.check_limit_cycle(model, hopf[0])
+
+
+def test_stable_limit_cycle_simulated(limit_cycle):
     """Just above the Hopf, runs started inside and outside the predicted cycle both settle
     on it (supercritical, Fig. 7)."""
-    _, hopf, _ = sweep
-    chk = dy.check_limit_cycle(model, hopf[0])
+    chk = limit_cycle
     assert chk.stable_cycle, chk
 
 
@@ -134,3 +139,48 @@ def test_lyapunov_coefficient_step_independent(model, sweep):
                                       scale=model.state_scale, h=s)[0] for s in (3e-3, 3e-2)]
     assert vals[0] == pytest.approx(vals[1], rel=1e-3)
     assert h.lyapunov == pytest.approx(vals[1], rel=1e-3)
+
+
+# ------------------------------------------------------------------ result protocol
+def test_gain_audit_result_protocol(plant, system, design):
+    """The printed gains miss the design poles (not ok); our own gains, audited the same
+    way, place them (ok)."""
+    audit = dy.audit_published(plant, system)
+    assert not audit.ok and audit.status == "misses-design-poles"
+    assert audit.status in audit.STATUSES
+    assert "misses the design poles" in audit.message
+    assert audit.to_dict()["ok"] is False
+    a, b = plant.design_model()
+    ours = d.audit_gains(a, b, design.gains, d.poles_from_pairs(system.control.poles))
+    assert ours.ok and ours.status == "places-design-poles" and ours.places_design_poles
+    assert "as printed" in ours.message and "places the design poles" in ours.message
+
+
+def test_equilibrium_result_protocol(model):
+    """Centre stable (ok), outer equilibria unstable; an eigenvalue on the imaginary axis
+    is "marginal"."""
+    eqs = dy.equilibria(model, 0.0)
+    c = eqs[0]
+    assert c.ok and c.status == "stable" and c.status in c.STATUSES
+    assert c.message.startswith("stable")
+    d0 = c.to_dict()
+    assert d0["ok"] is True and d0["stable"] is True and d0["n_unstable"] == 0
+    for e in eqs[1:]:
+        assert not e.ok and e.status == "unstable" and e.n_unstable >= 1
+        assert f"{e.n_unstable} eigenvalue(s) with positive real part" in e.message
+    m = dy.Equilibrium(c.state, np.array([-1.0 + 0j, 2j, -2j]), 0.0)
+    assert not m.ok and not m.stable and m.status == "marginal" and m.n_unstable == 0
+
+
+def test_limit_cycle_check_result_protocol(limit_cycle):
+    """ok for the simulated supercritical cycle; "no-cycle-predicted" and "off-prediction"
+    otherwise."""
+    chk = limit_cycle
+    assert chk.ok and chk.status == "stable-cycle" and chk.status in chk.STATUSES
+    assert "against the predicted" in chk.message
+    assert chk.to_dict()["stable_cycle"] is True
+    none = dy.LimitCycleCheck(chk.rpm, float("nan"), 1e-6, 1e-6, 1.0)
+    assert not none.ok and none.status == "no-cycle-predicted"
+    assert "no limit cycle predicted" in none.message
+    off = dy.LimitCycleCheck(chk.rpm, chk.predicted, 2 * chk.predicted, chk.predicted, 1.0)
+    assert not off.ok and off.status == "off-prediction" and "not within 25 %" in off.message

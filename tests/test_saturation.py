@@ -12,12 +12,12 @@ from magsus.inverse.saturation import (hard_slsqp, nsns_bias_law, saturation_ons
                                        saturation_onset_slsqp, trace_hard)
 from magsus.inverse.smooth_saturation import HorseshoePair, bh_linear, trace_smooth
 from magsus.actuators.stator import stator_flux_map
-from tests.reference import direct_published as pub
+from magsus.reference import meeker1996 as pub
 
 ACT = symmetric_radial_bearing(8)
 M8 = ACT.M()
 V8 = ACT.V()
-IO = pub.SYM8_BIAS * (-1.0) ** np.arange(8)
+IO = pub.SEC_9_2_BIAS * (-1.0) ** np.arange(8)
 FULL = stator_flux_map(V8, 1.0, 1.0)          # full back iron and journal (section 9.2)
 
 
@@ -52,7 +52,7 @@ def test_printed_0713_is_eq_8_21_rule():
     D = np.stack([np.cos(t := np.linspace(0, 2 * np.pi, 721)[:-1]), np.sin(t)], axis=1)
     p = trace_rays(M8, IO, D, [1.0])
     bmax = FULL.peak(p.currents[:, -1]).max()
-    assert abs(1 / bmax**2 - pub.SATURATION_FORCE_PRINTED) < 5e-4
+    assert abs(1 / bmax**2 - pub.SEC_9_2_SATURATION_FORCE) < 5e-4
 
 
 def test_bias_linearization_full_back_iron():
@@ -60,7 +60,7 @@ def test_bias_linearization_full_back_iron():
     W = nsns_bias_law(np.deg2rad(22.5 + 45 * np.arange(8)), V8)
     assert bias_residual(W, M8) < 1e-12
     cap = load_capacity(FULL, W)
-    assert abs(cap.f_max - pub.BIAS_LINEARIZATION_FULL_BACK_IRON) < 1e-9
+    assert abs(cap.f_max - pub.SEC_9_2_BIAS_LINEARIZATION_FORCE) < 1e-9
     assert abs(cap.zeta * np.sqrt(cap.f_max) - 0.5) < 1e-6 or cap.zeta > 0
 
 
@@ -78,7 +78,7 @@ def test_hard_reaches_full_load_everywhere(hard_paths):
     C, paths = hard_paths
     for hp in paths:
         assert hp.ok, hp.message
-        assert hp.s[-1] == pub.HARD_SATURATION_FORCE
+        assert hp.s[-1] == pub.SEC_9_4_HARD_SATURATION_FORCE
         assert np.nanmax(FULL.peak(hp.currents)) <= 1 + 1e-9
         assert np.nanmax(hp.residual) < 1e-9
         f = np.einsum("pa,jab,pb->pj", hp.currents, M8, hp.currents)
@@ -144,11 +144,11 @@ def horseshoe():
 def test_horseshoe_initial_state(horseshoe):
     """Section 9.3.1: i_o = 2.62 A, b1 = b2 = 0.403 T, h1 = h2 = 63.36 A/m within 0.5 %,
     in about 3 Newton-Raphson steps from the linear estimate."""
-    assert abs(horseshoe.bias_current - pub.HORSESHOE_BIAS_CURRENT) / 2.62 < 5e-3
+    assert abs(horseshoe.bias_current - pub.SEC_9_3_1_BIAS_CURRENT) / 2.62 < 5e-3
     b, h, it = horseshoe.bias_state(tol=1e-6)
-    assert abs(b - pub.HORSESHOE_B0) / pub.HORSESHOE_B0 < 5e-3
-    assert abs(h - pub.HORSESHOE_H0) / pub.HORSESHOE_H0 < 5e-3
-    assert it <= pub.HORSESHOE_NEWTON_STEPS + 1
+    assert abs(b - pub.SEC_9_3_1_B0) / pub.SEC_9_3_1_B0 < 5e-3
+    assert abs(h - pub.SEC_9_3_1_H0) / pub.SEC_9_3_1_H0 < 5e-3
+    assert it <= pub.SEC_9_3_1_NEWTON_STEPS + 1
 
 
 def test_horseshoe_continues_smoothly_to_400N(horseshoe):
@@ -158,7 +158,7 @@ def test_horseshoe_continues_smoothly_to_400N(horseshoe):
     checked on a fine grid across the sharp bend between 390 and 400 N)."""
     errs = []
     for n in (81, 161):          # fine grid over the sharp bend just below 400 N
-        fine = np.linspace(390.0, pub.HORSESHOE_F_MAX, n)
+        fine = np.linspace(390.0, pub.SEC_9_3_1_F_MAX, n)
         f = np.concatenate([np.linspace(0, 390.0, 14)[:-1], fine])
         p = trace_smooth(horseshoe, f)
         assert p.status == "ok", p.message
@@ -173,7 +173,7 @@ def test_horseshoe_continues_smoothly_to_400N(horseshoe):
     assert errs[1] < 0.4 * errs[0]
     # it saturates near 400 N: b1 close to b_sat
     assert 1.6 < p.y[-1, 2] < 1.7
-    f1 = np.linspace(0, pub.HORSESHOE_F_MAX, 81)
+    f1 = np.linspace(0, pub.SEC_9_3_1_F_MAX, 81)
     p1 = trace_smooth(horseshoe, f1)
     lin = trace_smooth(HorseshoePair(bh=bh_linear(5000.0)), f1)
     assert lin.status == "ok"
@@ -228,3 +228,24 @@ def test_saturating_bearing_silicon_iron():
         assert np.abs(P.flux(sp.y[-1])).max() < 1.0
         lin = trace_rays(M8, IO, [d], [1.0])
         assert FULL.peak(lin.currents[0, -1]) > 1.0
+
+
+def test_hard_and_smooth_paths_follow_the_result_protocol():
+    """HardPath and SmoothPath: ``ok``, ``status`` (one of STATUSES) and ``message``; a ray
+    pushed beyond the end of the feasible region ends "singular", not ok, saying where."""
+    C = FULL.unique_rows()
+    hp = trace_hard(M8, IO, C, [1, 0], np.linspace(0, 1, 11))
+    assert hp.ok and hp.status == "ok" and hp.status in hp.STATUSES
+    assert hp.message == "reached s = 1" and hp.to_dict()["ok"] is True
+    far = trace_hard(M8, IO, C, [1, 0], np.linspace(0, 3, 31))
+    assert not far.ok and far.status == "singular" and far.status in far.STATUSES
+    assert 1 < far.s_reached < 3
+    assert f"singular at |f| = {far.s_reached:.6g}" in far.message
+    assert far.to_dict()["ok"] is False and far.to_dict()["status"] == "singular"
+    sp = trace_smooth(HorseshoePair(), np.linspace(0, 400, 5), diagnostics=False)
+    assert sp.ok and sp.status == "ok" and sp.status in sp.STATUSES
+    assert sp.message == "reached |f| = 400" and sp.to_dict()["ok"] is True
+    # far beyond what the saturating horseshoes can pull: the KKT system becomes singular
+    sp = trace_smooth(HorseshoePair(), np.linspace(0, 3e5, 4), diagnostics=False)
+    assert not sp.ok and sp.status == "singular" and sp.status in sp.STATUSES
+    assert sp.message.startswith("Newton fails at |f| = ") and sp.to_dict()["ok"] is False

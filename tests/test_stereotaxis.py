@@ -354,10 +354,11 @@ def test_mixed_batch_rank_routes():
     D = np.array([c[1] for c in cases])
     F = np.array([c[2] for c in cases])
     bat = st.no_skid_batch(B, D, GAMMA, F, alpha_min=0.01)
-    assert list(bat.status) == [0, 1, 2, 1, 0]
+    assert list(bat.status) == [st.STATUS_OK, st.STATUS_SINGULAR, st.STATUS_NONE,
+                                st.STATUS_SINGULAR, st.STATUS_OK]
     for k in range(5):
         one = st.no_skid(B[k], D[k], GAMMA, F[k], alpha_min=0.01)
-        assert st.STATUSES[bat.status[k]] == one.status
+        assert bat.status[k] == one.status
         assert np.allclose(bat.currents[k], one.currents, rtol=1e-10, equal_nan=True)
         assert bat.alpha[k] == pytest.approx(one.alpha, rel=1e-10)
 
@@ -403,3 +404,21 @@ def test_symmetry_zero_alpha_is_exactly_zero(p, d):
     B, D = mw.dipole_matrices(mw.load_mss(), np.array(p) / 100)
     assert np.allclose(st.force_rows(D[0], -0.016 * f) @ s.currents, f, atol=1e-9)
     assert "field at the seed vanishes" in s.reason
+
+
+def test_skid_solution_follows_the_result_protocol():
+    """SkidSolution: status one of STATUSES, ok unless "no-aligned-solution", message =
+    reason; NoSkidBatch holds the status strings themselves (also in its JSON)."""
+    cases = [random_BD(30), rank5_case(4, 2.0), rank5_case(4, -0.5)]
+    want = [(st.STATUS_OK, True), (st.STATUS_SINGULAR, True), (st.STATUS_NONE, False)]
+    for (B, D, f), (status, ok) in zip(cases, want):
+        s = st.no_skid(B, D, GAMMA, f, alpha_min=0.01)
+        assert s.status == status and s.status in s.STATUSES and s.ok is ok
+        assert s.message == s.reason and s.message
+        d = s.to_dict()
+        assert d["status"] == status and d["reason"] == s.reason and d["ok"] is ok
+    bat = st.no_skid_batch(np.array([c[0] for c in cases]), np.array([c[1] for c in cases]),
+                           GAMMA, np.array([c[2] for c in cases]), alpha_min=0.01)
+    assert bat.status.dtype.kind == "U"
+    assert bat.to_dict()["status"] == [w[0] for w in want]
+    assert np.isinf(bat.cost[2]) and np.isfinite(bat.cost[:2]).all()

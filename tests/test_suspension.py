@@ -1,6 +1,6 @@
 """The planar-array suspension study against NASA TP-3229 (Groom & Britcher 1992).
 
-Published values are in tests/reference/lgmss_published.py (with their repairs); the
+Published values are in magsus.reference.tp3229 (with their repairs); the
 per-coil tables are the built-in systems. Tolerances (issue 2, "Acceptance"):
 equilibrium currents 0.0002 (I/Imax, eqs 59, 60, 62, 64); eigenvalues 0.1 % (Tables 1, 3,
 4, 6, 8, 10); eigenvector components 0.002; B_x-null currents 1 % (eqs 61, 63, 65);
@@ -12,16 +12,17 @@ import math
 
 import numpy as np
 import pytest
-from reference.lgmss_published import (BX_NULL, BXZ, EQ_CURRENTS, MODE_TABLE_CASE, MODES,
-                                       UNCONTROLLED)
 
+from magsus.reference.tp3229 import (BX_NULL_CURRENTS, EIGENVECTOR_UNREADABLE, EQ_52_BXZ,
+                                     EQUILIBRIUM_CURRENTS, MODE_TABLE_CASE, MODES,
+                                     UNCONTROLLED)
 from magsus.systems import planar_array as su
 from magsus.systems.planar_array.schema import load_lgmss
 
 SYSTEMS = {5: "lgmss-5coil", 6: "lgmss-6coil", 7: "lgmss-7coil", 8: "lgmss-8coil"}
 
-# components the extraction garbled beyond reading (see lgmss_published.MODES notes)
-UNREADABLE = {("table4", 1): {"V_x"}, ("table4", 4): {"Omega_z"}}
+# components the extraction garbled beyond reading (see the notes of tp3229.TABLE_4)
+UNREADABLE = EIGENVECTOR_UNREADABLE
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +39,8 @@ def geometry():
 @pytest.mark.parametrize("n", SYSTEMS)
 def test_equilibrium_currents_eqs_59_60_62_64(published, n):
     # eqs 59, 60, 62, 64 within 0.0002 I/Imax
-    np.testing.assert_allclose(published[n].equilibrium.currents, EQ_CURRENTS[n], atol=2e-4)
+    np.testing.assert_allclose(published[n].equilibrium.currents, EQUILIBRIUM_CURRENTS[n],
+                               atol=2e-4)
 
 
 @pytest.mark.parametrize("n", SYSTEMS)
@@ -46,7 +48,7 @@ def test_equilibrium_sets_eqs_51_52(published, n):
     u = published[n].uncontrolled
     for k in ("By", "Bz", "Bxx", "Bxy"):
         assert abs(u[k]) < 1e-12
-    assert u["Bxz"] == pytest.approx(BXZ, abs=1e-12)
+    assert u["Bxz"] == pytest.approx(EQ_52_BXZ, abs=1e-12)
 
 
 def test_method_direct_for_five_generalized_inverse_above(published):
@@ -66,7 +68,7 @@ def test_minimum_two_norm_is_minimal(published, n):
     i0 = r.equilibrium.currents
     for _ in range(20):
         other = i0 + rng.normal(size=null.shape[0]) @ null * 0.1
-        np.testing.assert_allclose(k @ other, su.required_fields(BXZ), atol=1e-12)
+        np.testing.assert_allclose(k @ other, su.required_fields(EQ_52_BXZ), atol=1e-12)
         assert np.linalg.norm(other) > np.linalg.norm(i0)
 
 
@@ -75,7 +77,7 @@ def test_min_inf_norm_solution(published, n):
     r = published[n]
     k = su.control_matrix(r.coefficients)
     inf = r.equilibrium.inf_norm
-    np.testing.assert_allclose(k @ inf.currents, su.required_fields(BXZ), atol=1e-9)
+    np.testing.assert_allclose(k @ inf.currents, su.required_fields(EQ_52_BXZ), atol=1e-9)
     assert inf.max_current <= inf.two_norm_max_current + 1e-9
     if n == 5:   # square K: the solution is unique
         assert inf.reduction == pytest.approx(0.0, abs=1e-9)
@@ -105,8 +107,8 @@ def test_weighting_and_eq_53(published):
     r = published[5]
     core = r.core
     a = r.a
-    assert a[4, 2] == pytest.approx(-BXZ * core.moment / core.mass, rel=1e-12)   # eq 53
-    assert a[0, 7] == pytest.approx(-BXZ * core.moment / core.inertia, rel=1e-12)
+    assert a[4, 2] == pytest.approx(-EQ_52_BXZ * core.moment / core.mass, rel=1e-12)   # eq 53
+    assert a[0, 7] == pytest.approx(-EQ_52_BXZ * core.moment / core.inertia, rel=1e-12)
     assert a[0, 2] == pytest.approx(-r.uncontrolled["Bx"] * core.moment / core.inertia)
     w = np.diag(su.weighting_matrix(core))
     assert w[0] == pytest.approx(2359.73 / 0.6, rel=1e-5)
@@ -183,7 +185,7 @@ def test_eigenvalue_pairs_and_stability_pattern(published):
 def test_table1_closed_form(published):
     # only Bxz: lambda^4 = (vM Bxz)^2 / (Ic mc)  (eqs 40, 53)
     core = published[5].core
-    lam4 = (core.moment * BXZ) ** 2 / (core.inertia * core.mass)
+    lam4 = (core.moment * EQ_52_BXZ) ** 2 / (core.inertia * core.mass)
     for m in published[5].modes_bxz_only:
         if abs(m.eigenvalue) > 1e-6:
             assert abs(m.eigenvalue) == pytest.approx(lam4 ** 0.25, rel=1e-12)
@@ -216,7 +218,7 @@ def test_rank_tests_can_fail(published):
 def test_bx_null_paper_style_eqs_61_63_65(published, n):
     bx = published[n].bx_null
     assert bx.currents is not None and bx.exact_rank == 6
-    want = np.array(BX_NULL[n])
+    want = np.array(BX_NULL_CURRENTS[n])
     np.testing.assert_allclose(bx.currents, want, rtol=1e-2, atol=1e-2 * np.max(np.abs(want)))
     assert bx.ill_conditioned and bx.condition_number > 300
     assert bx.max_current == pytest.approx(np.max(np.abs(want)), rel=1e-2)
@@ -265,8 +267,8 @@ def test_geometry_eigenvalues_within_2_percent(geometry, table):
 def test_geometry_currents_close_to_published(geometry, n):
     # the engine's coefficients are ~1-2 % above OPERA's, so the currents are ~1-2 % lower
     cur = geometry[n].equilibrium.currents
-    np.testing.assert_allclose(cur, EQ_CURRENTS[n], atol=0.025)
-    assert np.max(np.abs(cur)) < np.max(np.abs(EQ_CURRENTS[n]))
+    np.testing.assert_allclose(cur, EQUILIBRIUM_CURRENTS[n], atol=0.025)
+    assert np.max(np.abs(cur)) < np.max(np.abs(EQUILIBRIUM_CURRENTS[n]))
 
 
 @pytest.mark.parametrize("n", SYSTEMS)
@@ -275,7 +277,7 @@ def test_geometry_currents_are_a_cosine(geometry, n):
     # alpha = 2 Bxz / (N K_xz1) (sum of cos^2 = N/2)
     r = geometry[n]
     phi = r.coefficients.angles
-    alpha = 2 * BXZ / (n * r.coefficients["Bxz"][0])
+    alpha = 2 * EQ_52_BXZ / (n * r.coefficients["Bxz"][0])
     # (to the field engine's accuracy: its per-coil values agree with symmetry to ~1e-9)
     np.testing.assert_allclose(r.equilibrium.currents, alpha * np.cos(phi), atol=1e-7)
 
@@ -368,3 +370,38 @@ def test_geometry_coefficients_equal_engine_table(geometry):
         tab = coil_coefficients(su.coil_array(load_lgmss(SYSTEMS[n])))
         for k, v in r.coefficients.table().items():
             np.testing.assert_allclose(v, tab[k], rtol=1e-9, atol=1e-13)
+
+
+# ------------------------------------------------------------------ result protocol
+@pytest.mark.parametrize("n", SYSTEMS)
+def test_inf_norm_solution_result_protocol(published, n):
+    """The LP result follows ok/status/message; its JSON keeps the solver's text under
+    "status" (what `magsus lgmss --json` printed before) and the protocol status as
+    "outcome"."""
+    inf = published[n].equilibrium.inf_norm
+    assert inf.ok and inf.status == "optimal" and inf.status in inf.STATUSES
+    assert "Optimal" in inf.message
+    d = inf.to_dict()
+    assert d["status"] == inf.message and d["message"] == inf.message
+    assert d["outcome"] == "optimal" and d["ok"] is True
+    assert published[n].to_dict()["inf_norm"] == d
+
+
+def test_bx_null_result_protocol(published):
+    """Not ok for the printed 5-coil tables (rank 5 of 6); ok once the proportionality of
+    K_x and K_xz is broken (rank 6)."""
+    bx = published[5].bx_null
+    assert not bx.ok and bx.status == "not-independently-controllable"
+    assert bx.status in bx.STATUSES
+    assert "rank 5 of 6" in bx.message and "cannot be set independently" in bx.message
+    d = bx.to_dict()
+    assert d["ok"] is False and d["status"] == bx.status
+    assert d["verdict"] == "not independently controllable"
+    rng = np.random.default_rng(0)
+    base = su.published_coefficients(load_lgmss("lgmss-6coil"))
+    b = base.B + rng.normal(scale=0.01, size=base.B.shape)
+    full = su.bx_null(su.CoilCoefficients(b, base.G, base.T, "test", base.angles,
+                                          precision=1e-8))
+    assert full.ok and full.status == "independently-controllable"
+    assert "rank 6 of 6" in full.message and "can be set independently" in full.message
+    assert full.to_dict()["verdict"] == "independently controllable"

@@ -19,10 +19,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from magsus.reference.tp3229 import EQ_52_BXZ
 from magsus.systems import planar_array as su
 from magsus.systems.planar_array.schema import CoilsConfig, CoreConfig, LgmssSystem, load_lgmss
 
-BXZ = su.BXZ_EQUILIBRIUM
+BXZ = EQ_52_BXZ          # the printed 0.096 T/m, the default B_xz of the planar-array functions
 
 
 @lru_cache(maxsize=None)

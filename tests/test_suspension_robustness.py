@@ -23,6 +23,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from magsus.reference.tp3229 import TABLE_A1_CORE
 from magsus.systems import planar_array as su
 from magsus.cli import main
 from magsus.errors import ConfigError, InfeasibleError
@@ -84,7 +85,7 @@ def _toml(n: int, tmp_path, core_lines: dict[str, str], name: str = "custom"):
 def test_equilibrium_carries_the_weight_of_any_core(n, lm, lv, lmag, yaw):
     """Any core (mass, volume, magnetization x 10^[-1, 1]): vertical force = m_c g to 1e-6
     relative, no horizontal force or torque (eqs 11, 15, 51, 52), also the yaw sweep."""
-    a1 = su.TABLE_A1_CORE
+    a1 = TABLE_A1_CORE
     s = _with_core(n, mass=a1["mass"] * 10**lm, volume=a1["volume"] * 10**lv,
                    magnetization=a1["magnetization"] * 10**lmag)
     core = su.CoreParameters.from_system(s)

@@ -317,6 +317,11 @@ def validation_error(exc: ValidationError, source: str,
     return ConfigError(msg, source=source, key=key or None)
 
 
+COMMAND_OF_KIND = {"planar-array": "magsus lgmss", "radial-bearing": "magsus bearing",
+                   "stereotaxis-helmet": "magsus mss", "rotor": "magsus rotor"}
+"""The system kinds a file may declare (``kind = "..."``) and the command of each."""
+
+
 def wrong_kind(model: type[BaseModel], data: Any, source: str) -> ConfigError | None:
     """A ConfigError when ``data`` is evidently a description of another kind (e.g. a rotor
     file given to ``magsus lgmss``): required top-level keys are missing AND several keys
@@ -325,6 +330,14 @@ def wrong_kind(model: type[BaseModel], data: Any, source: str) -> ConfigError | 
     if not isinstance(data, dict):
         return None
     fields = model.model_fields
+    mine = fields["kind"].default if "kind" in fields else None
+    theirs = data.get("kind")
+    if isinstance(mine, str) and isinstance(theirs, str) and theirs != mine \
+            and theirs in COMMAND_OF_KIND:
+        what = getattr(model, "toml_kind", None) or mine
+        return ConfigError(f"this file describes a {theirs} (kind = {theirs!r}), not a "
+                           f"{what}: use {COMMAND_OF_KIND[theirs]}", source=source,
+                           key="kind")
     missing = [n for n, f in fields.items() if f.is_required() and n not in data]
     unknown = [k for k in data if k not in fields]
     if not missing or not unknown or len(missing) + len(unknown) < 3:

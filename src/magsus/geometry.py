@@ -26,6 +26,7 @@ from typing import Iterable, Iterator
 import numpy as np
 
 from magsus.errors import ConfigError
+from magsus.results import Serializable
 
 __all__ = ["Coil", "CoilArray", "planar_array"]
 
@@ -53,7 +54,7 @@ def _positive(value, name: str) -> float:
 
 
 @dataclass(frozen=True)
-class Coil:
+class Coil(Serializable):
     """A thick air-core solenoid with a uniform winding current density.
 
     Parameters
@@ -143,14 +144,9 @@ class Coil:
         """Radius of the smallest sphere about :attr:`position` enclosing the winding, m."""
         return math.hypot(self.outer_radius, 0.5 * self.height)
 
-    def to_dict(self) -> dict:
-        return {"inner_radius": self.inner_radius, "outer_radius": self.outer_radius,
-                "height": self.height, "position": list(self.position),
-                "axis": list(self.axis), "ampere_turns_max": self.ampere_turns_max}
-
 
 @dataclass(frozen=True)
-class CoilArray:
+class CoilArray(Serializable):
     """An ordered, immutable collection of coils (coil n of the paper is ``coils[n-1]``)."""
 
     coils: tuple[Coil, ...]
@@ -177,9 +173,6 @@ class CoilArray:
     def ampere_turns_max(self) -> np.ndarray:
         """Maximum ampere-turns of each coil, A, shape (ncoil,)."""
         return np.array([c.ampere_turns_max for c in self.coils])
-
-    def to_dict(self) -> dict:
-        return {"coils": [c.to_dict() for c in self.coils]}
 
 
 def as_coil_tuple(coils: Coil | CoilArray | Iterable[Coil]) -> tuple[Coil, ...]:

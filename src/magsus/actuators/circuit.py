@@ -24,17 +24,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.actuators.quadratic import QuadraticActuator, _readonly
 from magsus.constants import MU0
 from magsus.errors import ConfigError
+from magsus.results import Serializable
 
 
 @dataclass(frozen=True, eq=False)
-class ReluctanceActuator:
+class ReluctanceActuator(Serializable):
     """A magnetic-circuit actuator with one air gap per pole.
 
     Parameters
@@ -209,12 +209,6 @@ class ReluctanceActuator:
         u = unit or ("1 (non-dimensional)" if self.mu0 == 1.0 else "N/A^2")
         return QuadraticActuator(self.M(x), self.directions,
                                  tuple(f"coil {j + 1}" for j in range(self.n)), u)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "area": self.area.tolist(), "turns": self.turns.tolist(),
-                "gap": self.gap.tolist(), "gap_gradient": self.gap_gradient.tolist(),
-                "directions": list(self.directions), "mu0": self.mu0,
-                "angles_deg": list(self.angles_deg) if self.angles_deg else None}
 
 
 def _loop_matrix(d: np.ndarray) -> np.ndarray:

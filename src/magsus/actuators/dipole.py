@@ -37,6 +37,7 @@ import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.actuators.quadratic import QuadraticActuator, _readonly, symmetrize
+from magsus.results import Serializable
 
 
 # --------------------------------------------------------------------------------------
@@ -140,7 +141,7 @@ def transformed_current(i: np.ndarray, B: np.ndarray, gamma: float) -> np.ndarra
 
 
 @dataclass(frozen=True, eq=False)
-class DipoleActuator:
+class DipoleActuator(Serializable):
     """A point dipole of moment ``moment`` at one position in the field of n coils.
 
     Parameters
@@ -160,6 +161,9 @@ class DipoleActuator:
     D: np.ndarray
     moment: float = 1.0
     dD: np.ndarray | None = None
+
+    _json_exclude = ("dD",)
+    _json_extra = ("M",)
 
     def __post_init__(self) -> None:
         B = np.asarray(self.B, dtype=float)
@@ -278,7 +282,3 @@ class DipoleActuator:
         t1 = np.einsum("qia,jib->qjab", self.D, self.D)
         t2 = np.einsum("ia,jqib->qjab", self.B, self.dD)
         return symmetrize(t1 + t2)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"B": self.B.tolist(), "D": self.D.tolist(), "moment": self.moment,
-                "M": self.M.tolist()}

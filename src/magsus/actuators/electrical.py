@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.results import Serializable
 
 
 def inductance_matrix(actuator: Any, x: np.ndarray | None = None) -> np.ndarray:
@@ -55,7 +56,7 @@ def slew_rate_realizable(di_dt: np.ndarray, L: np.ndarray, v_o: float) -> np.nda
 
 
 @dataclass(frozen=True)
-class BiasMagnitude:
+class BiasMagnitude(Serializable):
     """Minimum bias magnitude (eq. 9.11) and the numbers behind it.
 
     Attributes
@@ -76,9 +77,6 @@ class BiasMagnitude:
     c_as_printed: float
     sigma_min_H: float
     sigma_max_L: float
-
-    def to_dict(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
 def minimum_bias_magnitude(M: np.ndarray, i_o: np.ndarray, L: np.ndarray, v_o: float,

@@ -14,11 +14,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.errors import ConfigError
+from magsus.results import Serializable
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -34,7 +34,7 @@ def symmetrize(M: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class QuadraticActuator:
+class QuadraticActuator(Serializable):
     """k force (or torque) directions f_j = i' M_j i over n currents.
 
     Parameters
@@ -184,10 +184,6 @@ class QuadraticActuator:
         return QuadraticActuator(np.einsum("jl,lab->jab", T, self.M),
                                  tuple(directions) if directions else (), self.currents,
                                  self.unit)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"M": self.M.tolist(), "directions": list(self.directions),
-                "currents": list(self.currents), "unit": self.unit}
 
 
 # ------------------------------------------------------------------- helpers

@@ -24,11 +24,11 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.errors import ConfigError
+from magsus.results import Serializable
 
 __all__ = ["StatorFluxMap", "section_flux_matrix", "stator_flux_map"]
 
@@ -93,7 +93,7 @@ def section_flux_matrix(n: int, section_width: float | Sequence[float] = 0.5,
 
 
 @dataclass(frozen=True)
-class StatorFluxMap:
+class StatorFluxMap(Serializable):
     """Flux densities in every pole leg, back-iron and journal section (eq. 8.16).
 
     Attributes
@@ -146,10 +146,6 @@ class StatorFluxMap:
                 continue
             keep.append(r)
         return np.array(keep)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"Vs": self.Vs.tolist(), "labels": list(self.labels),
-                "back_iron_width": self.back_iron_width, "journal_width": self.journal_width}
 
 
 def stator_flux_map(V: np.ndarray, back_iron_width: float | Sequence[float] = 0.5,

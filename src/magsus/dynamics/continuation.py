@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
+from magsus.results import Result, Serializable
+
 Field = Callable[[np.ndarray, float], np.ndarray]
 
 
@@ -55,17 +57,44 @@ def param_derivative(f: Field, x, p: float, dp: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class NewtonResult:
-    """Outcome of a Newton solve: ``x``, whether it converged and the iterations used."""
+class NewtonResult(Result):
+    """Outcome of a Newton solve: ``x``, whether it converged and the iterations used.
+
+    Attributes
+    ----------
+    x : numpy.ndarray
+        Last iterate.
+    converged : bool
+        Whether the scaled Newton step fell below the tolerance.
+    iterations : int
+    residual : float
+        ``|f(x, p)|`` at the last iterate.
+    status : str
+        One of :attr:`STATUSES`: "converged" (``converged``) or "not-converged".
+    message : str
+        The outcome, iterations and residual in a sentence.
+    """
+
+    STATUSES = {"converged": "the scaled Newton step fell below the tolerance",
+                "not-converged": "no convergence (singular Jacobian, non-finite iterate or "
+                                 "iteration limit)"}
+    OK = frozenset({"converged"})
 
     x: np.ndarray
     converged: bool
     iterations: int
     residual: float
 
-    def to_dict(self) -> dict:
-        return {"x": self.x, "converged": self.converged, "iterations": self.iterations,
-                "residual": self.residual}
+    @property
+    def status(self) -> str:
+        """The status from ``converged``: "converged" or "not-converged"."""
+        return "converged" if self.converged else "not-converged"
+
+    @property
+    def message(self) -> str:
+        """The outcome in a sentence."""
+        what = "converged" if self.converged else "did not converge"
+        return f"Newton {what} in {self.iterations} iterations (|f| = {self.residual:.3g})"
 
 
 def solve_equilibrium(f: Field, x0, p: float, jac: Callable | None = None, scale=None,
@@ -104,7 +133,7 @@ def hopf_test(eigenvalues: np.ndarray, imag_tol: float = 1e-6) -> float:
 
 
 @dataclass(frozen=True)
-class Bifurcation:
+class Bifurcation(Serializable):
     """A located fold or Hopf point.
 
     Attributes
@@ -129,20 +158,17 @@ class Bifurcation:
     lyapunov: float | None = None
     eigenvalues: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
+    _json_extra = ("criticality",)
+
     @property
     def criticality(self) -> str:
         if self.kind != "hopf" or self.lyapunov is None:
             return ""
         return "supercritical" if self.lyapunov < 0 else "subcritical"
 
-    def to_dict(self) -> dict:
-        return {"kind": self.kind, "p": self.p, "x": self.x, "frequency": self.frequency,
-                "lyapunov": self.lyapunov, "criticality": self.criticality,
-                "eigenvalues": self.eigenvalues}
-
 
 @dataclass(frozen=True)
-class Branch:
+class Branch(Result):
     """A branch of equilibria from pseudo-arclength continuation.
 
     Attributes
@@ -154,7 +180,24 @@ class Branch:
         Parameter component of the unit tangent (changes sign at folds).
     bifurcations : tuple of Bifurcation
     stop_reason : str
+        Why the continuation stopped: "parameter bound", "left domain", "max_steps" or
+        "step size underflow".
+    status : str
+        One of :attr:`STATUSES`, from ``stop_reason``: "parameter-bound", "left-domain",
+        "max-steps" or "step-underflow"; ``ok`` is True for the first two (the branch was
+        followed to the end of the range or of the domain asked for).
+    message : str
+        The stop reason in a sentence.
     """
+
+    STATUSES = {"parameter-bound": "the branch reached the end of the parameter range",
+                "left-domain": "the branch left the admissible domain (``inside`` false)",
+                "max-steps": "the step limit was reached before the end of the range",
+                "step-underflow": "the corrector failed down to the smallest step"}
+    OK = frozenset({"parameter-bound", "left-domain"})
+    _json_extra = ("stable",)
+    _STOP = {"parameter bound": "parameter-bound", "left domain": "left-domain",
+             "max_steps": "max-steps", "step size underflow": "step-underflow"}
 
     x: np.ndarray
     p: np.ndarray
@@ -167,11 +210,17 @@ class Branch:
     def stable(self) -> np.ndarray:
         return np.max(self.eigenvalues.real, axis=1) < 0
 
-    def to_dict(self) -> dict:
-        return {"x": self.x, "p": self.p, "eigenvalues": self.eigenvalues,
-                "stable": self.stable, "tangent_p": self.tangent_p,
-                "bifurcations": [b.to_dict() for b in self.bifurcations],
-                "stop_reason": self.stop_reason}
+    @property
+    def status(self) -> str:
+        """The status from ``stop_reason`` (:attr:`STATUSES`)."""
+        return self._STOP.get(self.stop_reason, self.stop_reason)
+
+    @property
+    def message(self) -> str:
+        """Why the continuation stopped, and where."""
+        what = self.STATUSES.get(self.status, self.stop_reason)
+        return (f"{what} (stop reason: {self.stop_reason}; {len(self.p)} points, last "
+                f"p = {float(self.p[-1]):.6g})" if len(self.p) else what)
 
 
 class _Arclength:

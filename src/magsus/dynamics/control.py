@@ -12,9 +12,11 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from magsus.results import Result
+
 
 @dataclass(frozen=True)
-class RankResult:
+class RankResult(Result):
     """Numerical rank of a matrix and how it was decided.
 
     Attributes
@@ -27,7 +29,16 @@ class RankResult:
         Absolute threshold on the singular values.
     singular_values : numpy.ndarray
         All singular values, descending.
+    status : str
+        One of :attr:`STATUSES`: "full-rank" (``is_full``) or "rank-deficient".
+    message : str
+        The rank, the rank needed and the tolerance, in words.
     """
+
+    STATUSES = {"full-rank": "the rank equals the number of states",
+                "rank-deficient": "the rank is below the number of states"}
+    OK = frozenset({"full-rank"})
+    _json_extra = ("is_full",)
 
     rank: int
     full: int
@@ -38,10 +49,16 @@ class RankResult:
     def is_full(self) -> bool:
         return self.rank == self.full
 
-    def to_dict(self) -> dict:
-        return {"rank": self.rank, "full": self.full, "tol": self.tol,
-                "is_full": self.is_full,
-                "singular_values": self.singular_values.tolist()}
+    @property
+    def status(self) -> str:
+        """The status from ``is_full``: "full-rank" or "rank-deficient"."""
+        return "full-rank" if self.is_full else "rank-deficient"
+
+    @property
+    def message(self) -> str:
+        """The rank found and needed, and the singular-value threshold."""
+        return (f"rank {self.rank} of {self.full} needed (singular values above "
+                f"{self.tol:.3g} count as nonzero)")
 
 
 def numerical_rank(mat: np.ndarray, full: int, rtol: float | None = None) -> RankResult:

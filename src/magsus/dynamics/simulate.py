@@ -15,10 +15,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from magsus.parallel import map_tasks
+from magsus.results import Result, Serializable
 
 
 @dataclass(frozen=True)
-class Transient:
+class Transient(Result):
     """One simulated transient.
 
     Attributes
@@ -31,15 +32,39 @@ class Transient:
         ``"converged"``, ``"diverged"`` (left the region), ``"undecided"`` (ran to the end)
         or ``"integrator failed (...)"`` (solve_ivp stopped; its message in brackets).
     nfev : int
+    status : str
+        One of :attr:`STATUSES`: the ``outcome``, with "integrator-failed" for
+        "integrator failed (...)"; ``ok`` is True for "converged".
+    message : str
+        The outcome in a sentence.
     """
+
+    STATUSES = {"converged": "the state reached the target equilibrium",
+                "diverged": "the state left the admissible region",
+                "undecided": "the run reached its end time without either event",
+                "integrator-failed": "solve_ivp stopped (not a statement about the physics)"}
+    OK = frozenset({"converged"})
 
     t: np.ndarray
     x: np.ndarray
     outcome: str
     nfev: int
 
-    def to_dict(self) -> dict:
-        return {"t": self.t, "x": self.x, "outcome": self.outcome, "nfev": self.nfev}
+    @property
+    def status(self) -> str:
+        """The status from ``outcome`` (:attr:`STATUSES`)."""
+        if self.outcome.startswith("integrator failed"):
+            return "integrator-failed"
+        return self.outcome
+
+    @property
+    def message(self) -> str:
+        """What the run ended in, in a sentence."""
+        end = f"{float(self.t[-1]):.6g}" if np.size(self.t) else "0"
+        if self.status == "integrator-failed":
+            return f"the integrator stopped at t = {end}: {self.outcome}"
+        what = self.STATUSES.get(self.status, self.outcome)
+        return f"{what} (t = {end}, {self.nfev} evaluations)"
 
 
 def simulate(f: Callable, x0, t_end: float, p: float = 0.0, *, jac: Callable | None = None,
@@ -149,7 +174,7 @@ def cycle_amplitude(t: np.ndarray, x: np.ndarray, component: int, t_from: float)
 
 
 @dataclass(frozen=True)
-class BasinGrid:
+class BasinGrid(Serializable):
     """Domain of convergence over a 2-D grid of initial conditions.
 
     Attributes
@@ -163,13 +188,11 @@ class BasinGrid:
     v: np.ndarray
     outcome: np.ndarray
 
+    _json_extra = ("converged_fraction",)
+
     @property
     def converged_fraction(self) -> float:
         return float(np.mean(self.outcome == "converged"))
-
-    def to_dict(self) -> dict:
-        return {"u": self.u, "v": self.v, "outcome": self.outcome.tolist(),
-                "converged_fraction": self.converged_fraction}
 
 
 def basin_grid(task: Callable[[tuple[float, float]], str], u: Sequence[float],

@@ -12,6 +12,7 @@ import numpy as np
 from magsus.constants import MU0
 from magsus.errors import ConfigError
 from magsus.geometry import Coil
+from magsus.results import Serializable
 
 #: The 15 per-coil field names of NASA TP-3229 Tables A2-A5 and their tensor indices.
 #: ``B_ij = dB_i/dx_j``; ``B_(ij)k = d2B_i/dx_j dx_k`` (Bxyx = d2Bx/dy dx, ...).
@@ -24,7 +25,7 @@ FIELD_NAMES: dict[str, tuple[int, ...]] = {
 
 
 @dataclass(frozen=True)
-class FieldTensors:
+class FieldTensors(Serializable):
     """Per-coil field, gradient and second gradient per ampere-turn at a set of points.
 
     Attributes
@@ -58,18 +59,9 @@ class FieldTensors:
     method: np.ndarray | None = None
     order: int = 2
 
-    def to_dict(self) -> dict:
-        def lst(a):
-            return None if a is None else a.tolist()
-
-        return {"B": lst(self.B), "grad": lst(self.grad), "hess": lst(self.hess),
-                "grad_error": lst(self.grad_error), "hess_error": lst(self.hess_error),
-                "harmonic": lst(self.harmonic), "method": lst(self.method),
-                "order": self.order}
-
 
 @dataclass(frozen=True)
-class FieldMap:
+class FieldMap(Serializable):
     """Total field and gradient of an array at many points for given coil currents.
 
     Attributes
@@ -88,10 +80,6 @@ class FieldMap:
     currents: np.ndarray
     B: np.ndarray
     grad: np.ndarray
-
-    def to_dict(self) -> dict:
-        return {"points": self.points.tolist(), "currents": self.currents.tolist(),
-                "B": self.B.tolist(), "grad": self.grad.tolist()}
 
 
 def _as_points(points) -> np.ndarray:

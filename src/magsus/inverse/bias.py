@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.results import Result, Serializable
 
 
 def M_hat(k: int) -> np.ndarray:
@@ -51,7 +52,7 @@ def bias_residual(W: np.ndarray, M: np.ndarray) -> float:
 
 
 @dataclass(frozen=True, eq=False)
-class BiasLinearization:
+class BiasLinearization(Result):
     """A bias-linearization matrix W and how it was found.
 
     Attributes
@@ -67,9 +68,17 @@ class BiasLinearization:
         Newton iterations (or optimizer evaluations) used.
     converged : bool
         Whether the residual reached the requested tolerance.
+    status : str
+        One of :attr:`STATUSES`: "converged" (``converged`` True) or "not-converged".
     message : str
         What happened.
     """
+
+    STATUSES = {"converged": "the residual max |W'M_jW - M_hat_j| reached the tolerance",
+                "not-converged": "the residual stayed above the tolerance (W is not a bias "
+                                 "linearization to that accuracy)"}
+    OK = frozenset({"converged"})
+    _json_exclude = ("extra",)
 
     W: np.ndarray
     residual: float
@@ -80,6 +89,11 @@ class BiasLinearization:
     extra: dict[str, Any] = field(default_factory=dict, compare=False)
 
     @property
+    def status(self) -> str:
+        """The status from ``converged``: "converged" or "not-converged"."""
+        return "converged" if self.converged else "not-converged"
+
+    @property
     def bias_vector(self) -> np.ndarray:
         """First column of W: coil currents per unit bias current (eq. 8.8)."""
         return self.W[:, 0].copy()
@@ -88,14 +102,9 @@ class BiasLinearization:
         """The current law i = W [i_o; f/i_o] (eq. 6.12)."""
         return CurrentLaw(self.W)
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"W": self.W.tolist(), "residual": self.residual, "method": self.method,
-                "iterations": self.iterations, "converged": self.converged,
-                "message": self.message}
-
 
 @dataclass(frozen=True, eq=False)
-class CurrentLaw:
+class CurrentLaw(Serializable):
     """i = W [i_o; f_1/i_o; ...; f_k/i_o] (Meeker 1996 eq. 6.12), vectorized over forces.
 
     Parameters
@@ -117,9 +126,6 @@ class CurrentLaw:
         if f.shape[-1:] != (k,):
             raise ConfigError(f"forces must have last dimension k = {k}; got {f.shape}")
         return i_o * self.W[:, 0] + (f / i_o) @ self.W[:, 1:].T
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"W": self.W.tolist()}
 
 
 def change_frame(W: np.ndarray, T: np.ndarray) -> np.ndarray:
@@ -413,7 +419,7 @@ def antisymmetric_A(M: np.ndarray, P: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class IsotropicDecomposition:
+class IsotropicDecomposition(Serializable):
     """M_j + A_j = B' D_j for a common totally isotropic space P (eqs. 6.28, 6.33-6.36).
 
     Attributes
@@ -431,6 +437,8 @@ class IsotropicDecomposition:
     B: np.ndarray
     D: np.ndarray
 
+    _json_exclude = ("G",)
+
     def G_of_q(self, q: np.ndarray, failed: Sequence[int] = ()) -> np.ndarray:
         """G[q] = [B; q'D_1; ...; q'D_k] (eq. 6.30) plus rows e_c' for failed coils (8.1.1)."""
         q = np.atleast_1d(np.asarray(q, dtype=float))
@@ -441,10 +449,6 @@ class IsotropicDecomposition:
         if len(failed):
             rows.append(np.eye(n)[list(failed)])
         return np.vstack(rows)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"P": self.P.tolist(), "A": self.A.tolist(), "B": self.B.tolist(),
-                "D": self.D.tolist()}
 
 
 def isotropic_decomposition(M: np.ndarray, P: np.ndarray, rtol: float = 1e-10

@@ -20,11 +20,11 @@ in SI pass ``b_sat`` in T and V_s in T/A, and f_max comes out in N.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.results import Serializable
 
 __all__ = ["LoadCapacity", "flux_coefficients", "peak_flux", "optimal_bias_ratio",
            "rule_search", "load_capacity", "load_capacity_vs_direction", "normalize_bias",
@@ -188,7 +188,7 @@ def normalize_bias(W: np.ndarray, zeta: float | np.ndarray,
 
 
 @dataclass(frozen=True)
-class LoadCapacity:
+class LoadCapacity(Serializable):
     """Load capacity of one bias linearization (eqs. 8.21-8.23).
 
     Attributes
@@ -211,11 +211,6 @@ class LoadCapacity:
     zeta: float
     critical_sections: tuple[int, ...]
     W_normalized: np.ndarray
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"f_max": self.f_max, "b_max": self.b_max, "zeta": self.zeta,
-                "critical_sections": list(self.critical_sections),
-                "W_normalized": np.asarray(self.W_normalized).tolist()}
 
 
 def load_capacity(stator, W: np.ndarray, b_sat: float = 1.0) -> LoadCapacity:

@@ -27,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.results import Serializable
 
 __all__ = [
     "DirectPath",
@@ -202,7 +203,7 @@ def reduced_curvature(M, Q, i, lam) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class DirectPath:
+class DirectPath(Serializable):
     """Direct-optimal currents along rays ``f = s d`` (Meeker 1996, eq 7.6, eq 7.8).
 
     Attributes
@@ -220,12 +221,23 @@ class DirectPath:
     min_singular : (m, p) array
         Smallest singular value of the KKT matrix of eq 7.6 (near 0: singular).
     status : tuple of str
-        Per ray: ``"ok"`` or ``"singular"`` (KKT matrix singular / Newton failed).
+        Per ray, one of :attr:`STATUSES`: ``"ok"`` or ``"singular"`` (KKT matrix singular /
+        Newton failed).
     message : tuple of str
         Per ray: a human-readable explanation (where and why a ray stopped).
     n_steps : int
         Accepted continuation steps (shared by all rays).
+    ok : bool
+        True when every ray reached the last requested force (in the JSON too).
+
+    A batch of rays: ``status`` and ``message`` hold one entry per ray (not the single
+    ``status``/``message`` of :class:`magsus.results.Result`); ``ok`` is the batch's verdict.
     """
+
+    STATUSES = {"ok": "the ray reached the last requested force",
+                "singular": "the KKT matrix of eq 7.6 became singular or the Newton "
+                            "correction failed: the ray stopped there"}
+    _json_extra = ("ok",)
 
     directions: np.ndarray
     s: np.ndarray
@@ -247,14 +259,6 @@ class DirectPath:
     def forces(self) -> np.ndarray:
         """Commanded forces ``s d``, shape ``(m, p, k)``."""
         return self.s[None, :, None] * self.directions[:, None, :]
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "directions": self.directions, "s": self.s, "currents": self.currents,
-            "multipliers": self.multipliers, "residual": self.residual,
-            "min_singular": self.min_singular, "status": list(self.status),
-            "message": list(self.message), "n_steps": self.n_steps, "info": self.info,
-        }
 
 
 def _newton(M, i_o, Q, x, f, n, tol, max_iter):

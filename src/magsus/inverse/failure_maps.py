@@ -14,18 +14,18 @@ from __future__ import annotations
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.errors import ConfigError
+from magsus.results import Serializable
 
 __all__ = ["SymmetryOp", "symmetry_group", "map_string", "parse_active", "parse_failed",
            "enumerate_failure_maps", "canonical_map", "UniqueMap", "unique_failure_maps"]
 
 
 @dataclass(frozen=True)
-class SymmetryOp:
+class SymmetryOp(Serializable):
     """A symmetry of the bearing: coil j -> coil perm[j], forces f -> T f.
 
     Currents i' = P i (i'[perm[j]] = i[j]) produce the force T f(i): P'M_lP = sum_m T_lm M_m.
@@ -55,9 +55,6 @@ class SymmetryOp:
         D = np.eye(3)
         D[1:, 1:] = np.asarray(self.T).T
         return self.matrix @ np.asarray(W, dtype=float) @ D
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"perm": list(self.perm), "T": [list(r) for r in self.T], "label": self.label}
 
 
 def _rot(phi: float) -> np.ndarray:
@@ -187,11 +184,13 @@ def canonical_map(active: Sequence[bool], group: Sequence[SymmetryOp]
 
 
 @dataclass(frozen=True)
-class UniqueMap:
+class UniqueMap(Serializable):
     """One unique failure map and the maps it stands for."""
 
     active: tuple[bool, ...]
     orbit: tuple[tuple[tuple[bool, ...], SymmetryOp], ...]
+
+    _json_extra = ("string", "n_failed")
 
     @property
     def string(self) -> str:

@@ -45,6 +45,7 @@ import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.parallel import single_threaded_blas
+from magsus.results import Serializable
 from magsus.actuators.stator import StatorFluxMap
 from magsus.inverse.capacity import (_min_over_zeta, load_capacity, load_capacity_vs_direction,
                        optimal_bias_ratio)
@@ -56,14 +57,10 @@ __all__ = [
     "FaultModel", "SymmetryOp", "symmetry_group",
     "map_string", "parse_active", "parse_failed", "enumerate_failure_maps", "canonical_map",
     "UniqueMap", "unique_failure_maps", "SearchOptions", "FaultSolution", "optimize_W",
-    "map_solution", "force_error", "FaultCatalogue", "solve_catalogue", "PUBLISHED_CASES",
+    "map_solution", "force_error", "FaultCatalogue", "solve_catalogue",
     "PositionCorrection", "position_correction", "load_capacity_polar",
     "minimize_ring_current", "unique_orbit_ops",
 ]
-
-#: The 11 unique failure maps of the symmetric 8-pole bearing (App. A.1), "1" = active coil.
-PUBLISHED_CASES = ("11111111", "01111111", "00111111", "01011111", "01101111", "01110111",
-                   "00011111", "00101111", "00110111", "01010111", "01011011")
 
 _PAIRS = np.array([(a, b) for a in range(3) for b in range(a, 3)])
 _MHAT = np.zeros((2, 3, 3))
@@ -106,7 +103,7 @@ class FaultModel(Protocol):
 
 # ======================================================================== optimizer
 @dataclass(frozen=True)
-class SearchOptions:
+class SearchOptions(Serializable):
     """Effort of :func:`optimize_W`.
 
     Attributes
@@ -157,12 +154,9 @@ class SearchOptions:
         if self.newton_starts == 0 and self.analytic_starts == 0:
             raise ConfigError("SearchOptions needs Newton or analytic starts")
 
-    def to_dict(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
-
 
 @dataclass(frozen=True)
-class FaultSolution:
+class FaultSolution(Serializable):
     """Best bias linearization found for one failure map.
 
     Attributes
@@ -202,17 +196,11 @@ class FaultSolution:
     seconds: float = 0.0
     critical_sections: tuple[str, ...] = ()
 
+    _json_extra = ("n_local_optima",)
+
     @property
     def n_local_optima(self) -> int:
         return len(self.local_optima)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"active": self.active, "f_max": self.f_max, "W": self.W.tolist(),
-                "residual": self.residual, "zeta": self.zeta,
-                "local_optima": list(self.local_optima),
-                "n_local_optima": self.n_local_optima, "polished": self.polished,
-                "best_origin": self.best_origin, "seconds": self.seconds,
-                "critical_sections": list(self.critical_sections)}
 
 
 # ---------------------------------------------------------------- problem pieces
@@ -659,7 +647,7 @@ def force_error(model: FaultModel, W: np.ndarray, n_dir: int = 16,
 
 # ======================================================================= catalogue
 @dataclass(frozen=True)
-class FaultCatalogue:
+class FaultCatalogue(Serializable):
     """Every failure map with 0..max_failed failed coils, solved via symmetry.
 
     Attributes
@@ -704,13 +692,13 @@ class FaultCatalogue:
         raise KeyError(active)
 
     def to_dict(self) -> dict[str, Any]:
+        """The fields as JSON values; each unique solution with its relative load capacity
+        (which needs the catalogue's reference, so it is not a field of the solution)."""
+        out = super().to_dict()
         ok = self.reference_f_max is not None
-        return {"unique": [dict(s.to_dict(),
-                                relative_load_capacity=self.relative(s) if ok else None)
-                           for s in self.unique],
-                "maps": list(self.maps), "infeasible": list(self.infeasible),
-                "reference_f_max": self.reference_f_max, "seconds": self.seconds,
-                "options": self.options.to_dict()}
+        out["unique"] = [dict(s.to_dict(), relative_load_capacity=self.relative(s) if ok
+                              else None) for s in self.unique]
+        return out
 
 
 def solve_catalogue(model: FaultModel, max_failed: int = 3,
@@ -854,7 +842,7 @@ def load_capacity_polar(model: FaultModel, sol: FaultSolution, n_theta: int = 36
 
 # ============================================================ W versus rotor position
 @dataclass(frozen=True)
-class PositionCorrection:
+class PositionCorrection(Serializable):
     """dW/dx, dW/dy at the centred rotor (Meeker 1996 section 8.6, eqs. 8.28-8.30).
 
     Attributes
@@ -869,6 +857,19 @@ class PositionCorrection:
     W: np.ndarray
     dW: np.ndarray
     residual: float
+
+    _json_exclude = ("dW",)
+    _json_extra = ("dW_dx", "dW_dy")
+
+    @property
+    def dW_dx(self) -> np.ndarray:
+        """dW/dx = ``dW[0]``."""
+        return self.dW[0]
+
+    @property
+    def dW_dy(self) -> np.ndarray:
+        """dW/dy = ``dW[1]``."""
+        return self.dW[1]
 
     def current(self, f: np.ndarray, x: np.ndarray, i_o: float = 1.0) -> np.ndarray:
         """i = (W + x dW/dx + y dW/dy)[i_o; f/i_o] (eq. 8.30), vectorized.
@@ -889,10 +890,6 @@ class PositionCorrection:
                             np.broadcast_to(f, np.broadcast_shapes(f.shape, x.shape)) / i_o],
                            axis=-1)
         return np.einsum("...ak,...k->...a", Wx, u)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"W": self.W.tolist(), "dW_dx": self.dW[0].tolist(),
-                "dW_dy": self.dW[1].tolist(), "residual": self.residual}
 
 
 def position_correction(model: FaultModel, W: np.ndarray, active: Sequence[bool] | None = None

@@ -30,12 +30,13 @@ import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.direct import _as_problem, _check_bias, trace_rays
+from magsus.results import Serializable
 
 __all__ = ["ForceTable", "build_table", "table_error"]
 
 
 @dataclass(frozen=True)
-class ForceTable:
+class ForceTable(Serializable):
     """Tabulated force -> current map on a polar (k = 2) or spherical (k = 3) grid.
 
     Attributes
@@ -59,6 +60,10 @@ class ForceTable:
     bias: np.ndarray
     error: dict[str, Any] = field(default_factory=dict)
     saturation: str = "none"
+
+    # the JSON summarises the grid (sizes) instead of holding the tabulated currents
+    _json_exclude = ("s", "angles", "currents")
+    _json_extra = ("k", "s_max", "n_s", "n_angles")
 
     def __post_init__(self):
         k = len(self.angles) + 1
@@ -92,6 +97,16 @@ class ForceTable:
     @property
     def s_max(self) -> float:
         return self._smax
+
+    @property
+    def n_s(self) -> int:
+        """Number of force magnitudes of the grid."""
+        return int(self.s.size)
+
+    @property
+    def n_angles(self) -> list[int]:
+        """Number of grid angles per angle axis (theta; or polar, azimuth)."""
+        return [int(a.size) for a in self.angles]
 
     # -------------------------------------------------------------- batch path
     def __call__(self, f) -> np.ndarray:
@@ -202,11 +217,6 @@ class ForceTable:
         w10 = wt * (1 - ws)
         w11 = wt * ws
         return [w00 * p + w01 * q + w10 * r + w11 * t for p, q, r, t in zip(a, a1, b, b1)]
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"k": self.k, "s_max": self.s_max, "n_s": int(self.s.size),
-                "n_angles": [int(a.size) for a in self.angles], "bias": self.bias,
-                "error": self.error, "saturation": self.saturation}
 
 
 def _grid_dirs(k, n_theta, n_polar):

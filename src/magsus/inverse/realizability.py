@@ -23,10 +23,11 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError
+from magsus.results import Result
 
 
 @dataclass(frozen=True)
-class Verdict:
+class Verdict(Result):
     """Outcome of one realizability condition.
 
     Attributes
@@ -43,7 +44,19 @@ class Verdict:
         failing (Theorem 5.2 with no i_o found) or on sampling (k > 2).
     evidence : dict
         Numbers behind the verdict (critical s values, i_o, residuals ...).
+    status : str
+        One of :attr:`STATUSES`, from ``holds``: "holds" (True), "fails" (False) or
+        "not-applicable" (None). ``ok`` is True for "holds" only.
+    message : str
+        ``reason``.
     """
+
+    STATUSES = {"holds": "the condition is satisfied",
+                "fails": "the condition is violated",
+                "not-applicable": "the condition does not apply (e.g. the M_j are not "
+                                  "diagonal for Prop 5.3)"}
+    OK = frozenset({"holds"})
+    _json_extra = ("status",)
 
     condition: str
     holds: bool | None
@@ -54,9 +67,15 @@ class Verdict:
     def __bool__(self) -> bool:  # pragma: no cover - convenience only
         return bool(self.holds)
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"condition": self.condition, "holds": self.holds, "reason": self.reason,
-                "exact": self.exact, "evidence": self.evidence}
+    @property
+    def status(self) -> str:
+        """The status from ``holds``: "holds", "fails" or "not-applicable"."""
+        return {True: "holds", False: "fails"}.get(self.holds, "not-applicable")
+
+    @property
+    def message(self) -> str:
+        """The ``reason`` (the protocol's name for it)."""
+        return self.reason
 
 
 def _as_M(M: Any) -> np.ndarray:
@@ -433,13 +452,28 @@ _REALIZABILITY = ("Prop 5.3", "Theorem 5.1", "Theorem 5.2")
 
 
 @dataclass(frozen=True)
-class RealizabilityReport:
+class RealizabilityReport(Result):
     """All verdicts for one actuator.
 
     ``realizable`` (every force with a finite current slew rate) combines Prop 5.3,
     Theorem 5.1 and Theorem 5.2; Theorem 6.1 is the separate necessary condition for a bias
     linearization (``linearizable_possible``).
+
+    Attributes
+    ----------
+    verdicts : tuple of Verdict
+    status : str
+        One of :attr:`STATUSES`: "realizable" (``realizable`` True) or "not-realizable".
+    message : str
+        :meth:`reason`.
     """
+
+    STATUSES = {"realizable": "every force is realizable with a finite current slew rate "
+                              "(Prop 5.3, Theorems 5.1 and 5.2 hold where they apply)",
+                "not-realizable": "a realizability condition fails"}
+    OK = frozenset({"realizable"})
+    _json_rename = {"verdicts": "conditions"}
+    _json_extra = ("verdict", "bias_linearization_possible", "status")
 
     verdicts: tuple[Verdict, ...]
 
@@ -448,6 +482,26 @@ class RealizabilityReport:
         """All applicable realizability conditions hold (Prop 5.3, Theorems 5.1, 5.2)."""
         return all(v.holds is not False for v in self.verdicts
                    if v.condition in _REALIZABILITY)
+
+    @property
+    def verdict(self) -> bool:
+        """``realizable`` (the JSON key "verdict")."""
+        return self.realizable
+
+    @property
+    def status(self) -> str:
+        """The status from ``realizable``: "realizable" or "not-realizable"."""
+        return "realizable" if self.realizable else "not-realizable"
+
+    @property
+    def message(self) -> str:
+        """:meth:`reason`."""
+        return self.reason()
+
+    @property
+    def bias_linearization_possible(self) -> bool:
+        """``linearizable_possible`` (the JSON key "bias_linearization_possible")."""
+        return self.linearizable_possible
 
     @property
     def linearizable_possible(self) -> bool:
@@ -470,9 +524,10 @@ class RealizabilityReport:
         return f"{f.condition} fails: {f.reason}"
 
     def to_dict(self) -> dict[str, Any]:
-        return {"verdict": self.realizable, "reason": self.reason(),
-                "bias_linearization_possible": self.linearizable_possible,
-                "conditions": [v.to_dict() for v in self.verdicts]}
+        """The fields as JSON values, with "reason" (:meth:`reason` is a method, not a field)."""
+        out = super().to_dict()
+        out["reason"] = self.reason()
+        return out
 
 
 def assess(M: Any, starts: int = 20, rng: int | None = 0) -> RealizabilityReport:

@@ -19,12 +19,12 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.inverse.capacity import load_capacity
+from magsus.results import Serializable
 
 __all__ = ["ring_current", "RingDesign", "ring_design", "decoupled_inductance",
            "catalogue_ring_current"]
@@ -45,7 +45,7 @@ def ring_current(stator, W: np.ndarray) -> float:
 
 
 @dataclass(frozen=True)
-class RingDesign:
+class RingDesign(Serializable):
     """Ring dimensions for a chosen ring gap (eqs. B.12, B.15, B.20-B.22).
 
     Attributes
@@ -72,9 +72,6 @@ class RingDesign:
     def ring_flux(self, i_sum: float | np.ndarray) -> np.ndarray:
         """Non-dimensional ring flux density (N_p/N)(g_o/g_p) 1'i (eq. B.17)."""
         return self.turns_ratio / self.gap_ratio * np.asarray(i_sum, dtype=float)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
 def ring_design(i_max: float, gap_ratio: float, n: int) -> RingDesign:

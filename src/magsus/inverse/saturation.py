@@ -30,6 +30,7 @@ import numpy as np
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.direct import (_as_problem, _check_bias, _newton, _problem_scales, kkt_matrix,
                      trace_rays)
+from magsus.results import Result, Serializable
 
 __all__ = [
     "SaturationOnset",
@@ -49,7 +50,7 @@ __all__ = [
 # ---------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class SaturationOnset:
+class SaturationOnset(Serializable):
     """First force magnitude at which ``max |V_s i| = b_sat`` along each direction.
 
     Attributes
@@ -72,11 +73,6 @@ class SaturationOnset:
     worst_direction: np.ndarray
     method: str = "continuation"
     info: dict[str, Any] = field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"directions": self.directions, "force": self.force, "section": self.section,
-                "worst_force": self.worst_force, "worst_direction": self.worst_direction,
-                "method": self.method, "info": self.info}
 
 
 def _peak(Vs, i, b_sat):
@@ -430,7 +426,7 @@ def nsns_bias_law(angles_rad, V) -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class HardPath:
+class HardPath(Result):
     """Direct-optimal currents with hard flux limits along one ray (eqs. 9.21-9.28).
 
     Attributes
@@ -451,11 +447,22 @@ class HardPath:
         ``max |C i|`` at each output point.
     events : tuple of (s, 'add'|'drop', row)
         Constraint pick-ups and drops, located exactly.
-    status, message : str
+    status : str
+        One of :attr:`STATUSES`: "ok" (every requested force reached), "singular" (the KKT
+        system became singular: the end of the feasible region) or "failed" (too many
+        active-set changes).
+    message : str
+        Where and why the path ended.
     s_reached : float
         Last force magnitude on the path (the end of the feasible region when ``status`` is
         "singular").
     """
+
+    STATUSES = {"ok": "every requested force magnitude was reached",
+                "singular": "the KKT system of eq. 9.23 became singular (Newton fails): the "
+                            "end of the feasible region along the ray",
+                "failed": "more active-set changes than allowed"}
+    OK = frozenset({"ok"})
 
     direction: np.ndarray
     s: np.ndarray
@@ -470,19 +477,6 @@ class HardPath:
     message: str = ""
     n_steps: int = 0
     s_reached: float = 0.0
-
-    @property
-    def ok(self) -> bool:
-        return self.status == "ok"
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"direction": self.direction, "s": self.s, "s_reached": self.s_reached,
-                "currents": self.currents,
-                "multipliers": self.multipliers, "active": [list(a) for a in self.active],
-                "limit_multipliers": [list(a) for a in self.limit_multipliers],
-                "residual": self.residual, "peak_flux": self.peak_flux,
-                "events": [list(e) for e in self.events], "status": self.status,
-                "message": self.message, "n_steps": self.n_steps}
 
 
 def _hard_F(M, i_o, Q, Ca, b_sat, x, f, n, k):

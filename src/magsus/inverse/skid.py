@@ -41,12 +41,22 @@ import numpy as np
 from magsus.actuators.dipole import aligned_force as seed_force  # noqa: F401 (re-exported)
 from magsus.actuators.dipole import dipole_M, force_rows, physical_current
 from magsus.errors import ConfigError
+from magsus.results import Result, Serializable
 
 STATUS_OK = "ok"
 STATUS_SINGULAR = "singular-realigned"
 STATUS_NONE = "no-aligned-solution"
 STATUSES = (STATUS_OK, STATUS_SINGULAR, STATUS_NONE)
-"""Status strings; :class:`NoSkidBatch` stores their index (0, 1, 2)."""
+"""The status strings of :class:`SkidSolution` and :class:`NoSkidBatch` (which holds them,
+one per case)."""
+
+_STATUS_MEANING = {
+    STATUS_OK: "G (eq 10.9) is nonsingular, or the unlimited-skid minimum was found",
+    STATUS_SINGULAR: "G is rank deficient but d[alpha] lies in its range with alpha >= 0: the "
+                     "minimum-norm currents of eq 10.16 are used",
+    STATUS_NONE: "G is rank deficient and no alpha > 0 makes d[alpha] realizable: no properly "
+                 "aligned solution exists (currents NaN)",
+}
 
 DEFAULT_RANK_RTOL = 1e-4
 """Relative rank tolerance for ``G`` (eq 10.9) after its force rows (N/A) and field rows (T/A)
@@ -166,7 +176,7 @@ def angle_deg(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class SkidSolution:
+class SkidSolution(Result):
     """Currents for a unit force on the seed, and how they were found.
 
     Attributes
@@ -182,9 +192,10 @@ class SkidSolution:
     alpha_opt : float
         The unconstrained optimum of eq 10.13 (or eq 10.15 when G is rank deficient).
     status : str
-        One of :data:`STATUSES`.
+        One of :attr:`STATUSES` ("ok", "singular-realigned", "no-aligned-solution"; the
+        module's :data:`STATUSES`); ``ok`` is True unless "no-aligned-solution".
     reason : str
-        A sentence explaining the status.
+        A sentence explaining the status (also ``message``).
     skid_angle_deg : float
         Angle between the stable dipole direction ``m`` and ``-f_d``, degrees.
     field_direction : ndarray (3,)
@@ -205,6 +216,9 @@ class SkidSolution:
         Unlimited skid: the distinct local minima as dicts (cost, alpha, skid angle, currents).
     """
 
+    STATUSES = _STATUS_MEANING
+    OK = frozenset({STATUS_OK, STATUS_SINGULAR})
+
     mode: str
     currents: np.ndarray
     alpha: float
@@ -222,31 +236,13 @@ class SkidSolution:
     minima: tuple[dict[str, Any], ...] = field(default=())
 
     @property
-    def ok(self) -> bool:
-        return self.status != STATUS_NONE
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "mode": self.mode,
-            "currents": self.currents.tolist(),
-            "alpha": self.alpha,
-            "alpha_opt": self.alpha_opt,
-            "skid_angle_deg": self.skid_angle_deg,
-            "status": self.status,
-            "reason": self.reason,
-            "field_direction": self.field_direction.tolist(),
-            "force_direction": self.force_direction.tolist(),
-            "eps_deg": None if self.eps_deg is None else list(self.eps_deg),
-            "cost": self.cost,
-            "rank": self.rank,
-            "sigma_ratio": self.sigma_ratio,
-            "n_minima": self.n_minima,
-            "minima": [dict(m) for m in self.minima],
-        }
+    def message(self) -> str:
+        """The ``reason`` (the protocol's name for it)."""
+        return self.reason
 
 
 @dataclass(frozen=True)
-class NoSkidBatch:
+class NoSkidBatch(Serializable):
     """Vectorized no-skid (or fixed-orientation limited-skid) solutions, eqs 10.8-10.16.
 
     All arrays share the batch shape ``S`` of the inputs.
@@ -256,7 +252,7 @@ class NoSkidBatch:
     currents : (*S, n) A/N (NaN where no aligned solution)
     alpha : (*S,) T/N, the alpha used
     alpha_opt : (*S,) T/N, eq 10.13 (or 10.15 on the rank-deficient route)
-    status : (*S,) int index into :data:`STATUSES`
+    status : (*S,) str, one of :data:`STATUSES` per case
     rank : (*S,) int numerical rank of G
     sigma_ratio : (*S,) sigma_min/sigma_max of G
     """
@@ -272,18 +268,13 @@ class NoSkidBatch:
     def cost(self) -> np.ndarray:
         """``i'i`` ((A/N)^2), +inf where there is no aligned solution."""
         c = np.sum(self.currents ** 2, axis=-1)
-        return np.where(self.status == 2, np.inf, c)
+        return np.where(self.status == STATUS_NONE, np.inf, c)
 
     @property
     def worst(self) -> np.ndarray:
         """Largest coil current magnitude, A/N (+inf where there is no aligned solution)."""
         w = np.max(np.abs(self.currents), axis=-1)
-        return np.where(self.status == 2, np.inf, w)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"currents": self.currents, "alpha": self.alpha, "alpha_opt": self.alpha_opt,
-                "status": [STATUSES[s] for s in np.ravel(self.status)],
-                "rank": self.rank, "sigma_ratio": self.sigma_ratio}
+        return np.where(self.status == STATUS_NONE, np.inf, w)
 
 
 # ----------------------------------------------------------------------------------------
@@ -377,7 +368,7 @@ def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     cur = np.full((N, n), np.nan)
     alpha = np.full(N, np.nan)
     aopt = np.full(N, np.nan)
-    status = np.zeros(N, dtype=np.int8)
+    status = np.zeros(N, dtype=np.int8)           # index into STATUSES until the return
 
     if np.all(full):
         cur, alpha, aopt = _full_rank(G, a, c, alpha_min)
@@ -389,7 +380,8 @@ def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
         cur[d], alpha[d], aopt[d], status[d] = _rank_deficient(
             G[d], a[d], c[d], rank[d], alpha_min, rank_rtol)
     return NoSkidBatch(currents=cur.reshape(S + (n,)), alpha=alpha.reshape(S),
-                       alpha_opt=aopt.reshape(S), status=status.reshape(S),
+                       alpha_opt=aopt.reshape(S),
+                       status=np.array(STATUSES)[status.reshape(S)],
                        rank=rank.reshape(S), sigma_ratio=ratio.reshape(S))
 
 
@@ -425,7 +417,8 @@ def _rank_deficient(G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarra
 
     With ``G = U diag(s) V'``, the left null space is spanned by the columns of U beyond the
     rank (the vector "u" of the text for rank 5) and the minimum-norm solution of eq 10.16 is
-    ``V diag(1/s, 0) U' d``.  Returns currents (K, n), alpha, alpha_opt and status (K,).
+    ``V diag(1/s, 0) U' d``.  Returns currents (K, n), alpha, alpha_opt and status (K,) as
+    indices into :data:`STATUSES`.
     """
     K, n = G.shape[0], G.shape[-1]
     U, s, Vh = np.linalg.svd(G, full_matrices=False)
@@ -474,11 +467,11 @@ def _rank_deficient(G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarra
     return cur, alpha, aopt, status
 
 
-def _reason(status: int, alpha: float, rank: int, mode: str) -> str:
-    if status == 0:
+def _reason(status: str, alpha: float, rank: int, mode: str) -> str:
+    if status == STATUS_OK:
         return ("G is nonsingular; alpha = max(alpha_opt, alpha_min) (eqs 10.10-10.14)"
                 if mode == "none" else "")
-    if status == 1:
+    if status == STATUS_SINGULAR:
         if alpha > 0:
             return (f"G has rank {rank}; d[alpha] lies in its range with alpha = {alpha:.4g} "
                     "T/N > 0 and the minimum-norm currents of eq 10.16 are used")
@@ -496,21 +489,22 @@ def _reason(status: int, alpha: float, rank: int, mode: str) -> str:
 def _solution(mode: str, batch: NoSkidBatch, k: int, B: np.ndarray, f: np.ndarray,
               fh: np.ndarray, eps: tuple[float, float] | None, reason: str | None = None
               ) -> SkidSolution:
-    st = int(batch.status.flat[k])
+    st = str(batch.status.flat[k])
     cur = batch.currents.reshape(-1, batch.currents.shape[-1])[k]
     al = float(batch.alpha.flat[k])
-    b = B @ cur if st != 2 else np.full(3, np.nan)
+    none = st == STATUS_NONE
+    b = B @ cur if not none else np.full(3, np.nan)
     nb = np.linalg.norm(b)
     # alpha = 0: the field vanishes (|b| is round-off, ~1e-15 T/N, whose direction means
     # nothing); the seed orientation is the one assumed, -f_hat
-    bdir = b / nb if (st != 2 and al > 0 and nb > 0) else -fh
-    skid = float(angle_deg(fh, f)) if st != 2 else float("nan")
+    bdir = b / nb if (not none and al > 0 and nb > 0) else -fh
+    skid = float(angle_deg(fh, f)) if not none else float("nan")
     rank = int(batch.rank.flat[k])
     return SkidSolution(
         mode=mode, currents=cur.copy(), alpha=al, alpha_opt=float(batch.alpha_opt.flat[k]),
-        status=STATUSES[st], reason=reason if reason is not None else _reason(st, al, rank, mode),
+        status=st, reason=reason if reason is not None else _reason(st, al, rank, mode),
         skid_angle_deg=skid, field_direction=bdir, force_direction=f.copy(), eps_deg=eps,
-        cost=float(np.sum(cur ** 2)) if st != 2 else float("inf"), rank=rank,
+        cost=float(np.sum(cur ** 2)) if not none else float("inf"), rank=rank,
         sigma_ratio=float(batch.sigma_ratio.flat[k]))
 
 
@@ -531,20 +525,17 @@ def no_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
 # ----------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class SkidMap:
+class SkidMap(Serializable):
     """``i'i`` and the worst coil current over a grid of skid angles (Figures 10.3, 10.4)."""
 
     eps1_deg: np.ndarray     # (m,)
     eps2_deg: np.ndarray     # (m,)
     norm: np.ndarray         # (m, m) 2-norm of currents, A/N (inf where no aligned solution)
     worst: np.ndarray        # (m, m) max |i_k|, A/N
-    status: np.ndarray       # (m, m) status index
+    status: np.ndarray       # (m, m) status string (:data:`STATUSES`)
     sigma_ratio: np.ndarray  # (m, m)
     det: np.ndarray          # (m, m) det G (eq 10.9, SI rows): its zero set is the singular
     #                          set (six coils; NaN for more, see :func:`g_det`)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
 def skid_map(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, extent_deg: float,
@@ -659,7 +650,7 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     xb = cands[int(np.argmin(costs))]
     rb = solve1(xb)
     fhb = skid_direction(f, xb[0], xb[1])
-    st = int(rb.status[0])
+    st = str(rb.status[0])
     reason = ("cheapest orientation in the skid cone "
               f"(eps1, eps2) = ({np.degrees(xb[0]):.3f}, {np.degrees(xb[1]):.3f}) deg; "
               + (_reason(st, float(rb.alpha[0]), int(rb.rank[0]), "limited")

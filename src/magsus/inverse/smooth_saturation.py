@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.results import Result
 
 __all__ = ["bh_silicon_iron", "bh_linear", "HorseshoePair", "SmoothPath", "trace_smooth",
            "SaturatingBearing"]
@@ -195,7 +196,7 @@ class HorseshoePair:
 
 
 @dataclass(frozen=True)
-class SmoothPath:
+class SmoothPath(Result):
     """Direct-optimal currents with a nonlinear B-H curve along ``f = s d`` (section 9.3).
 
     Attributes
@@ -214,7 +215,16 @@ class SmoothPath:
         dy/ds from the KKT tangent (eq. 9.13 differentiated).
     min_singular : (p,) array
         Relative smallest singular value of the (scaled) KKT matrix (0: singular).
+    status : str
+        One of :attr:`STATUSES`: "ok" (every requested force reached) or "singular" (Newton
+        fails: the KKT system of eq. 9.13 is singular).
+    message : str
+        Where and why the path ended.
     """
+
+    STATUSES = {"ok": "every requested force magnitude was reached",
+                "singular": "Newton fails: the KKT system of eq. 9.13 is singular"}
+    OK = frozenset({"ok"})
 
     f: np.ndarray
     y: np.ndarray
@@ -232,17 +242,6 @@ class SmoothPath:
     @property
     def currents(self) -> np.ndarray:
         return self.y[:, :self.n_currents]
-
-    @property
-    def ok(self) -> bool:
-        return self.status == "ok"
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"f": self.f, "direction": self.direction, "y": self.y,
-                "multipliers": self.multipliers, "residual": self.residual,
-                "min_curvature": self.min_curvature, "slope": self.slope,
-                "min_singular": self.min_singular, "n_currents": self.n_currents,
-                "status": self.status, "message": self.message, "n_steps": self.n_steps}
 
 
 def _ext_F(P, y, nu, f):

@@ -5,9 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from magsus.results import Serializable
+
 
 @dataclass(frozen=True)
-class Comparison:
+class Comparison(Serializable):
     """One computed number beside its published value.
 
     Parameters
@@ -36,12 +38,9 @@ class Comparison:
     unit: str = ""
     note: str = ""
 
-    def to_dict(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
-
 
 @dataclass(frozen=True)
-class Table:
+class Table(Serializable):
     """A free-form table (header row plus rows of cells)."""
 
     title: str
@@ -49,13 +48,9 @@ class Table:
     rows: tuple[tuple[Any, ...], ...]
     note: str = ""
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"title": self.title, "header": list(self.header),
-                "rows": [list(r) for r in self.rows], "note": self.note}
-
 
 @dataclass(frozen=True)
-class Figure:
+class Figure(Serializable):
     """A PNG written by the study into the report's figure folder."""
 
     filename: str
@@ -63,8 +58,8 @@ class Figure:
 
 
 @dataclass(frozen=True)
-class Section:
-    """One study's part of the report."""
+class Section(Serializable):
+    """One study's part of the report (``to_dict`` is its entry in ``results.json``)."""
 
     title: str
     summary: str = ""
@@ -73,17 +68,6 @@ class Section:
     figures: tuple[Figure, ...] = ()
     notes: tuple[str, ...] = ()
     data: dict[str, Any] = field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "title": self.title,
-            "summary": self.summary,
-            "comparisons": [c.to_dict() for c in self.comparisons],
-            "tables": [t.to_dict() for t in self.tables],
-            "figures": [{"filename": f.filename, "caption": f.caption} for f in self.figures],
-            "notes": list(self.notes),
-            "data": self.data,
-        }
 
 
 def tally(sec_or_comparisons) -> tuple[int, int, int]:

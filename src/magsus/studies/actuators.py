@@ -16,26 +16,15 @@ import numpy as np
 from magsus.actuators.quadratic import QuadraticActuator, row_space
 from magsus.inverse.bias import (analytic_W, bias_residual, find_W)
 from magsus.inverse.realizability import RealizabilityReport, assess
+from magsus.reference import meeker1996 as pub
 
 REPORT_ORDER = 20
 REPORT_TITLE = "Quadratic actuators (Meeker 1996)"
 
 
 # ======================================================================= report
-# Published values the report compares against (Meeker 1996; the full transcriptions with
-# their print repairs are in tests/reference/meeker_published.py).
-PUBLISHED_W_8_8 = np.array([[0.136293, -0.314259, 0.610881],
-                            [0.205067, -0.0433335, 0.233348],
-                            [0.461968, -0.409403, 0.67415],
-                            [0.697068, 0.261145, -0.475498],
-                            [-0.0278216, 0.227161, -0.158715]])
-PUBLISHED_K_3_24 = np.array([
-    [0.447214, 0.255551, 0.337645, 0.487556, 0.182932],
-    [-0.894427, 0.127775, 0.168823, 0.243778, 0.0914661],
-    [0.0, -0.958315, 0.112548, 0.162519, 0.0609774],
-    [0.0, 0.0, -0.919145, 0.243778, 0.0914661],
-    [0.0, 0.0, 0.0, -0.785507, 0.182932],
-    [0.0, 0.0, 0.0, 0.0, -0.955312]])
+# Published values the report compares against: magsus.reference.meeker1996 (with their
+# print repairs). NOTES below are the repairs the report states.
 
 NOTES = (
     "Eqs. 3.25-3.26 are printed with the prefactor a mu0 N^2/g_o^2, but the printed numbers "
@@ -72,7 +61,7 @@ def worked_examples() -> dict[str, Any]:
 
     a6 = asymmetric_six_pole()
     V = a6.V() * 9 * 1e-3 / (MU0 * 200)
-    red = a6.actuator().reduce(PUBLISHED_K_3_24)
+    red = a6.actuator().reduce(pub.EQ_3_24_K)
     W83 = find_W(red.M, rng=0)
     d3 = three_dof_actuator()
     b8 = symmetric_radial_bearing(8)
@@ -87,22 +76,27 @@ def worked_examples() -> dict[str, Any]:
     return {"V321": V, "red": red.M, "W83": W83, "M3dof": d3.M(), "M8": M8, "dM8": dM8,
             "W4": W4, "t51_521": pencil_test([M1, M2]), "t51_522": pencil_test([A, B]),
             "t52_522": bias_vector_test([A, B]),
-            "res88": bias_residual(PUBLISHED_W_8_8, red.M)}
+            "res88": bias_residual(pub.EQ_8_8_W, red.M)}
 
 
 def all_comparisons() -> list[dict[str, Any]]:
     ex = worked_examples()
     c = []
     c.append(_cmp("eq 3.21: V of the asymmetric 6-pole bearing, entry (3,3), units "
-                  "mu0 N/(9 g_o)", float(ex["V321"][2, 2]), 21.0, 1e-9))
-    c.append(_cmp("eq 3.21: V entry (4,4)", float(ex["V321"][3, 3]), 16.0, 1e-9))
-    c.append(_cmp("eq 3.25: K'M_xK entry (2,2)", float(ex["red"][0, 1, 1]), -12.882, 5.1e-4,
+                  "mu0 N/(9 g_o)", float(ex["V321"][2, 2]), float(pub.EQ_3_21[2, 2]), 1e-9))
+    c.append(_cmp("eq 3.21: V entry (4,4)", float(ex["V321"][3, 3]),
+                  float(pub.EQ_3_21[3, 3]), 1e-9))
+    c.append(_cmp("eq 3.25: K'M_xK entry (2,2)", float(ex["red"][0, 1, 1]),
+                  float(pub.EQ_3_25[1, 1]), pub.TOL3,
                   unit="N/A^2", note="printed numbers are N/A^2 (prefactor counted twice)"))
-    c.append(_cmp("eq 3.25: K'M_xK entry (1,1)", float(ex["red"][0, 0, 0]), 4.762, 1e-3,
+    c.append(_cmp("eq 3.25: K'M_xK entry (1,1)", float(ex["red"][0, 0, 0]),
+                  float(pub.EQ_3_25[0, 0]), 1e-3,
                   unit="N/A^2", note="printed value truncated (4.762907)"))
-    c.append(_cmp("eq 3.26: K'M_yK entry (2,2)", float(ex["red"][1, 1, 1]), 23.695, 5.1e-4,
+    c.append(_cmp("eq 3.26: K'M_yK entry (2,2)", float(ex["red"][1, 1, 1]),
+                  float(pub.EQ_3_26[1, 1]), pub.TOL3,
                   unit="N/A^2"))
-    c.append(_cmp("eq 3.26: K'M_yK entry (5,5)", float(ex["red"][1, 4, 4]), -8.581, 5.1e-4,
+    c.append(_cmp("eq 3.26: K'M_yK entry (5,5)", float(ex["red"][1, 4, 4]),
+                  float(pub.EQ_3_26[4, 4]), pub.TOL3,
                   unit="N/A^2"))
     c.append(_cmp("eq 3.33: M_x(1,1) in mu0 a N^2/(12 g_o^2)", float(12 * ex["M3dof"][0, 0, 0]),
                   4.0, 1e-9))
@@ -110,20 +104,28 @@ def all_comparisons() -> list[dict[str, Any]]:
                   float(12 * ex["M3dof"][2, 1, 1]), 4.0, 1e-9))
     c.append(_cmp("eq 3.35: M_beta row 4 (lost in print), entry (4,2)",
                   float(12 * ex["M3dof"][2, 3, 1]), -1.0, 1e-9, note="restored by symmetry"))
-    c.append(_cmp("App A: M_x(1,1)", float(ex["M8"][0, 0, 0]), 0.346455, 5.1e-7))
+    c.append(_cmp("App A: M_x(1,1)", float(ex["M8"][0, 0, 0]),
+                  float(pub.APP_A_MX_TOPLEFT[0, 0]), pub.TOL6))
     # Two misprinted entries are compared with their repaired values; the notes say what
     # the text prints (tests/test_actuators_circuit.py pins the misprints themselves).
-    c.append(_cmp("App A: M_x(5,4) (repaired)", float(ex["M8"][0, 4, 3]), 0.115485, 5.1e-7,
+    c.append(_cmp("App A: M_x(5,4) (repaired)", float(ex["M8"][0, 4, 3]),
+                  pub.APP_A_MX_REPAIRS[(4, 3)], pub.TOL6,
                   note="printed 0.0115485, a print error: the physics and the symmetric "
                        "entry (4,5) give 0.115485"))
-    c.append(_cmp("App A: M_x(5,6) (repaired)", float(ex["M8"][0, 4, 5]), 0.0816602, 5.1e-7,
+    c.append(_cmp("App A: M_x(5,6) (repaired)", float(ex["M8"][0, 4, 5]),
+                  pub.APP_A_MX_REPAIRS[(4, 5)], pub.TOL6,
                   note="printed -0.0816602, sign flipped in print; the symmetric "
                        "entry (6,5) is printed +0.0816602"))
-    c.append(_cmp("App A: M_y(2,3)", float(ex["M8"][1, 1, 2]), -0.115485, 5.1e-7))
-    c.append(_cmp("App A: dM_x/dx (1,8)", float(ex["dM8"][0, 0, 0, 7]), -0.257583, 5.1e-7))
-    c.append(_cmp("App A: dM_x/dy (1,2)", float(ex["dM8"][1, 0, 0, 1]), -0.150888, 5.1e-7))
-    c.append(_cmp("App A: dM_y/dx (7,8)", float(ex["dM8"][0, 1, 6, 7]), 0.150888, 5.1e-7))
-    c.append(_cmp("App A: dM_y/dy (1,4)", float(ex["dM8"][1, 1, 0, 3]), 0.00758252, 5.1e-9))
+    c.append(_cmp("App A: M_y(2,3)", float(ex["M8"][1, 1, 2]),
+                  float(pub.APP_A_MY_COLS_1_7[1, 2]), pub.TOL6))
+    c.append(_cmp("App A: dM_x/dx (1,8)", float(ex["dM8"][0, 0, 0, 7]),
+                  float(pub.APP_A_DMX_DX[0, 7]), pub.TOL6))
+    c.append(_cmp("App A: dM_x/dy (1,2)", float(ex["dM8"][1, 0, 0, 1]),
+                  float(pub.APP_A_DMX_DY[0, 1]), pub.TOL6))
+    c.append(_cmp("App A: dM_y/dx (7,8)", float(ex["dM8"][0, 1, 6, 7]),
+                  float(pub.APP_A_DMY_DX_ROWS_7_8[0, 7]), pub.TOL6))
+    c.append(_cmp("App A: dM_y/dy (1,4)", float(ex["dM8"][1, 1, 0, 3]),
+                  float(pub.APP_A_DMY_DY[0, 3]), 5.1e-9))
     w4 = ex["W4"].W
     c.append(_cmp("8.1.1: W (coil 1 failed) entry (3,2) = -2/(cq), q = c = 1",
                   float(w4[2, 1]), -2.0, 1e-12))
@@ -133,7 +135,7 @@ def all_comparisons() -> list[dict[str, Any]]:
     c.append(_cmp("8.3: residual of the published W of eq 8.8", float(ex["res88"]), 0.0, 2e-5,
                   note="limited by the 6 printed digits"))
     c.append(_cmp("8.3/eq 8.9: coil 1 bias coefficient (K W)_11",
-                  float((PUBLISHED_K_3_24 @ PUBLISHED_W_8_8)[0, 0]), 0.6041, 5.1e-5))
+                  float((pub.EQ_3_24_K @ pub.EQ_8_8_W)[0, 0]), float(pub.EQ_8_9[0, 0]), 5.1e-5))
     c.append({"quantity": "5.2.1: Theorem 5.1 for the always-singular pencil",
               "ours": "holds" if ex["t51_521"].holds else "fails",
               "published": "holds (s^2 + 1 = 0: no zero crossings)", "tolerance": "verdict",
@@ -199,7 +201,7 @@ def tables() -> list[dict[str, Any]]:
     ex = worked_examples()
     W = ex["W83"].W
     rows = tuple((j + 1, *[round(float(v), 6) for v in W[j]],
-                  *[float(v) for v in PUBLISHED_W_8_8[j]]) for j in range(5))
+                  *[float(v) for v in pub.EQ_8_8_W[j]]) for j in range(5))
     t1 = {"title": "Section 8.3: a W of the asymmetric bearing (ours, Newton) beside eq 8.8",
           "header": ("row", "ours bias", "ours x", "ours y", "eq 8.8 bias", "eq 8.8 x",
                      "eq 8.8 y"),

@@ -20,6 +20,7 @@ from magsus.inverse.saturation import (
     trace_hard,
 )
 from magsus.inverse.smooth_saturation import HorseshoePair, bh_linear, trace_smooth
+from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing.direct import (
     POWER_FLUX_COLUMNS,
     RadialBearing,
@@ -35,7 +36,6 @@ from magsus.systems.radial_bearing.direct import (
 REPORT_ORDER = 35
 REPORT_TITLE = "Power-optimal current laws (Meeker 1996, ch 7, 9)"
 
-PRINTED_SATURATION_FORCE = 0.713      # section 9.2, full back iron, c = 0.25
 
 # Directions of the power / peak-flux table and figure (Figs 9.6, 9.7, 9.13).  A multiple of
 # 16, so that the grid contains the eight pole directions (22.5 + 45 k deg of the App A
@@ -55,7 +55,7 @@ def figure_one_dof(figdir: Path) -> str:
 
     fig, ax = new_figure()
     f = np.linspace(-1, 1, 401)
-    for c in (0.5, 0.375, 0.25, 0.125, 0.05):
+    for c in pub.SEC_7_2_BIAS_LEVELS:
         p = trace_rays(np.diag([1.0, -1.0])[None], [c, c], [[1.0], [-1.0]],
                        np.linspace(0, 1, 201))
         ff = np.concatenate([-p.s[::-1], p.s[1:]])
@@ -190,8 +190,8 @@ def figure_capacity_vs_bias(figdir: Path, c: np.ndarray, f: np.ndarray,
                 label="(1 / b_max at |f| = 1)^2, eq. 8.21 rule (gives the printed 0.713)")
     ax.axhline(1.0, color="C3", ls="--", label="bias linearization, full back iron")
     ax.axvline(0.25, color="k", lw=0.6, ls=":", label="design bias c = 0.25")
-    ax.plot(0.25, PRINTED_SATURATION_FORCE, "k*", ms=9,
-            label=f"Meeker (1996) sec 9.2: {PRINTED_SATURATION_FORCE}")
+    ax.plot(0.25, pub.SEC_9_2_SATURATION_FORCE, "k*", ms=9,
+            label=f"Meeker (1996) sec 9.2: {pub.SEC_9_2_SATURATION_FORCE}")
     ax.set_xlabel("bias level c (i_o = c NSNS)")
     ax.set_ylabel("load capacity before saturation |f|")
     ax.set_title("Load capacity versus bias level (Fig 9.8)")
@@ -283,7 +283,7 @@ def report_section(figdir: Path, progress=None):
     rule = 1.0 / pk1**2
     comps.append(Comparison(
         "sec 9.2: first |f| at which the direct law (c = 0.25, full back iron) saturates, "
-        "worst direction - continuation", on.worst_force, PRINTED_SATURATION_FORCE,
+        "worst direction - continuation", on.worst_force, pub.SEC_9_2_SATURATION_FORCE,
         "not reproduced", False, "",
         f"worst direction {np.degrees(th):.4f} deg (towards a pole); the pole leg saturates. "
         "See the notes for what the printed 0.713 is."))
@@ -294,12 +294,12 @@ def report_section(figdir: Path, progress=None):
         f"worst direction {np.degrees(th_sq):.4f} deg"))
     comps.append(Comparison(
         "sec 9.2: (b_sat / b_max at |f| = 1)^2 for the direct law (eq. 8.21 rule)", rule,
-        PRINTED_SATURATION_FORCE, "5e-4 abs (printed precision)",
-        bool(abs(rule - PRINTED_SATURATION_FORCE) < 5e-4), "",
+        pub.SEC_9_2_SATURATION_FORCE, "5e-4 abs (printed precision)",
+        bool(abs(rule - pub.SEC_9_2_SATURATION_FORCE) < 5e-4), "",
         "reproduces the printed 0.713: see the notes"))
     comps.append(Comparison(
         "App A.3 reproduced: explicit Euler (ds = 0.02, 40 directions) onset, same flux map",
-        eu_on, PRINTED_SATURATION_FORCE, "not reproduced", False, "",
+        eu_on, pub.SEC_9_2_SATURATION_FORCE, "not reproduced", False, "",
         f"KKT residual of the uncorrected Euler iterate reaches {eu_res:.2g} by |f| = 1: "
         "integration error alone does not give 0.713"))
     W = nsns_bias_law(setup.angles, setup.V)
@@ -438,9 +438,9 @@ def report_section(figdir: Path, progress=None):
                             bool(abs(fc[j25] - on.worst_force) < 1e-3), "",
                             "linear interpolation of the peak flux between stored points"))
     comps.append(Comparison("Fig 9.8 curve, eq. 8.21 rule at c = 0.25 (scaling law)",
-                            float(fr[j25]), PRINTED_SATURATION_FORCE,
+                            float(fr[j25]), pub.SEC_9_2_SATURATION_FORCE,
                             "5e-4 abs (printed precision)",
-                            bool(abs(fr[j25] - PRINTED_SATURATION_FORCE) < 5e-4)))
+                            bool(abs(fr[j25] - pub.SEC_9_2_SATURATION_FORCE) < 5e-4)))
     figs.append(Figure(figure_capacity_vs_bias(figdir, cs, fc, fr),
                        "Load capacity before saturation of the direct law versus bias level "
                        "(Fig 9.8), all levels from one continuation by the similarity "
@@ -456,17 +456,20 @@ def report_section(figdir: Path, progress=None):
     say("direct: 2-horseshoe smooth saturation")
     hs = HorseshoePair()
     b0, h0, it = hs.bias_state()
-    comps.append(Comparison("sec 9.3.1: bias current i_o (eq. 9.20)", hs.bias_current, 2.62,
-                            "0.5 %", bool(abs(hs.bias_current / 2.62 - 1) < 5e-3), "A"))
-    comps.append(Comparison("sec 9.3.1: initial b1 = b2", b0, 0.403, "0.5 %",
-                            bool(abs(b0 / 0.403 - 1) < 5e-3), "T",
-                            f"{it} Newton-Raphson steps from the linear estimate (text: about 3)"))
-    comps.append(Comparison("sec 9.3.1: initial h1 = h2", h0, 63.36, "0.5 %",
-                            bool(abs(h0 / 63.36 - 1) < 5e-3), "A/m"))
-    sp = trace_smooth(hs, np.linspace(0, 400, 161))
-    lp = trace_smooth(HorseshoePair(bh=bh_linear(5000.0)), np.linspace(0, 400, 161))
+    i_o, b_pub, h_pub = pub.SEC_9_3_1_BIAS_CURRENT, pub.SEC_9_3_1_B0, pub.SEC_9_3_1_H0
+    f_max = pub.SEC_9_3_1_F_MAX
+    comps.append(Comparison("sec 9.3.1: bias current i_o (eq. 9.20)", hs.bias_current, i_o,
+                            "0.5 %", bool(abs(hs.bias_current / i_o - 1) < 5e-3), "A"))
+    comps.append(Comparison("sec 9.3.1: initial b1 = b2", b0, b_pub, "0.5 %",
+                            bool(abs(b0 / b_pub - 1) < 5e-3), "T",
+                            f"{it} Newton-Raphson steps from the linear estimate (text: about "
+                            f"{pub.SEC_9_3_1_NEWTON_STEPS})"))
+    comps.append(Comparison("sec 9.3.1: initial h1 = h2", h0, h_pub, "0.5 %",
+                            bool(abs(h0 / h_pub - 1) < 5e-3), "A/m"))
+    sp = trace_smooth(hs, np.linspace(0, f_max, 161))
+    lp = trace_smooth(HorseshoePair(bh=bh_linear(5000.0)), np.linspace(0, f_max, 161))
     comps.append(Comparison("sec 9.3.1: smooth continuation reaches f_max", float(sp.f[-1])
-                            if sp.status == "ok" else float("nan"), 400.0, "exact",
+                            if sp.status == "ok" else float("nan"), f_max, "exact",
                             sp.status == "ok", "N",
                             f"i1 = {sp.currents[-1, 0]:.3f} A, b1 = {sp.y[-1, 2]:.4f} T at "
                             "400 N; min reduced curvature "
@@ -512,7 +515,7 @@ def report_section(figdir: Path, progress=None):
                "nonlinear B-H curve (2-horseshoe example, section 9.3.1), and a real-time "
                f"look-up inverse. {n_ok} of {len(comps)} comparisons are within tolerance, "
                f"{n_bad} are not. Not reproduced: the first-saturation force printed in "
-               f"section 9.2 ({PRINTED_SATURATION_FORCE}, c = 0.25, full back iron). The law "
+               f"section 9.2 ({pub.SEC_9_2_SATURATION_FORCE}, c = 0.25, full back iron). The law "
                f"followed exactly first saturates at |f| = {on.worst_force:.4f} (independent "
                f"SLSQP search {f_sq:.4f}; the App A.3 Euler program {eu_on:.4f}). The printed "
                f"value is instead the eq. 8.21 rule (b_sat / b_max at |f| = 1)^2 = {rule:.4f} "

@@ -13,25 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
+from magsus.reference import meeker1996 as pub
+
 REPORT_ORDER = 30
 REPORT_TITLE = "Fault tolerance (Meeker 1996, ch 8)"
 
-PUBLISHED_RELATIVE = (100.0, 100.0, 48.0, 44.0, 51.3, 56.5, 14.0, 26.0, 36.7, 41.0, 31.3)
-PUBLISHED_F_MAX_CASE1 = 0.923782
-PUBLISHED_SAMPLE_F_MAX = 0.290706
-PUBLISHED_APPB_F_MAX = 0.554178
-PUBLISHED_RING_I_MAX = (7.7, 4.4)
-
-#: App. A.2.5 printed W of case 11 (rows coils 1-8; bias, x, y).
-SAMPLE_W = np.array([[0, 0, 0], [-0.642233, -0.019391, -1.541162], [0, 0, 0],
-                     [-0.530964, 2.098009, -1.183733], [0.078041, -0.261275, -1.308100],
-                     [0, 0, 0], [-0.653558, 0.598380, 0.436182],
-                     [-0.055513, 2.256527, -0.862093]])
-#: App. B.2 printed W of the one-coil case with a ring-free bias.
-APPB_W = np.array([[0, 0, 0], [-0.392383, -0.643138, -0.801866],
-                   [0.284591, -0.317674, 0.766932], [-0.392383, 1.021772, -0.112238],
-                   [0, 0, 0], [0.392383, -0.643138, -0.801866],
-                   [-0.284591, -0.317674, 0.766932], [0.392383, 1.021772, -0.112238]])
+# Published values (App. A.1, A.2.5, B.2) are in magsus.reference.meeker1996 (``pub``).
 
 
 def report_options():
@@ -106,11 +93,11 @@ def _bar_figure(catalogue, figdir: Path) -> str:
 
     fig, ax = new_figure(size=(8.5, 4.2))
     x = np.arange(len(catalogue.unique))
-    pub = np.asarray(PUBLISHED_RELATIVE[:len(x)])
+    published = np.asarray(pub.APP_A_1_RELATIVE_LOAD_CAPACITY[:len(x)])
     ours = np.array([catalogue.relative(s) for s in catalogue.unique])
-    ax.bar(x - 0.2, pub, 0.4, label="Meeker (1996) App. A.1")
+    ax.bar(x - 0.2, published, 0.4, label="Meeker (1996) App. A.1")
     ax.bar(x + 0.2, ours, 0.4, label="this search")
-    for xi, (p_, o_) in enumerate(zip(pub, ours)):
+    for xi, (p_, o_) in enumerate(zip(published, ours)):
         if o_ - p_ >= 0.5:
             ax.annotate(f"+{o_ - p_:.1f}", (xi, max(p_, o_)), xytext=(0, 3),
                         textcoords="offset points", ha="center", fontsize=8, color="C1")
@@ -182,29 +169,29 @@ def build_section(figdir: Path, progress=None, catalogue=None):
     model = sym8_model(0.5, 0.5)
     comps = []
 
-    lc_s = load_capacity(model.stator, SAMPLE_W)
-    _, br = rule_search(model.stator, SAMPLE_W)
+    lc_s = load_capacity(model.stator, pub.APP_A_2_5_W)
+    _, br = rule_search(model.stator, pub.APP_A_2_5_W)
     comps.append(Comparison("f_max of the printed W of case 11 (App. A.2.5, eqs. 8.17-8.24)",
-                            round(lc_s.f_max, 6), PUBLISHED_SAMPLE_F_MAX, "1e-4 abs",
-                            abs(lc_s.f_max - PUBLISHED_SAMPLE_F_MAX) <= 1e-4,
+                            round(lc_s.f_max, 6), pub.APP_A_2_5_F_MAX, "1e-4 abs",
+                            abs(lc_s.f_max - pub.APP_A_2_5_F_MAX) <= 1e-4,
                             note=f"exact min over zeta; findw.c's own zeta search (Rule) "
                                  f"gives {1 / br ** 2:.6f}"))
-    lc_b = load_capacity(model.stator, APPB_W)
+    lc_b = load_capacity(model.stator, pub.APP_B_2_W)
     comps.append(Comparison("f_max of the printed one-coil W of App. B.2", round(lc_b.f_max, 6),
-                            PUBLISHED_APPB_F_MAX, "1e-4 abs",
-                            abs(lc_b.f_max - PUBLISHED_APPB_F_MAX) <= 1e-4,
+                            pub.APP_B_2_F_MAX, "1e-4 abs",
+                            abs(lc_b.f_max - pub.APP_B_2_F_MAX) <= 1e-4,
                             note="half-width back iron and journal (App. A.1)"))
 
     say("fault catalogue: 93 failure maps, 11 unique")
     cat = catalogue if catalogue is not None else solve_catalogue(model, 3, report_options())
     opts = cat.options
     comps.append(Comparison("f_max, all coils on (App. A.1.1)", round(cat.reference_f_max, 6),
-                            PUBLISHED_F_MAX_CASE1, "1e-4 abs",
-                            abs(cat.reference_f_max - PUBLISHED_F_MAX_CASE1) <= 1e-4))
+                            pub.APP_A_1_F_MAX_CASE1, "1e-4 abs",
+                            abs(cat.reference_f_max - pub.APP_A_1_F_MAX_CASE1) <= 1e-4))
     rows = []
     for k, sol in enumerate(cat.unique):
         rel = cat.relative(sol)
-        pubv = PUBLISHED_RELATIVE[k]
+        pubv = pub.APP_A_1_RELATIVE_LOAD_CAPACITY[k]
         ok = rel >= pubv - 0.5
         comps.append(Comparison(f"relative load capacity, case {k + 1} ({sol.active})",
                                 round(rel, 1), pubv, ">= published - 0.5 points", ok, "%",
@@ -240,8 +227,8 @@ def build_section(figdir: Path, progress=None, catalogue=None):
     say("ring-free W (App. B.2)")
     rf = optimize_W(model, "01111111", SearchOptions(ring_free=True, seed=0))
     comps.append(Comparison("ring-free W for one failed coil (App. B.2), f_max",
-                            round(rf.f_max, 6), PUBLISHED_APPB_F_MAX,
-                            ">= published", rf.f_max >= PUBLISHED_APPB_F_MAX - 1e-6,
+                            round(rf.f_max, 6), pub.APP_B_2_F_MAX,
+                            ">= published", rf.f_max >= pub.APP_B_2_F_MAX - 1e-6,
                             note="ours has 1'W = 0 in all three columns; the printed W only "
                                  "in its bias column"))
     pairs = [(m["active"], np.array(m["W"])) for m in cat.maps if m["linearizable"]]
@@ -256,11 +243,13 @@ def build_section(figdir: Path, progress=None, catalogue=None):
     i_min_no1 = max(v for k, v in i_min.items() if k.count("0") >= 2)
     one_coil = w_all.count("0") == 1
     comps.append(Comparison("worst ring current 1'i over the catalogue (eq. B.18)",
-                            round(i_all, 2), PUBLISHED_RING_I_MAX[0], "0.05 abs, one-coil map",
-                            abs(i_all - PUBLISHED_RING_I_MAX[0]) <= 0.05 and one_coil,
+                            round(i_all, 2), pub.APP_B_2_RING_I_MAX_ALL,
+                            "0.05 abs, one-coil map",
+                            abs(i_all - pub.APP_B_2_RING_I_MAX_ALL) <= 0.05 and one_coil,
                             note=f"reached at map {w_all} (one failed coil, as App. B.2 says)"))
     comps.append(Comparison("worst ring current without the one-coil maps (eq. B.18)",
-                            round(i_no1, 2), PUBLISHED_RING_I_MAX[1], "not comparable", None,
+                            round(i_no1, 2), pub.APP_B_2_RING_I_MAX_WITHOUT_ONE_COIL,
+                            "not comparable", None,
                             note=f"at map {w_no1}; the ring current depends on which W is "
                                  "taken and our W differ where we beat the dissertation "
                                  "(cases 3-6); its W are not printed. Minimising the "
@@ -285,9 +274,9 @@ def build_section(figdir: Path, progress=None, catalogue=None):
                    "Relative load capacity (% of all coils on), published (App. A.1) versus "
                    "this search, per failure case; the numbers above the bars are the points "
                    "by which the search beats the dissertation (0.5 or more).")]
-    beaten = [(k + 1, cat.relative(s) - PUBLISHED_RELATIVE[k])
+    beaten = [(k + 1, cat.relative(s) - pub.APP_A_1_RELATIVE_LOAD_CAPACITY[k])
               for k, s in enumerate(cat.unique)
-              if cat.relative(s) - PUBLISHED_RELATIVE[k] >= 0.5]
+              if cat.relative(s) - pub.APP_A_1_RELATIVE_LOAD_CAPACITY[k] >= 0.5]
     beaten_text = (", ".join(f"case {k} by {d:.1f} points" for k, d in beaten)
                    if beaten else "none")
     from magsus.report.model import tally

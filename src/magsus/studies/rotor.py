@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from magsus.reference import hebbale_taylor as pub
 from magsus.systems.rotor import design as ds
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.eddy import EddyModel, surface_speed
@@ -93,8 +94,8 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     p1 = ds.poles_from_pairs(s1.control.poles)
     k1 = ds.place_single_input(a1, b1, p1)[0]
     kp1 = np.array(s1.control.published_gains[0])
-    comps.append(_cmp("single magnet: equilibrium gap x0 (eq 16)", sm.x0, 0.001, "0.1 %",
-                      abs(sm.x0 / 0.001 - 1) < 1e-3, "m"))
+    comps.append(_cmp("single magnet: equilibrium gap x0 (eq 16)", sm.x0, pub.SINGLE_X0,
+                      "0.1 %", abs(sm.x0 / pub.SINGLE_X0 - 1) < 1e-3, "m"))
     for j, (name, unit) in enumerate([("C1", "V/m"), ("C2", "V s/m"), ("C3", "V/A")]):
         comps.append(_cmp(f"single magnet: gain {name} by pole placement (Table 1)",
                           float(k1[j]), float(kp1[j]), "0.05 %",
@@ -133,8 +134,8 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     v125 = surface_speed(12500, plant2.diameter)
     loss = 1 - ed.force_coefficients(plant2.gap, v125)[0] / ed.force_coefficients(
         plant2.gap, 0.0)[0]
-    comps.append(_cmp("App. B: loss of lift at 12500 rpm (25 harmonics)", float(loss), 0.30,
-                      "+-0.03", abs(loss - 0.30) <= 0.03))
+    comps.append(_cmp("App. B: loss of lift at 12500 rpm (25 harmonics)", float(loss),
+                      pub.LIFT_LOSS_12500, "+-0.03", abs(loss - pub.LIFT_LOSS_12500) <= 0.03))
     # convergence of the Fourier series (App. B: 10, 25, 50, 100, 500 terms; 25 used)
     v5 = surface_speed(5000, plant2.diameter)
     n_conv = (10, 25, 50, 100, 200)
@@ -150,7 +151,7 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     for a_, b_ in ((10, 25), (25, 50)):
         ch = abs(harm[b_][0] / harm[a_][0] - 1)
         comps.append(_cmp(f"App. B: lift change {a_} -> {b_} harmonics (5000 rpm)", pct(ch),
-                          3.0, "2-5 %", 0.02 < ch < 0.05, "%",
+                          100 * pub.HARMONIC_STEP_CHANGE, "2-5 %", 0.02 < ch < 0.05, "%",
                           "the paper reports the same slow convergence; 25 harmonics is "
                           "not the converged series (table below)"))
     for a_, b_ in ((50, 100), (100, 200)):
@@ -184,7 +185,8 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                                 "truncation_error": [trunc[n] for n in n_conv],
                                 "lift_loss_12500": [harm_loss[n] for n in n_conv]}
     comps.append(_cmp("nominal gap Delta from zero-speed App.-B lift balance", plant2.gap,
-                      1.000e-3, "0.5 %", abs(plant2.gap / 1e-3 - 1) < 5e-3, "m",
+                      pub.DELTA_BALANCE, "0.5 %", abs(plant2.gap / pub.DELTA_BALANCE - 1) < 5e-3,
+                      "m",
                       "never printed; App. A alone (with cos theta) gives "
                       f"{balance_gap(plant2.with_force_model('circuit')) * 1e3:.4f} mm"))
     rpm = np.linspace(0, 50000, 201)
@@ -206,8 +208,8 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
         neg = np.flatnonzero(ca < 0)
         zero_lift[n] = float(rpm[neg[0]]) if neg.size else None
     f25_0 = float(ed.force_coefficients(plant2.gap, 0.0)[0]) * b0**2
-    ax_l.plot(12500, (1 - 0.30) * f25_0, "k*", ms=10,
-              label="published: 30 % loss at 12500 rpm")
+    ax_l.plot(12500, (1 - pub.LIFT_LOSS_12500) * f25_0, "k*", ms=10,
+              label=f"published: {100 * pub.LIFT_LOSS_12500:.0f} % loss at 12500 rpm")
     ax_l.axhline(0, color="k", lw=0.6)
     for axx, nm in ((ax_l, "lift (attraction) force (N)"), (ax_d, "drag force (N)")):
         axx.set_xlabel("spin speed (rpm)")
@@ -262,14 +264,16 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                       "the paper keeps B well below 1.5-2.0 T"))
     eqs2 = dy.equilibria(m2, 0.0)
     outer = sorted(e.state[1] for e in eqs2[1:])
-    comps.append(_cmp("two magnets: number of equilibria at 0 rpm", len(eqs2), 3, "exact",
-                      len(eqs2) == 3))
+    comps.append(_cmp("two magnets: number of equilibria at 0 rpm", len(eqs2),
+                      pub.TWO_N_EQUILIBRIA, "exact", len(eqs2) == pub.TWO_N_EQUILIBRIA))
     comps.append(_cmp("two magnets: upper outlying equilibrium y",
-                      float(f"{outer[-1] * 1e3:.4g}"), 0.44, "none (not a reproduction)",
+                      float(f"{outer[-1] * 1e3:.4g}"),
+                      round(pub.TWO_OUTER_EQUILIBRIA[0] * 1e3, 6), "none (not a reproduction)",
                       None, "mm", "depends on the controller; the published gains are not "
                       "recoverable"))
     comps.append(_cmp("two magnets: lower outlying equilibrium y",
-                      float(f"{outer[0] * 1e3:.4g}"), -0.84, "none (not a reproduction)",
+                      float(f"{outer[0] * 1e3:.4g}"),
+                      round(pub.TWO_OUTER_EQUILIBRIA[1] * 1e3, 6), "none (not a reproduction)",
                       None, "mm", "as above"))
     br2 = dy.continue_in_speed(m2, m2.x_ref, 50000.0)
     hopf2 = _central_hopf(br2)
@@ -277,16 +281,17 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     h2 = hopf2[0] if hopf2 else None
     if h2 is not None:
         comps.append(_cmp("two magnets: Hopf speed (located to 1e-3 rpm)", round(h2.p, 1),
-                          40406.0, "none (not a reproduction)", None, "rpm",
+                          pub.TWO_HOPF_RPM, "none (not a reproduction)", None, "rpm",
                           "our controller; the published gains do not place the stated "
                           "poles, so their Hopf speed belongs to a controller we cannot "
                           "recover (issue 7)"))
         comps.append(_cmp("two magnets: Hopf criticality (first Lyapunov coefficient "
-                          f"{h2.lyapunov:.3g})", h2.criticality, "supercritical", "same kind",
-                          h2.criticality == "supercritical"))
+                          f"{h2.lyapunov:.3g})", h2.criticality, pub.TWO_HOPF_KIND, "same kind",
+                          h2.criticality == pub.TWO_HOPF_KIND))
     if fold2:
         comps.append(_cmp("two magnets: fold (centre and lower points coalesce)", fold2[0],
-                          47000.0, "8 %", abs(fold2[0] / 47000 - 1) < 0.08, "rpm",
+                          pub.TWO_FOLD_RPM, "8 %", abs(fold2[0] / pub.TWO_FOLD_RPM - 1) < 0.08,
+                          "rpm",
                           "after the Hopf, as published" if h2 and fold2[0] > h2.p else ""))
     data["two_magnet"] = {"hopf_rpm": h2.p if h2 else None, "fold_rpm": fold2,
                           "lyapunov": h2.lyapunov if h2 else None, "gains": des2.gains}
@@ -465,10 +470,11 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                 f"and the Hopf speed {conv_row[2]} rpm ({100 * (conv_row[2] / h2.p - 1):+.1f}"
                 " % from 25 harmonics)" + (f", the fold {conv_row[4]} rpm" if conv_row[4]
                                            else "") + ": the truncation does not explain "
-                "the gap to 40406 rpm.")
+                f"the gap to {pub.TWO_HOPF_RPM:.0f} rpm.")
     tables.append(Table("Two magnets: sensitivity of the Hopf and fold speeds to the open "
                         "choices", ("choice", "Delta (mm)", "Hopf (rpm)", "kind", "fold (rpm)"),
-                        tuple(rows), "Published: Hopf 40406 rpm (supercritical), fold 47000 "
+                        tuple(rows), f"Published: Hopf {pub.TWO_HOPF_RPM:.0f} rpm "
+                        f"({pub.TWO_HOPF_KIND}), fold {pub.TWO_FOLD_RPM:.0f} "
                         "rpm. The input direction (the 'many gain matrices give the same "
                         f"poles' freedom) moves the Hopf speed by {ratio_txt} while every "
                         "design places the same poles." + conv_txt))
@@ -479,10 +485,10 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     s4 = load_rotor_system("four-magnet")
     m4, des4, _ = bearing_model(s4)
     eqs4 = dy.equilibria(m4, 0.0)
-    comps.append(_cmp("four magnets: number of equilibria at 0 rpm", len(eqs4), 9, "exact",
-                      len(eqs4) == 9))
+    comps.append(_cmp("four magnets: number of equilibria at 0 rpm", len(eqs4),
+                      pub.FOUR_N_EQUILIBRIA, "exact", len(eqs4) == pub.FOUR_N_EQUILIBRIA))
     comps.append(_cmp("four magnets: outlying equilibria unstable at 0 rpm",
-                      sum(not e.stable for e in eqs4[1:]), 8, "exact",
+                      sum(not e.stable for e in eqs4[1:]), pub.FOUR_N_EQUILIBRIA - 1, "exact",
                       all(not e.stable for e in eqs4[1:])))
     from matplotlib.collections import LineCollection
     from matplotlib.lines import Line2D
@@ -539,7 +545,7 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     hopf4 = _central_hopf(bc)
     fold4 = [b.p for b in bc.bifurcations if b.kind == "fold"]
     comps.append(_cmp("four magnets: Hopf of the centre",
-                      round(hopf4[0].p, 1) if hopf4 else "none", 9306.0,
+                      round(hopf4[0].p, 1) if hopf4 else "none", pub.FOUR_HOPF_RPM,
                       "none (not a reproduction)", None, "rpm",
                       (f"{hopf4[0].criticality}" if hopf4 else
                        f"with our mirror-symmetric x design the centre coalesces with an "
@@ -552,8 +558,9 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                 coal.append((k + 1, round(b.p)))
     tables.append(Table("Four magnets: folds (coalescences) on the continued branches",
                         ("start point", "fold speed (rpm)"), tuple(coal),
-                        "Published: points 3 and 9 coalesce near 15000 rpm; Hopf of the "
-                        "centre at 9306 rpm (subcritical)."))
+                        f"Published: points 3 and 9 coalesce near "
+                        f"{pub.FOUR_COALESCENCE_RPM:.0f} rpm; Hopf of the centre at "
+                        f"{pub.FOUR_HOPF_RPM:.0f} rpm ({pub.FOUR_HOPF_KIND})."))
     figs.append(_loci_figure(bc, figdir / "rotor_fig10_four_loci.png", (-1600, 200),
                              "Fig. 10: eigenvalues of the centre versus speed, four magnets",
                              "Fig. 10 analogue: eigenvalue loci of the central equilibrium "
@@ -615,7 +622,7 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
                        "(dotted)."))
     comps.append(_cmp("four magnets, 2500 rpm: small offsets converge, large diverge",
                       ", ".join(outcomes), "converge, converge, diverge", "same",
-                      outcomes == ["converged", "converged", "diverged"]))
+                      tuple(outcomes) == pub.FOUR_TRANSIENT_OUTCOMES))
     # Fig. 12: a rectangular window, wide in x (almost pole face to pole face), narrow in y
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
@@ -705,28 +712,32 @@ def report_section(figdir: Path, progress) -> Any:  # noqa: C901 - one linear na
     n_ok, n_bad, n_na = tally(comps)
     miss = []
     if h2 is not None:
-        miss.append(f"the two-magnet Hopf speed, {h2.p:.0f} rpm against the published 40406 "
-                    f"rpm ({100 * (h2.p / 40406 - 1):+.0f} %), because the printed Table-2 "
+        miss.append(f"the two-magnet Hopf speed, {h2.p:.0f} rpm against the published "
+                    f"{pub.TWO_HOPF_RPM:.0f} rpm ({100 * (h2.p / pub.TWO_HOPF_RPM - 1):+.0f} "
+                    "%), because the printed Table-2 "
                     f"gains do not place the stated poles (best reading: distance "
                     f"{best.distance:.0f} 1/s, trace {best.trace:.0f} against "
                     f"{audit2.design_trace:.0f} 1/s), so the published controller cannot be "
                     "recovered and ours is a different one with the same poles")
     else:
-        miss.append("the two-magnet Hopf speed (published 40406 rpm): our design has none "
-                    "before the fold")
+        miss.append(f"the two-magnet Hopf speed (published {pub.TWO_HOPF_RPM:.0f} rpm): our "
+                    "design has none before the fold")
     miss.append(f"the two-magnet outlying equilibria, +{outer[-1] * 1e3:.2f} / "
-                f"{outer[0] * 1e3:.2f} mm against +0.44 / -0.84 mm, which depend on that "
+                f"{outer[0] * 1e3:.2f} mm against +{pub.TWO_OUTER_EQUILIBRIA[0] * 1e3:.2f} / "
+                f"{pub.TWO_OUTER_EQUILIBRIA[1] * 1e3:.2f} mm, which depend on that "
                 "controller")
     if hopf4:
         miss.append(f"the four-magnet Hopf of the centre, {hopf4[0].p:.0f} rpm "
-                    f"({hopf4[0].criticality}) against 9306 rpm (subcritical)")
+                    f"({hopf4[0].criticality}) against {pub.FOUR_HOPF_RPM:.0f} rpm "
+                    f"({pub.FOUR_HOPF_KIND})")
     else:
         miss.append("the four-magnet Hopf of the centre: with our mirror-symmetric x design "
                     "the centre has no Hopf point; it folds (coalesces with an outlying "
                     f"point) at {fold4[0]:.0f} rpm" if fold4 else
                     "the four-magnet Hopf of the centre: none found below 30000 rpm")
-        miss[-1] += (" against the published subcritical Hopf at 9306 rpm and a coalescence "
-                     "of points 3 and 9 near 15000 rpm (the x-axis design decides, see the "
+        miss[-1] += (f" against the published {pub.FOUR_HOPF_KIND} Hopf at "
+                     f"{pub.FOUR_HOPF_RPM:.0f} rpm and a coalescence of points 3 and 9 near "
+                     f"{pub.FOUR_COALESCENCE_RPM:.0f} rpm (the x-axis design decides, see the "
                      "table; Table 3's x gains are uncontrollable as printed)")
     summary = (
         "A conducting, permeable rotor on 1, 2 and 4 attractive electromagnets with "

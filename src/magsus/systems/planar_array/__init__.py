@@ -9,10 +9,10 @@ module             what it holds
 ``coefficients``   per-coil fields at the core: printed (Tables A2-A5) or from the geometry
 ``equilibrium``    equilibrium currents (eqs 50-58): minimum 2-norm and minimum infinity-norm
 ``linear``         the linearized model: A (eq 40), B (eq 49), outputs
-``modes``          open-loop modes and their labels (Tables 1, 3, 4, 6, 8, 10)
+``modes``          open-loop modes, their labels and '+' members (Tables 1, 3, 4, 6, 8, 10)
 ``bx_null``        the B_x-null problem (eqs 61, 63, 65)
 ``analysis``       the standard analysis of one configuration (:func:`analyze`)
-``yaw``            equilibrium currents and eigenvalues versus yaw (eqs 55-58, Figs 3-6)
+``yaw``            currents and eigenvalues versus yaw (eqs 55-58, Figs 3-6), modes followed
 =================  ===========================================================================
 
 Conventions (those of the paper): z up, core centre at the origin, core magnetized along the
@@ -83,6 +83,7 @@ from magsus.systems.planar_array.modes import (
     eigenmodes,
     label_mode,
     normalize_vector,
+    plus_modes,
 )
 from magsus.systems.planar_array.bx_null import (
     BxNull,
@@ -94,10 +95,13 @@ from magsus.systems.planar_array.analysis import (
     coil_limit_verdict,
 )
 from magsus.systems.planar_array.yaw import (
+    TrackedYawModes,
     YawSweep,
     batched_system_matrix,
     sinusoid_fit,
+    track_yaw_modes,
     yaw_sweep,
+    yaw_system_matrices,
 )
 
 __all__ = [
@@ -151,13 +155,17 @@ __all__ = [
     "eigenmodes",
     "label_mode",
     "normalize_vector",
+    "plus_modes",
     "BxNull",
     "bx_null",
     "SuspensionAnalysis",
     "analyze",
     "coil_limit_verdict",
+    "TrackedYawModes",
     "YawSweep",
     "batched_system_matrix",
     "sinusoid_fit",
+    "track_yaw_modes",
     "yaw_sweep",
+    "yaw_system_matrices",
 ]

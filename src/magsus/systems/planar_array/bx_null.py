@@ -12,6 +12,7 @@ import numpy as np
 from magsus.dynamics.control import (
     numerical_rank,
 )
+from magsus.results import Result
 from magsus.systems.planar_array.coefficients import CoilCoefficients
 from magsus.systems.planar_array.core import BXZ_EQUILIBRIUM, _check_bxz
 from magsus.systems.planar_array.equilibrium import (
@@ -25,8 +26,12 @@ from magsus.systems.planar_array.equilibrium import (
 # controllability, observability, B_x null
 # --------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class BxNull:
+class BxNull(Result):
     """Currents that would also null B_x (eqs 61, 63, 65) and whether that is possible.
+
+    ``ok`` when B_x can be set independently of B_xz (``status``
+    "independently-controllable"); for identical, equally spaced coils it cannot
+    ("not-independently-controllable", the paper's finding).
 
     Attributes
     ----------
@@ -54,7 +59,19 @@ class BxNull:
     residual : float or None
         max |[K; K_x] I - [b; 0]|, T, T/m.
     singular_values : ndarray
+    status : str
+        One of ``STATUSES`` (from ``independently_controllable``).
+    message : str
+        The rank found and what it means, in one sentence.
     """
+
+    STATUSES = {"independently-controllable":
+                "[K; K_x] has full row rank at the data precision: B_x can be set "
+                "independently of B_xz",
+                "not-independently-controllable":
+                "[K; K_x] is rank deficient at the data precision: B_x cannot be set "
+                "independently of B_xz"}
+    OK = frozenset({"independently-controllable"})
 
     rank: int
     rows: int
@@ -68,22 +85,35 @@ class BxNull:
     residual: float | None
     singular_values: np.ndarray
 
+    _json_extra = ("verdict", "exceeds_limit_by", "status", "message")
+
     @property
     def verdict(self) -> str:
         if self.independently_controllable:
             return "independently controllable"
         return "not independently controllable"
 
-    def to_dict(self) -> dict:
-        return {"rank": self.rank, "rows": self.rows,
-                "condition_number": self.condition_number, "tolerance": self.tolerance,
-                "exact_rank": self.exact_rank,
-                "independently_controllable": self.independently_controllable,
-                "verdict": self.verdict,
-                "currents": None if self.currents is None else self.currents.tolist(),
-                "max_current": self.max_current,
-                "exceeds_limit_by": self.max_current, "ill_conditioned": self.ill_conditioned,
-                "residual": self.residual, "singular_values": self.singular_values.tolist()}
+    @property
+    def exceeds_limit_by(self) -> float | None:
+        """Factor by which the paper-style solution exceeds the coil limit (``max_current``)."""
+        return self.max_current
+
+    @property
+    def status(self) -> str:
+        return ("independently-controllable" if self.independently_controllable
+                else "not-independently-controllable")
+
+    @property
+    def message(self) -> str:
+        head = (f"[K; K_x] has rank {self.rank} of {self.rows} at the data precision "
+                f"(singular values below {self.tolerance:.2e} count as zero)")
+        if self.independently_controllable:
+            return (f"{head}: B_x can be set independently of B_xz (condition number "
+                    f"{self.condition_number:.4g})")
+        sol = ("" if self.currents is None else
+               f"; the solution of the printed system (rank {self.exact_rank} at machine "
+               f"precision) needs {self.max_current:.4g} I_max")
+        return f"{head}: B_x cannot be set independently of B_xz{sol}"
 
 
 def bx_null(coeffs: CoilCoefficients, bxz: float = BXZ_EQUILIBRIUM) -> BxNull:

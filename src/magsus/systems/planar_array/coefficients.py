@@ -13,6 +13,7 @@ import numpy as np
 
 from magsus.errors import ConfigError, MagsusError
 from magsus.fields import FIELD_NAMES
+from magsus.results import Serializable
 from magsus.systems.planar_array.schema import LgmssSystem
 
 PRINTED_HALF_UNIT = 5e-5
@@ -45,9 +46,13 @@ def rotation_z(angle) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class CoilCoefficients:
+class CoilCoefficients(Serializable):
     """Field, gradient and second gradient of each coil alone at maximum current, at the
     core centre (Tables A2(b,c)-A5(b,c)).
+
+    ``to_dict()`` holds the fields (full tensors); :attr:`per_coil` is the table form
+    (per coil, the 15 tabulated names), written as ``coil_coefficients`` by
+    :class:`~magsus.systems.planar_array.analysis.SuspensionAnalysis`.
 
     Attributes
     ----------
@@ -91,8 +96,9 @@ class CoilCoefficients:
         """The 15 names -> per-coil arrays."""
         return {k: self[k] for k in FIELD_NAMES}
 
-    def to_dict(self) -> list[dict[str, float]]:
-        """Per coil, field name -> value (SI)."""
+    @property
+    def per_coil(self) -> list[dict[str, float]]:
+        """Per coil, field name -> value (SI): the 15 tabulated names of Tables A2-A5."""
         return [{k: float(self[k][n]) for k in FIELD_NAMES} for n in range(self.n_coils)]
 
 

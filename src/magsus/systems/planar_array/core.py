@@ -11,21 +11,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from magsus.errors import ConfigError
+from magsus.reference.tp3229 import EQ_52_BXZ, TABLE_A1_CORE
+from magsus.results import Serializable
 from magsus.systems.planar_array.schema import LgmssSystem
 
-BXZ_EQUILIBRIUM = 0.096
+BXZ_EQUILIBRIUM = EQ_52_BXZ
 """B_xz required to suspend the Table A1 core, T/m, as printed and used by TP-3229 (p. 10:
 "found to be 0.096 T/m from using equation (52)"; eq 52 itself gives 0.09607 with
 g = 9.81 m/s^2). It is used for that core only (and as the default of the coefficient-level
 functions, which know no core); every other core gets eq 52 of its own parameters, see
-:meth:`CoreParameters.equilibrium_bxz`."""
+:meth:`CoreParameters.equilibrium_bxz`. Defined in :mod:`magsus.reference.tp3229`
+(``EQ_52_BXZ``), as is ``TABLE_A1_CORE``, the core it applies to (re-exported here)."""
 
 G_TP3229 = 9.81
 """Acceleration due to gravity used by TP-3229 (symbol list: 1 g ~ 9.81 m/s^2), m/s^2."""
-
-TABLE_A1_CORE = {"mass": 23.11, "volume": 2.4711e-3, "magnetization": 9.54931e5}
-"""The suspended element of TP-3229 Table A1 (kg, m^3, A/m) for which the paper's
-B_xz = 0.096 T/m applies."""
 
 PAPER_CORE_RTOL = 1e-9
 """A core is taken to be Table A1's (for B_xz) when its m_c/(v M_x) equals Table A1's to
@@ -33,8 +32,8 @@ this relative tolerance (i.e. the same numbers, up to rounding of the arithmetic
 
 
 @dataclass(frozen=True)
-class CoreParameters:
-    """Suspended element (Table A1), SI units.
+class CoreParameters(Serializable):
+    """Suspended element (Table A1), SI units; ``to_dict`` adds the derived ``moment``.
 
     Attributes
     ----------
@@ -56,6 +55,8 @@ class CoreParameters:
     magnetization: float
     height: float
     bxz_equilibrium: float | None = None
+
+    _json_extra = ("moment",)
 
     @classmethod
     def from_system(cls, system: LgmssSystem) -> "CoreParameters":
@@ -101,14 +102,9 @@ class CoreParameters:
                                    f"eq 52, m_c g/(v M_x) of this core with g = {g:g} m/s^2",
                                    eq52)
 
-    def to_dict(self) -> dict:
-        return {"mass": self.mass, "inertia": self.inertia, "volume": self.volume,
-                "magnetization": self.magnetization, "height": self.height,
-                "moment": self.moment, "bxz_equilibrium": self.bxz_equilibrium}
-
 
 @dataclass(frozen=True)
-class EquilibriumBxz:
+class EquilibriumBxz(Serializable):
     """The B_xz required for suspension (eq 52) as used by an analysis, and its origin.
 
     Attributes
@@ -137,10 +133,6 @@ class EquilibriumBxz:
     def make(cls, value: float, origin: str, reason: str, eq52: float) -> "EquilibriumBxz":
         value = float(value)
         return cls(value, origin, reason, float(eq52), value / float(eq52))
-
-    def to_dict(self) -> dict:
-        return {"value": self.value, "origin": self.origin, "reason": self.reason,
-                "eq52": self.eq52, "weight_fraction": self.weight_fraction}
 
 
 def _finite_scalar(value, name: str, unit: str, positive: bool = False) -> float:

@@ -12,6 +12,7 @@ import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.fields import FIELD_NAMES
+from magsus.results import Result, Serializable
 from magsus.systems.planar_array.coefficients import CoilCoefficients, rotation_z
 from magsus.systems.planar_array.core import (
     BXZ_EQUILIBRIUM,
@@ -93,9 +94,12 @@ def required_fields(bxz: float = BXZ_EQUILIBRIUM) -> np.ndarray:
 # equilibrium currents
 # --------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class InfNormSolution:
+class InfNormSolution(Result):
     """Minimum-infinity-norm equilibrium currents (linear program; TP-3229 p. 9 mentions
     but does not compute them).
+
+    A program without solution raises :class:`~magsus.errors.InfeasibleError` in
+    :func:`min_inf_norm_currents`, so every result is ``ok``.
 
     Attributes
     ----------
@@ -108,19 +112,30 @@ class InfNormSolution:
     reduction : float
         Fractional reduction of the largest current, ``1 - max/two_norm_max``.
     status : str
-        The LP solver message.
+        One of ``STATUSES``: "optimal" (the linear program was solved) or "zero" (no field
+        required, b = 0: all currents zero, no program solved).
+    message : str
+        The LP solver's message (e.g. "Optimization terminated successfully. (HiGHS Status
+        7: Optimal)").
+
+    JSON: the key ``"status"`` holds the solver's message, as ``magsus lgmss --json`` has
+    always printed it; the protocol status is written as ``"outcome"`` (and the message
+    also as ``"message"``).
     """
+
+    STATUSES = {"optimal": "the linear program found the least-max currents",
+                "zero": "no field is required (b = 0): all currents are zero"}
+    OK = frozenset(STATUSES)
 
     currents: np.ndarray
     max_current: float
     two_norm_max_current: float
     reduction: float
     status: str
+    message: str
 
-    def to_dict(self) -> dict:
-        return {"currents": self.currents.tolist(), "max_current": self.max_current,
-                "two_norm_max_current": self.two_norm_max_current,
-                "reduction": self.reduction, "status": self.status}
+    _json_rename = {"status": "outcome", "message": "status"}
+    _json_extra = ("message",)
 
 
 def solve_currents(k: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -175,8 +190,9 @@ def min_inf_norm_currents(k: np.ndarray, b: np.ndarray,
     -------
     currents : ndarray (N,)
         In the unit of current of K.
-    status : str
-        The LP solver message.
+    message : str
+        The LP solver's message (the :attr:`InfNormSolution.message`), or "b = 0: all
+        currents zero" when no field is required.
 
     Raises
     ------
@@ -232,7 +248,7 @@ def min_inf_norm_currents(k: np.ndarray, b: np.ndarray,
 
 
 @dataclass(frozen=True)
-class Equilibrium:
+class Equilibrium(Serializable):
     """Equilibrium suspension currents (eqs 50-54).
 
     Attributes
@@ -255,11 +271,6 @@ class Equilibrium:
     condition_number: float
     inf_norm: InfNormSolution
     bxz: float | None = None
-
-    def to_dict(self) -> dict:
-        return {"currents": self.currents.tolist(), "method": self.method,
-                "residual": self.residual, "condition_number": self.condition_number,
-                "inf_norm": self.inf_norm.to_dict(), "bxz": self.bxz}
 
 
 def equilibrium(coeffs: CoilCoefficients, bxz: float = BXZ_EQUILIBRIUM,
@@ -293,11 +304,12 @@ def equilibrium(coeffs: CoilCoefficients, bxz: float = BXZ_EQUILIBRIUM,
     k = control_matrix(coeffs, yaw)
     b = required_fields(bxz)
     cur = solve_currents(k, b)
-    inf_cur, status = min_inf_norm_currents(k, b)
+    inf_cur, lp_message = min_inf_norm_currents(k, b)
     two_max = float(np.max(np.abs(cur)))
     inf_max = float(np.max(np.abs(inf_cur)))
     red = 1.0 - inf_max / two_max if two_max > 0.0 else 0.0
-    inf = InfNormSolution(inf_cur, inf_max, two_max, 0.0 if abs(red) < 1e-9 else red, status)
+    inf = InfNormSolution(inf_cur, inf_max, two_max, 0.0 if abs(red) < 1e-9 else red,
+                          status="optimal" if np.any(b) else "zero", message=lp_message)
     n = coeffs.n_coils
     method = "direct inverse" if n == 5 else "minimum 2-norm (generalized inverse)"
     return Equilibrium(cur, method, float(np.max(np.abs(k @ cur - b))),

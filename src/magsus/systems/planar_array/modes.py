@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from magsus.results import Serializable
 from magsus.systems.planar_array.core import CoreParameters
 from magsus.systems.planar_array.linear import STATE_NAMES
 
@@ -16,8 +17,12 @@ from magsus.systems.planar_array.linear import STATE_NAMES
 # modes
 # --------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class Mode:
+class Mode(Serializable):
     """One eigenvalue of A and its eigenvector (Tables 1, 3, 4, 6, 8, 10).
+
+    JSON (``to_dict``): ``eigenvalue_real``, ``eigenvalue_imag``, ``label``, ``group`` and
+    the eigenvector by state name (:attr:`eigenvector`, :attr:`eigenvector_real`,
+    :attr:`eigenvector_imag`).
 
     Attributes
     ----------
@@ -42,15 +47,37 @@ class Mode:
     def is_real(self) -> bool:
         return bool(np.allclose(self.vector.imag, 0.0, atol=1e-12))
 
-    def to_dict(self) -> dict:
-        vec = {s: float(v.real) if abs(v.imag) < 1e-12 else
-               {"real": float(v.real), "imag": float(v.imag)}
-               for s, v in zip(STATE_NAMES, self.vector)}
-        return {"eigenvalue_real": float(self.eigenvalue.real),
-                "eigenvalue_imag": float(self.eigenvalue.imag),
-                "label": self.label, "group": self.group, "eigenvector": vec,
-                "eigenvector_real": {s: float(v.real) for s, v in zip(STATE_NAMES, self.vector)},
-                "eigenvector_imag": {s: float(v.imag) for s, v in zip(STATE_NAMES, self.vector)}}
+    _json_exclude = ("eigenvalue", "vector")
+    _json_extra = ("eigenvalue_real", "eigenvalue_imag", "eigenvector", "eigenvector_real",
+                   "eigenvector_imag")
+
+    @property
+    def eigenvalue_real(self) -> float:
+        """Real part of the eigenvalue, rad/s."""
+        return float(self.eigenvalue.real)
+
+    @property
+    def eigenvalue_imag(self) -> float:
+        """Imaginary part of the eigenvalue, rad/s."""
+        return float(self.eigenvalue.imag)
+
+    @property
+    def eigenvector(self) -> dict[str, float | dict[str, float]]:
+        """State name -> component: a float when real (|imag| < 1e-12), else
+        ``{"real", "imag"}``."""
+        return {s: float(v.real) if abs(v.imag) < 1e-12 else
+                {"real": float(v.real), "imag": float(v.imag)}
+                for s, v in zip(STATE_NAMES, self.vector)}
+
+    @property
+    def eigenvector_real(self) -> dict[str, float]:
+        """State name -> real part of the component."""
+        return {s: float(v.real) for s, v in zip(STATE_NAMES, self.vector)}
+
+    @property
+    def eigenvector_imag(self) -> dict[str, float]:
+        """State name -> imaginary part of the component."""
+        return {s: float(v.imag) for s, v in zip(STATE_NAMES, self.vector)}
 
 
 def normalize_vector(v: np.ndarray) -> np.ndarray:
@@ -129,3 +156,11 @@ def eigenmodes(a: np.ndarray, core: CoreParameters) -> tuple[Mode, ...]:
         label, group = label_mode(lam[k], w, a, core)
         modes.append(Mode(complex(lam[k]), w, label, group))
     return tuple(modes)
+
+
+def plus_modes(modes) -> list[Mode]:
+    """The '+' member of each eigenvalue pair +-lambda of ``modes`` (A of eq 40 has its
+    eigenvalues in pairs): the one with positive real part, or, for a purely imaginary
+    pair, positive imaginary part (|.| <= 1e-12 rad/s counts as zero)."""
+    return [m for m in modes if m.eigenvalue.real > 1e-12 or
+            (abs(m.eigenvalue.real) <= 1e-12 and m.eigenvalue.imag > 1e-12)]

@@ -15,13 +15,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, ClassVar
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Strict, ValidationInfo, create_model, field_validator, model_validator
 
 from magsus.config import StrictModel, load_system
 from magsus.fields import FIELD_NAMES
-
 
 MIN_COILS = 5
 """Five currents are needed to set By, Bz, Bxx, Bxy and Bxz independently (eq 54): the
@@ -117,6 +116,9 @@ class CoilsConfig(StrictModel):
     angles_deg : list of float, optional
         Azimuth of each coil centre, degrees counter-clockwise from +x. Default: equally
         spaced, coil n at 360*(n-1)/N.
+    turns : float, optional
+        Turns of each coil: with it, currents are reported in amperes (ampere-turns / turns);
+        without (TP-3229 gives none), in ampere-turns.
     """
 
     count: Int
@@ -126,9 +128,17 @@ class CoilsConfig(StrictModel):
     location_radius: Num
     current_density_max: Num
     angles_deg: list[Num] | None = None
+    turns: Num | None = None
 
     _pos = field_validator("outer_radius", "inner_radius", "height", "location_radius",
                            "current_density_max")(_positive)
+
+    @field_validator("turns")
+    @classmethod
+    def _turns(cls, v):
+        if v is not None and not 1 <= v <= 1e7:
+            raise ValueError(f"must be between 1 and 1e7 turns (got {v:g})")
+        return v
 
     @field_validator("count")
     @classmethod
@@ -223,6 +233,7 @@ class LgmssSystem(StrictModel):
 
     toml_kind: ClassVar[str | None] = "planar-array suspension (magsus lgmss)"
 
+    kind: Literal["planar-array"] = "planar-array"
     name: str
     description: str = ""
     source: str = ""

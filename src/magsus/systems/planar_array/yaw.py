@@ -1,4 +1,5 @@
-"""Equilibrium currents and eigenvalues versus yaw (TP-3229 eqs 55-58, Figures 3-6).
+"""Equilibrium currents and eigenvalues versus yaw (TP-3229 eqs 55-58, Figures 3-6), and the
+open-loop modes followed along the sweep by continuity.
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.fields import FIELD_NAMES
+from magsus.results import Serializable
 from magsus.systems.planar_array.coefficients import CoilCoefficients, rotation_z
 from magsus.systems.planar_array.core import CoreParameters, resolve_bxz
 from magsus.systems.planar_array.equilibrium import (
@@ -17,14 +19,18 @@ from magsus.systems.planar_array.equilibrium import (
     solve_currents,
 )
 from magsus.systems.planar_array.linear import weighting_matrix
+from magsus.systems.planar_array.modes import eigenmodes, plus_modes
 
 
 # --------------------------------------------------------------------------------------
 # yaw sweep (eqs 55-58, Figures 3-6)
 # --------------------------------------------------------------------------------------
 @dataclass(frozen=True)
-class YawSweep:
+class YawSweep(Serializable):
     """Equilibrium currents (and optionally eigenvalues) versus yaw.
+
+    JSON (``to_dict``): ``yaw_deg``, ``currents``, ``current_sum_max``,
+    ``sinusoid_residual``, ``amplitude`` and ``eigenvalues`` (``{"real", "imag"}`` each).
 
     Attributes
     ----------
@@ -49,14 +55,18 @@ class YawSweep:
     sinusoid_residual: np.ndarray
     amplitude: np.ndarray
 
-    def to_dict(self) -> dict:
-        return {"yaw_deg": np.degrees(self.yaw).tolist(), "currents": self.currents.tolist(),
-                "current_sum_max": float(np.max(np.abs(self.current_sum))),
-                "sinusoid_residual": self.sinusoid_residual.tolist(),
-                "amplitude": self.amplitude.tolist(),
-                "eigenvalues": None if self.eigenvalues is None else
-                [[{"real": float(z.real), "imag": float(z.imag)} for z in row]
-                 for row in self.eigenvalues]}
+    _json_exclude = ("yaw", "current_sum")
+    _json_extra = ("yaw_deg", "current_sum_max")
+
+    @property
+    def yaw_deg(self) -> np.ndarray:
+        """theta_z, degrees."""
+        return np.degrees(self.yaw)
+
+    @property
+    def current_sum_max(self) -> float:
+        """max |sum_n I_n| over the sweep (zero, TP-3229 p. 11)."""
+        return float(np.max(np.abs(self.current_sum)))
 
 
 def sinusoid_fit(yaw: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -177,6 +187,121 @@ def yaw_sweep(coeffs: CoilCoefficients, core: CoreParameters, yaw,
         a = batched_system_matrix(f, core)
         lam = np.linalg.eigvals(a)
         order = np.argsort(-np.round(np.abs(lam), 9) - 1e-12 * lam.real, axis=1)
-        eig = np.take_along_axis(lam, order, axis=1)
+        eig = np.take_along_axis(lam, order, axis=1).astype(complex)
     resid, amp = sinusoid_fit(psi, cur)
     return YawSweep(psi, cur, eig, cur.sum(axis=1), resid, amp)
+
+
+# --------------------------------------------------------------------------------------
+# open-loop modes followed along the yaw sweep
+# --------------------------------------------------------------------------------------
+def yaw_system_matrices(coeffs: CoilCoefficients, core: CoreParameters,
+                        psi: np.ndarray, bxz: float | None = None) -> np.ndarray:
+    """A (eq 40) at each yaw theta_z (rad), shape (M, 10, 10), built as :func:`yaw_sweep`
+    builds it (equilibrium currents of eq 57, field totals rotated to suspended-element
+    axes); its eigenvalues are ``yaw_sweep``'s."""
+    psi = np.atleast_1d(np.asarray(psi, dtype=float))
+    bxz = resolve_bxz(core, bxz).value
+    cur = solve_currents(control_matrix(coeffs, psi), required_fields(bxz))
+    r = rotation_z(psi)
+    b = np.einsum("ma,mai->mi", cur @ coeffs.B, r)
+    g = np.einsum("mab,mai,mbj->mij", np.einsum("mn,nab->mab", cur, coeffs.G), r, r)
+    t = np.einsum("mn,nabc->mabc", cur, coeffs.T)
+    t = np.einsum("mabc,mai,mbj,mck->mijk", t, r, r, r)
+    index = {"Bx": (0,), "By": (1,), "Bz": (2,), "Bxx": (0, 0), "Bxy": (0, 1),
+             "Bxz": (0, 2), "Byy": (1, 1), "Byz": (1, 2), "Bzz": (2, 2),
+             "Bxxx": (0, 0, 0), "Bxyx": (0, 1, 0), "Bxzx": (0, 2, 0), "Bxyy": (0, 1, 1),
+             "Bxyz": (0, 1, 2), "Bxzz": (0, 2, 2), "Bxxy": (0, 0, 1), "Bxxz": (0, 0, 2),
+             "Bxzy": (0, 2, 1)}
+    f = {name: (b, g, t)[len(ix) - 1][(slice(None),) + ix] for name, ix in index.items()}
+    return batched_system_matrix(f, core)
+
+
+@dataclass(frozen=True)
+class TrackedYawModes(Serializable):
+    """The five '+' eigenvalues of A versus yaw, followed by continuity.
+
+    Attributes
+    ----------
+    yaw : ndarray (M,)
+        theta_z, rad.
+    eigenvalues : ndarray (M, 5) complex
+        rad/s; column j is one mode followed from yaw 0 (not a rank by magnitude).
+    labels : tuple of str
+        :func:`~magsus.systems.planar_array.modes.label_mode` name of each column at yaw 0.
+    label_changes : tuple of int
+        Number of yaw steps at which the column's own label differs from ``labels[j]``.
+    """
+
+    yaw: np.ndarray
+    eigenvalues: np.ndarray
+    labels: tuple[str, ...]
+    label_changes: tuple[int, ...]
+
+    _json_exclude = ("yaw", "eigenvalues")
+    _json_extra = ("yaw_deg", "eigenvalue_real", "eigenvalue_imag")
+
+    @property
+    def yaw_deg(self) -> np.ndarray:
+        """theta_z, degrees."""
+        return np.degrees(self.yaw)
+
+    @property
+    def eigenvalue_real(self) -> np.ndarray:
+        """Real parts of ``eigenvalues``, rad/s."""
+        return self.eigenvalues.real
+
+    @property
+    def eigenvalue_imag(self) -> np.ndarray:
+        """Imaginary parts of ``eigenvalues``, rad/s."""
+        return self.eigenvalues.imag
+
+    def spread(self) -> np.ndarray:
+        """(max - min) / mean of |eigenvalue| along each tracked mode."""
+        mag = np.abs(self.eigenvalues)
+        return (mag.max(0) - mag.min(0)) / mag.mean(0)
+
+    def to_dict(self) -> dict:
+        # spread is a method (tm.spread()), not an attribute: add its value by hand
+        out = super().to_dict()
+        out["spread"] = self.spread().tolist()
+        return out
+
+
+def track_yaw_modes(coeffs: CoilCoefficients, core: CoreParameters,
+                    psi: np.ndarray) -> TrackedYawModes:
+    """Follow the open-loop modes along the yaw sweep by continuity (eqs 40, 55-58).
+
+    At each yaw the '+' member of every eigenvalue pair of A is matched to the previous
+    yaw's modes by an assignment (Hungarian) minimizing ``|d lambda| / |lambda| + 1 -
+    |<v_prev, v>|`` (unit eigenvectors), so nearly equal magnitudes (7 coils: rocking
+    2.139i and translational divergence 2.116) cannot swap as a sort by |lambda| can.
+    Each mode is named at yaw 0 by :func:`~magsus.systems.planar_array.modes.label_mode`.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    psi = np.atleast_1d(np.asarray(psi, dtype=float))
+    A = yaw_system_matrices(coeffs, core, psi)
+    lam_all, vec_all, lab_all = [], [], []
+    for a in A:
+        plus = plus_modes(eigenmodes(a, core))
+        lam_all.append(np.array([m.eigenvalue for m in plus]))
+        v = np.array([m.vector / np.linalg.norm(m.vector) for m in plus])
+        vec_all.append(v)
+        lab_all.append([m.label for m in plus])
+    n = lam_all[0].size
+    if any(x.size != n for x in lam_all):
+        raise ValueError("the number of eigenvalue pairs changes along the yaw sweep")
+    order = [np.arange(n)]
+    for m in range(1, psi.size):
+        prev = order[-1]
+        lp, vp = lam_all[m - 1][prev], vec_all[m - 1][prev]
+        cost = (np.abs(lp[:, None] - lam_all[m][None, :]) / np.abs(lp)[:, None]
+                + 1.0 - np.abs(np.conj(vp) @ vec_all[m].T))
+        rows, cols = linear_sum_assignment(cost)
+        order.append(cols[np.argsort(rows)])
+    lam = np.array([lam_all[m][o] for m, o in enumerate(order)])
+    labels = tuple(lab_all[0])
+    changes = tuple(int(sum(lab_all[m][order[m][j]] != labels[j] for m in range(psi.size)))
+                    for j in range(n))
+    return TrackedYawModes(psi, lam, labels, changes)

@@ -20,7 +20,9 @@ from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.bias import (BiasLinearization, analytic_W, bias_residual, find_W,
                                  is_symmetric_bearing, opposed_pole_P, rescale_bias)
 from magsus.inverse.realizability import RealizabilityReport, assess
+from magsus.results import Serializable, plain
 from magsus.systems.radial_bearing.model import RadialBearing
+from magsus.systems.radial_bearing.operating_point import OperatingPoint, operating_point
 
 
 W_RESIDUAL_TOL = 1e-6
@@ -67,8 +69,13 @@ def judge_W(d: dict) -> dict:
 
 
 @dataclass(frozen=True, eq=False)
-class BearingAnalysis:
+class BearingAnalysis(Serializable):
     """Everything ``magsus bearing`` shows for one actuator and failure map.
+
+    JSON (``to_dict``, what ``magsus bearing --json`` prints): ``name`` as ``system``,
+    ``failed``, ``inductance``, ``notes`` and the derived values below; ``W`` and
+    ``W_analytic`` are the matrices, each discarded with a note when it misses eq. 6.11
+    (:func:`judge_W`).
 
     Attributes
     ----------
@@ -93,38 +100,110 @@ class BearingAnalysis:
     W_analytic: BiasLinearization | None
     inductance: np.ndarray
     notes: tuple[str, ...] = field(default_factory=tuple)
+    operating_point: OperatingPoint | None = None
+
+    _json_exclude = ("circuit", "actuator", "K", "realizability", "W", "W_analytic",
+                     "operating_point")
+    _json_rename = {"name": "system"}
+    _json_extra = ("units", "directions", "n_coils", "M", "M_unit", "realizable",
+                   "bias_vector", "W_residual", "W_method", "W_analytic_residual",
+                   "inductance_unit")
+
+    @property
+    def units(self) -> str:
+        return "non-dimensional (App. A)" if self.circuit.mu0 == 1.0 else "SI"
+
+    @property
+    def directions(self) -> list[str]:
+        """Force directions of the actuator (e.g. ["x", "y"])."""
+        return list(self.actuator.directions)
+
+    @property
+    def n_coils(self) -> int:
+        return self.actuator.n
+
+    @property
+    def M(self) -> np.ndarray:
+        """Force matrices M_j of the full actuator at the centred rotor (eq. 3.14)."""
+        return self.actuator.M
+
+    @property
+    def M_unit(self) -> str:
+        return self.actuator.unit
+
+    @property
+    def realizable(self) -> dict[str, Any]:
+        """The realizability verdict, its reason, whether a bias linearization is possible
+        and every condition (from :attr:`realizability`)."""
+        rz = self.realizability.to_dict()
+        return {"verdict": rz["verdict"], "reason": rz["reason"],
+                "bias_linearization_possible": rz["bias_linearization_possible"],
+                "conditions": rz["conditions"]}
+
+    @property
+    def bias_vector(self) -> np.ndarray | None:
+        """The bias currents of Theorem 5.2 in full coil currents, when it holds."""
+        t52 = next((v for v in self.realizability.verdicts if v.condition == "Theorem 5.2"),
+                   None)
+        if t52 is not None and t52.holds:
+            return self.K @ np.asarray(t52.evidence["i_o"])
+        return None
+
+    @property
+    def W_residual(self) -> float | None:
+        """max|W'M_jW - M_hat_j| (eq. 6.11) of the Newton W."""
+        return None if self.W is None else bias_residual(self.W.W, self.actuator.M)
+
+    @property
+    def W_method(self) -> str | None:
+        return None if self.W is None else self.W.method
+
+    @property
+    def W_analytic_residual(self) -> float | None:
+        """max|W'M_jW - M_hat_j| (eq. 6.11) of the analytic W."""
+        return (None if self.W_analytic is None else
+                bias_residual(self.W_analytic.W, self.actuator.M))
+
+    @property
+    def inductance_unit(self) -> str:
+        return "mu0 N^2 a / g_o (non-dimensional)" if self.circuit.mu0 == 1.0 else "H"
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready result; a W that misses eq. 6.11 is discarded with a note (judge_W)."""
-        rz = self.realizability.to_dict()
-        t52 = next((v for v in self.realizability.verdicts if v.condition == "Theorem 5.2"),
-                   None)
-        bias = None
-        if t52 is not None and t52.holds:
-            bias = (self.K @ np.asarray(t52.evidence["i_o"])).tolist()
-        return judge_W({
-            "system": self.name,
-            "units": "non-dimensional (App. A)" if self.circuit.mu0 == 1.0 else "SI",
-            "directions": list(self.actuator.directions),
-            "n_coils": self.actuator.n,
-            "failed": list(self.failed),
-            "M": self.actuator.M.tolist(),
-            "M_unit": self.actuator.unit,
-            "realizable": {"verdict": rz["verdict"], "reason": rz["reason"],
-                           "bias_linearization_possible": rz["bias_linearization_possible"],
-                           "conditions": rz["conditions"]},
-            "bias_vector": bias,
-            "W": None if self.W is None else self.W.W.tolist(),
-            "W_residual": None if self.W is None else bias_residual(self.W.W, self.actuator.M),
-            "W_method": None if self.W is None else self.W.method,
-            "W_analytic": None if self.W_analytic is None else self.W_analytic.W.tolist(),
-            "W_analytic_residual": (None if self.W_analytic is None else
-                                    bias_residual(self.W_analytic.W, self.actuator.M)),
-            "inductance": self.inductance.tolist(),
-            "inductance_unit": ("mu0 N^2 a / g_o (non-dimensional)" if self.circuit.mu0 == 1.0
-                                else "H"),
-            "notes": list(self.notes),
-        })
+        # "W" and "W_analytic" are the matrices of the BiasLinearization fields of the same
+        # names, and judge_W may discard them
+        out = super().to_dict()
+        out["W"] = None if self.W is None else plain(self.W.W)
+        out["W_analytic"] = None if self.W_analytic is None else plain(self.W_analytic.W)
+        if self.operating_point is not None:     # only when one was asked for (new key)
+            out["operating_point"] = self.operating_point.to_dict()
+        return judge_W(out)
+
+    def summary(self) -> str:
+        """A few lines for a person: realizability, the W found, the operating point."""
+        d = self.to_dict()
+        lines = [f"{self.name}: {self.n_coils} coils, directions {', '.join(self.directions)}, "
+                 f"{self.units}" + (f", failed coils {list(self.failed)}" if self.failed
+                                    else ""),
+                 f"all forces realizable: {'yes' if d['realizable']['verdict'] else 'no'}"
+                 f" ({d['realizable']['reason']})"]
+        if d["W"] is not None:
+            lines.append(f"bias linearization W ({d['W_method']}): residual "
+                         f"{d['W_residual']:.2e}")
+        op = self.operating_point
+        if op is not None:
+            lines.append(op.summary())
+        lines += [f"note: {n}" for n in d["notes"]]
+        return "\n".join(lines)
+
+    def to_statespace(self, mass: float):
+        """The rigid mass ``m x'' = K_x x + K_i u`` at the operating point
+        (:meth:`OperatingPoint.to_statespace`)."""
+        if self.operating_point is None:
+            raise ConfigError("no operating point: give [operating_point] in the bearing file "
+                              "(bias and wiring) or pass bias_currents / bias_flux to "
+                              "analyze", param="operating_point")
+        return self.operating_point.to_statespace(mass)
 
 
 def check_failed_coils(text: str | Sequence[int] | None, n: int) -> tuple[int, ...]:
@@ -148,7 +227,7 @@ def check_failed_coils(text: str | Sequence[int] | None, n: int) -> tuple[int, .
 
 
 def analyze_bearing(bearing: RadialBearing | str, failed: Sequence[int] = (), starts: int = 40,
-                    seed: int = 0) -> BearingAnalysis:
+                    seed: int = 0, **operating: Any) -> BearingAnalysis:
     """M matrices, realizability, a W and the inductance of a reluctance actuator.
 
     Parameters
@@ -160,6 +239,11 @@ def analyze_bearing(bearing: RadialBearing | str, failed: Sequence[int] = (), st
         Failed coils, 1-based.
     starts, seed :
         Random starts and seed of the Newton searches (Theorem 5.2 and W).
+    **operating :
+        Keywords of :func:`~magsus.systems.radial_bearing.operating_point.operating_point`
+        (``bias_currents``, ``bias_flux``, ``bias_pattern``, ``wiring``, ``b_sat``,
+        ``coil_resistance``); the operating point is computed when they are given or the file
+        has an ``[operating_point]`` table.
 
     Raises
     ------
@@ -203,5 +287,10 @@ def analyze_bearing(bearing: RadialBearing | str, failed: Sequence[int] = (), st
             Wa = analytic_W(act.M, opposed_pole_P(circ.n), failed=[f - 1 for f in failed])
         except InfeasibleError as exc:
             notes.append(f"analytic W (eq. 8.1 P): {exc}")
+    op = None
+    if operating or (model is not None and model.operating_point is not None):
+        if failed:
+            notes.append("the operating point is that of the intact bearing (all coils on)")
+        op = operating_point(bearing, **operating)
     return BearingAnalysis((model and model.name) or name, circ, act, failed, K, rz, W, Wa,
-                           circ.inductance(), tuple(notes))
+                           circ.inductance(), tuple(notes), op)

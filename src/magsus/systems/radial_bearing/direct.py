@@ -20,9 +20,13 @@ from magsus.inverse.direct import ray_directions, slew_gain, trace_rays
 from magsus.inverse.lookup import build_table
 from magsus.inverse.saturation import nsns_bias_law, saturation_onset, trace_hard
 from magsus.inverse.smooth_saturation import trace_smooth
+from magsus.reference.meeker1996 import SEC_9_2_SATURATION_FORCE
+from magsus.results import Serializable
 from magsus.systems.radial_bearing.model import RadialBearing
 
-PRINTED_SATURATION_FORCE = 0.713      # section 9.2, full back iron, c = 0.25
+#: The first-saturation force printed in section 9.2 (full back iron, c = 0.25), 0.713:
+#: :data:`magsus.reference.meeker1996.SEC_9_2_SATURATION_FORCE`.
+PRINTED_SATURATION_FORCE = SEC_9_2_SATURATION_FORCE
 
 
 def bearing_setup(system: str | RadialBearing = "sym8", bias: float = 0.25,
@@ -281,8 +285,11 @@ def load_capacity_vs_bias(setup: RadialBearing, c_values, n_dir: int = 72,
 
 
 @dataclass(frozen=True)
-class DirectAnalysis:
-    """What ``magsus bearing --direct-optimal`` reports (see :func:`direct_analysis`)."""
+class DirectAnalysis(Serializable):
+    """What ``magsus bearing --direct-optimal`` reports (see :func:`direct_analysis`).
+
+    JSON (``to_dict``): the fields, ``back_iron`` as ``back_iron_width``, with ``units``.
+    """
 
     system: str
     bias_vector: np.ndarray
@@ -296,14 +303,13 @@ class DirectAnalysis:
     slew_gain: dict[str, float]
     notes: tuple[str, ...] = field(default_factory=tuple)
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"system": self.system, "units": "non-dimensional (App A)",
-                "bias_vector": self.bias_vector, "saturation": self.saturation,
-                "back_iron_width": self.back_iron,
-                "saturation_force": self.saturation_force, "max_force": self.max_force,
-                "power": self.power, "peak_flux": self.peak_flux,
-                "table_error": self.table_error, "slew_gain": self.slew_gain,
-                "notes": list(self.notes)}
+    _json_rename = {"back_iron": "back_iron_width"}
+    _json_extra = ("units",)
+
+    @property
+    def units(self) -> str:
+        """The direct-optimal law works in the non-dimensional form of App A."""
+        return "non-dimensional (App A)"
 
 
 def direct_analysis(system: str = "sym8", bias: float = 0.25, saturation: str = "hard",

@@ -25,6 +25,7 @@ from magsus.actuators.circuit import ReluctanceActuator, symmetric_radial_bearin
 from magsus.actuators.stator import StatorFluxMap, stator_flux_map
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.failure_maps import SymmetryOp, symmetry_group
+from magsus.results import Serializable
 from magsus.systems.radial_bearing.schema import ReluctanceActuatorModel, load_actuator
 
 BIAS_SCHEMES = ("NSNS", "NNSS")
@@ -32,7 +33,7 @@ BIAS_SCHEMES = ("NSNS", "NNSS")
 
 
 @dataclass(frozen=True, eq=False)
-class RadialBearing:
+class RadialBearing(Serializable):
     """A radial bearing (or multi-dof reluctance actuator) and its stator.
 
     Parameters
@@ -62,6 +63,10 @@ class RadialBearing:
     journal_width: float | None = 0.5
     bias: np.ndarray | None = None
     bias_level: float | None = None
+
+    _json_exclude = ("circuit", "source", "config", "back_iron_width", "journal_width",
+                     "bias", "bias_level")
+    _json_extra = ("n", "angles_deg", "M")
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -140,6 +145,11 @@ class RadialBearing:
 
     # ------------------------------------------------------------------ derived values
     @property
+    def kind(self) -> str:
+        """The system kind, ``"radial-bearing"``."""
+        return "radial-bearing"
+
+    @property
     def n(self) -> int:
         """Number of coils (= poles)."""
         return int(self.circuit.n)
@@ -206,10 +216,14 @@ class RadialBearing:
         return symmetry_group(self.M, self.stator.Vs, self.angles_deg)
 
     def to_dict(self) -> dict:
-        return {"name": self.name, "n": self.n, "angles_deg": list(self.angles_deg),
-                "M": self.M.tolist(), "back_iron_width": self.stator.back_iron_width,
-                "journal_width": self.stator.journal_width,
-                "symmetry": [s.label for s in self.symmetry]}
+        """Name, pole count and angles, M_j, the iron widths and the symmetry labels."""
+        # a model summary, not its fields: the iron widths as the stator holds them (floats)
+        # and the symmetry operations by label
+        out = super().to_dict()
+        out["back_iron_width"] = self.stator.back_iron_width
+        out["journal_width"] = self.stator.journal_width
+        out["symmetry"] = [s.label for s in self.symmetry]
+        return out
 
     # ------------------------------------------------------------------ checks
     def config_key(self, pole: int, key: str) -> str:

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
@@ -107,6 +107,57 @@ class OperatingPoint(Result):
     directions: tuple[str, ...]
     units: str
     notes: tuple[str, ...] = ()
+
+    def summary(self) -> str:
+        """The designer's numbers with units, a few lines."""
+        si = self.units == "SI"
+        n, f, t, m = ("A", "N", "T", "N/m") if si else ("(App. A units)",) * 4
+        kx = self.position_stiffness_N_per_m
+        lines = [f"bias currents {np.array2string(self.bias_currents_A, precision=4)} {n}; "
+                 f"peak bias flux {np.abs(self.bias_flux_T).max():.4g} {t}",
+                 f"position stiffness (dF/dx, + = destabilizing pull) "
+                 f"{np.array2string(kx, precision=5)} {m}",
+                 f"current gain dF/du {np.array2string(self.current_gain_N_per_A, precision=5)}"
+                 f" {'N/' + self.input_unit if si else ''}".rstrip()]
+        if self.load_capacity_N is not None:
+            where = ("" if self.load_capacity_direction_deg is None else
+                     f" (weakest towards {self.load_capacity_direction_deg:.1f} deg)")
+            lines.append(f"load capacity {self.load_capacity_N:.5g} {f} at b_sat "
+                         f"{self.b_sat_T:g} {t}{where}")
+        else:
+            lines.append(self.message)
+        if self.copper_loss_W is not None:
+            lines.append(f"bias copper loss {self.copper_loss_W:.4g} W")
+        lines += [f"note: {s}" for s in self.notes]
+        return "\n".join(lines)
+
+    def to_statespace(self, mass: float):
+        """The rigid mass of the bearing axis ``m x'' = K_x x + K_i u`` as a
+        ``control.StateSpace``: states the displacements (m) and velocities (m/s) of each
+        direction, inputs the control inputs u (N or A), outputs the displacements.
+
+        Parameters
+        ----------
+        mass : float
+            kg: the rotor mass carried by this bearing (or a modal mass).
+        """
+        from magsus.interop.control import statespace
+
+        if not (np.isfinite(mass) and mass > 0):
+            raise ConfigError(f"mass must be a positive mass, kg (got {mass})", param="mass")
+        k = self.position_stiffness_N_per_m.shape[0]
+        m_in = self.current_gain_N_per_A.shape[1]
+        a = np.zeros((2 * k, 2 * k))
+        a[:k, k:] = np.eye(k)
+        a[k:, :k] = self.position_stiffness_N_per_m / mass
+        b = np.zeros((2 * k, m_in))
+        b[k:, :] = self.current_gain_N_per_A / mass
+        c = np.hstack([np.eye(k), np.zeros((k, k))])
+        dirs = list(self.directions) or [f"q{j + 1}" for j in range(k)]
+        return statespace(a, b, c, states=[f"{d} (m)" for d in dirs] +
+                          [f"d{d}/dt (m/s)" for d in dirs],
+                          inputs=[f"u{j + 1} ({self.input_unit})" for j in range(m_in)],
+                          outputs=[f"{d} (m)" for d in dirs], name="bearing axis")
 
 
 # ------------------------------------------------------------------------------- bias

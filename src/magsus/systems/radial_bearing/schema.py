@@ -10,9 +10,11 @@ or a file and builds the :class:`~magsus.actuators.circuit.ReluctanceActuator`.
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import ClassVar, Literal
 
 import numpy as np
+from pydantic import field_validator, model_validator
+
 from magsus.actuators.circuit import (
     ReluctanceActuator,
     force_scale_problem,
@@ -21,7 +23,6 @@ from magsus.actuators.circuit import (
 from magsus.config import StrictModel, load_system
 from magsus.constants import MU0
 from magsus.errors import ConfigError
-from pydantic import field_validator, model_validator
 
 MAX_CURRENT = 1e5
 """Largest |current| of a coil, A."""
@@ -210,6 +211,7 @@ class ReluctanceActuatorModel(StrictModel):
 
     toml_kind: ClassVar[str | None] = "reluctance actuator / bearing (magsus bearing)"
 
+    kind: Literal["radial-bearing"] = "radial-bearing"
     name: str = ""
     description: str = ""
     source: str = ""

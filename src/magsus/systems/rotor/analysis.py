@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.results import Result, plain
 from magsus.systems.rotor import design as ds
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.models import Bearing, SingleMagnet
@@ -193,8 +194,26 @@ def uncontrollable_reason(system: RotorSystem, direction, method: str) -> str:
 
 
 @dataclass(frozen=True)
-class RotorAnalysis:
-    """Everything :func:`analyze` computed for one system (JSON via :meth:`to_dict`)."""
+class RotorAnalysis(Result):
+    """Everything :func:`analyze` computed for one system (JSON via :meth:`to_dict`).
+
+    Attributes
+    ----------
+    status : str
+        One of ``STATUSES``: the stability of the central equilibrium (the first of
+        ``equilibria``: the design point) at ``speed_rpm``, "stable" (``ok``), "unstable",
+        "marginal", or "no-equilibrium".
+    message : str
+        That equilibrium's verdict and the number of equilibria, in one sentence.
+    """
+
+    STATUSES = {"stable": "the central equilibrium is asymptotically stable at this speed",
+                "unstable": "the central equilibrium has an eigenvalue with positive real "
+                            "part at this speed",
+                "marginal": "the central equilibrium has an eigenvalue on the imaginary "
+                            "axis and none to its right: the linearisation does not decide",
+                "no-equilibrium": "no equilibrium inside the clearance at this speed"}
+    OK = frozenset({"stable"})
 
     system: str
     gains_source: str
@@ -214,45 +233,48 @@ class RotorAnalysis:
     notes: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
 
+    _json_exclude = ("folds", "sweep", "transient", "extra")
+    _json_rename = {"forced": "forced_response"}
+    _json_extra = ("status", "message")
+
+    @property
+    def status(self) -> str:
+        return self.equilibria[0].status if self.equilibria else "no-equilibrium"
+
+    @property
+    def message(self) -> str:
+        if not self.equilibria:
+            return f"no equilibrium inside the clearance at {self.speed_rpm:g} rpm"
+        n = len(self.equilibria)
+        return (f"the central equilibrium at {self.speed_rpm:g} rpm is "
+                f"{self.equilibria[0].message}; {n} equilibri{'um' if n == 1 else 'a'} inside "
+                "the clearance")
+
     def to_dict(self) -> dict:
-        out = {
-            "system": self.system, "gains_source": self.gains_source, "gains": self.gains,
-            "design_poles": self.design_poles, "closed_loop_poles": self.closed_loop_poles,
-            "speed_rpm": self.speed_rpm, "nominal_gap": self.nominal_gap,
-            "equilibria": [e.to_dict() for e in self.equilibria],
-            "hopf": [h.to_dict() for h in self.hopf],
-            "folds": [{"speed_rpm": f} for f in self.folds],
-            "notes": list(self.notes),
-        }
-        if self.audit is not None:
-            out["audit"] = self.audit.to_dict()
+        # not field-like: the optional parts are written only when computed, folds, sweep
+        # and transient as their summaries, and the `extra` entries at the top level
+        out = super().to_dict()
+        for key in ("audit", "basin", "forced_response"):
+            if out[key] is None:
+                del out[key]
+        out["folds"] = plain([{"speed_rpm": f} for f in self.folds])
         if self.sweep is not None:
             br = self.sweep
-            out["sweep"] = {"speed_rpm": br.p, "y": br.x[:, 1], "stable": br.stable,
-                            "stop_reason": br.stop_reason}
+            out["sweep"] = plain({"speed_rpm": br.p, "y": br.x[:, 1], "stable": br.stable,
+                                  "stop_reason": br.stop_reason})
         if self.transient is not None:
             tr = self.transient
-            out["transient"] = {"t": tr.t, "y": tr.x[1], "outcome": tr.outcome}
-        if self.basin is not None:
-            out["basin"] = self.basin.to_dict()
-        if self.forced is not None:
-            out["forced_response"] = self.forced.to_dict()
-        out.update(self.extra)
+            out["transient"] = plain({"t": tr.t, "y": tr.x[1], "outcome": tr.outcome})
+        out.update(plain(self.extra))
         return out
 
 
 @dataclass(frozen=True)
-class _SingleEq:
+class _SingleEq(dy.LinearStability):
+    """An equilibrium of the single-magnet loop (no speed): state and eigenvalues."""
+
     state: np.ndarray
     eigenvalues: np.ndarray
-
-    @property
-    def stable(self) -> bool:
-        return bool(np.max(self.eigenvalues.real) < 0)
-
-    def to_dict(self) -> dict:
-        return {"state": self.state, "eigenvalues": self.eigenvalues, "stable": self.stable,
-                "n_unstable": int(np.sum(self.eigenvalues.real > 0))}
 
 
 def _single(system: RotorSystem, gains: str) -> RotorAnalysis:

@@ -15,6 +15,7 @@ import numpy as np
 
 from magsus.dynamics import control as ctl
 from magsus.errors import InfeasibleError
+from magsus.results import Result, Serializable
 
 
 def poles_from_pairs(pairs) -> np.ndarray:
@@ -60,7 +61,7 @@ pole_distance = ctl.pole_distance
 
 
 @dataclass(frozen=True)
-class GainReading:
+class GainReading(Serializable):
     """Closed-loop poles one reading of a printed gain matrix gives."""
 
     reading: str
@@ -68,13 +69,9 @@ class GainReading:
     distance: float
     trace: float
 
-    def to_dict(self) -> dict:
-        return {"reading": self.reading, "poles": self.poles, "distance": self.distance,
-                "trace": self.trace}
-
 
 @dataclass(frozen=True)
-class GainAudit:
+class GainAudit(Result):
     """Audit of a published gain matrix against its stated design poles.
 
     Attributes
@@ -84,9 +81,23 @@ class GainAudit:
         Every reading tried (state orders and signs), best first.
     places_design_poles : bool
         Whether any reading puts the poles within ``tolerance`` of the design.
+    tolerance : float
+        Largest pole distance that counts as placing the design poles, 1/s.
     design_trace : float
         Sum of the design poles; equals trace(A + B K) for any gain that places them.
+    status : str
+        One of ``STATUSES``: "places-design-poles" (``ok``) or "misses-design-poles" (from
+        ``places_design_poles``).
+    message : str
+        The best reading and its pole distance, in one sentence.
     """
+
+    STATUSES = {"places-design-poles":
+                "a reading of the gains puts the closed-loop poles within the tolerance of "
+                "the design poles",
+                "misses-design-poles":
+                "no reading (state order, feedback sign) places the design poles"}
+    OK = frozenset({"places-design-poles"})
 
     design_poles: np.ndarray
     readings: tuple[GainReading, ...]
@@ -94,11 +105,22 @@ class GainAudit:
     tolerance: float
     design_trace: float
 
-    def to_dict(self) -> dict:
-        return {"design_poles": self.design_poles,
-                "readings": [r.to_dict() for r in self.readings],
-                "places_design_poles": self.places_design_poles,
-                "tolerance": self.tolerance, "design_trace": self.design_trace}
+    _json_extra = ("status", "message")
+
+    @property
+    def status(self) -> str:
+        return "places-design-poles" if self.places_design_poles else "misses-design-poles"
+
+    @property
+    def message(self) -> str:
+        if not self.readings:
+            return "no reading of the gains was tried"
+        best = self.readings[0]
+        verb = "places" if self.places_design_poles else "misses"
+        return (f"the best reading ({best.reading}) {verb} the design poles: largest pole "
+                f"distance {best.distance:.4g} 1/s (tolerance {self.tolerance:g} 1/s); "
+                f"trace of A + B K {best.trace:.5g} against the design sum "
+                f"{self.design_trace:.5g}")
 
 
 def audit_gains(a, b, k_published, design_poles, swaps=(), tolerance: float = 5.0

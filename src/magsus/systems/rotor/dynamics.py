@@ -16,6 +16,7 @@ from scipy.optimize import brentq
 from magsus.dynamics import continuation as cont
 from magsus.dynamics.control import controllability_rank
 from magsus.errors import InfeasibleError
+from magsus.results import Result, Serializable
 from magsus.systems.rotor import design as ds
 from magsus.systems.rotor.models import Bearing
 from magsus.systems.rotor.schema import RotorSystem
@@ -25,7 +26,7 @@ X_STATES = [2, 3, 5, 7]   # (xdot, x, I2, I4)
 
 
 @dataclass(frozen=True)
-class Design:
+class Design(Serializable):
     """A zero-speed controller design.
 
     Attributes
@@ -51,11 +52,6 @@ class Design:
     circuit_poles: np.ndarray
     field_poles: np.ndarray
     controllable: bool
-
-    def to_dict(self) -> dict:
-        return {"gains": self.gains, "method": self.method, "directions": self.directions,
-                "design_poles": self.design_poles, "circuit_poles": self.circuit_poles,
-                "field_poles": self.field_poles, "controllable": self.controllable}
 
 
 def design_controller(model: Bearing, poles, *, method: str = "direction",
@@ -173,13 +169,30 @@ def audit_published(model: Bearing, system: RotorSystem) -> ds.GainAudit:
     return ds.audit_gains(a, b, kp, poles, swaps=[("y and ydot exchanged", swap)])
 
 
-@dataclass(frozen=True)
-class Equilibrium:
-    """One equilibrium: state, eigenvalues of the linearisation and stability."""
+class LinearStability(Result):
+    """``ok`` / ``status`` / ``message`` of an equilibrium from the eigenvalues of its
+    linearisation (a mixin for dataclasses with an ``eigenvalues`` field, 1/s).
 
-    state: np.ndarray
-    eigenvalues: np.ndarray
-    rpm: float
+    Attributes
+    ----------
+    stable : bool
+        Every eigenvalue has a negative real part.
+    n_unstable : int
+        Eigenvalues with a positive real part.
+    status : str
+        One of ``STATUSES``: "stable" (``ok``), "unstable" or "marginal".
+    message : str
+        The largest real part (and the unstable count), in one sentence.
+    """
+
+    STATUSES = {"stable": "every eigenvalue has a negative real part: asymptotically "
+                          "stable",
+                "unstable": "at least one eigenvalue has a positive real part",
+                "marginal": "no eigenvalue has a positive real part but one lies on the "
+                            "imaginary axis: the linearisation does not decide"}
+    OK = frozenset({"stable"})
+
+    _json_extra = ("stable", "n_unstable", "status", "message")
 
     @property
     def stable(self) -> bool:
@@ -189,9 +202,31 @@ class Equilibrium:
     def n_unstable(self) -> int:
         return int(np.sum(self.eigenvalues.real > 0))
 
-    def to_dict(self) -> dict:
-        return {"state": self.state, "eigenvalues": self.eigenvalues, "rpm": self.rpm,
-                "stable": self.stable, "n_unstable": self.n_unstable}
+    @property
+    def status(self) -> str:
+        if self.stable:
+            return "stable"
+        return "unstable" if self.n_unstable else "marginal"
+
+    @property
+    def message(self) -> str:
+        top = float(np.max(self.eigenvalues.real))
+        if self.stable:
+            return f"stable: every eigenvalue has a negative real part (largest {top:.4g} 1/s)"
+        if self.n_unstable:
+            return (f"unstable: {self.n_unstable} eigenvalue(s) with positive real part "
+                    f"(largest {top:.4g} 1/s)")
+        return "marginal: no eigenvalue has a positive real part, but the largest is 0"
+
+
+@dataclass(frozen=True)
+class Equilibrium(LinearStability):
+    """One equilibrium: state, eigenvalues of the linearisation and stability
+    (:class:`LinearStability`: ``stable``, ``n_unstable``, ``ok``/``status``/``message``)."""
+
+    state: np.ndarray
+    eigenvalues: np.ndarray
+    rpm: float
 
 
 def _equilibria_positions_1d(model: Bearing, rpm: float, n_grid: int = 8001) -> list[float]:
@@ -285,9 +320,10 @@ def continue_in_speed(model: Bearing, start: np.ndarray, rpm_max: float = 50000.
 
 
 @dataclass(frozen=True)
-class HopfPoint:
+class HopfPoint(Serializable):
     """A Hopf point on the branch continued from the central equilibrium; ``after_fold``
-    counts the folds passed before it (0: the central equilibrium itself)."""
+    counts the folds passed before it (0: the central equilibrium itself). JSON:
+    ``rpm`` as ``speed_rpm``, ``lyapunov`` as ``lyapunov_coefficient``, with ``kind``."""
 
     rpm: float
     frequency: float
@@ -295,14 +331,12 @@ class HopfPoint:
     state: np.ndarray
     after_fold: int = 0
 
+    _json_rename = {"rpm": "speed_rpm", "lyapunov": "lyapunov_coefficient"}
+    _json_extra = ("kind",)
+
     @property
     def kind(self) -> str:
         return "supercritical" if self.lyapunov < 0 else "subcritical"
-
-    def to_dict(self) -> dict:
-        return {"speed_rpm": self.rpm, "frequency": self.frequency,
-                "lyapunov_coefficient": self.lyapunov, "kind": self.kind,
-                "after_fold": self.after_fold, "state": self.state}
 
 
 def hopf_points(branch: cont.Branch) -> list[HopfPoint]:
@@ -329,7 +363,7 @@ def speed_sweep(model: Bearing, rpm_max: float = 50000.0, p_tol: float = 1e-3,
 
 
 @dataclass(frozen=True)
-class LimitCycleCheck:
+class LimitCycleCheck(Result):
     """Simulated limit cycle beside the normal-form prediction near a Hopf point.
 
     Attributes
@@ -343,13 +377,28 @@ class LimitCycleCheck:
         (default 0.6 and 1.3 times); for a stable cycle both approach it.
     t_end : float
         Simulated time, s.
+    status : str
+        One of ``STATUSES``: "stable-cycle" (``ok``, ``stable_cycle``), "no-cycle-predicted"
+        or "off-prediction".
+    message : str
+        The amplitudes against the prediction, in one sentence.
     """
+
+    STATUSES = {"stable-cycle": "both runs settle within 25 % of the predicted amplitude: "
+                                "a stable limit cycle as the normal form predicts",
+                "no-cycle-predicted": "the normal form predicts no cycle at this speed "
+                                      "(predicted amplitude NaN)",
+                "off-prediction": "a cycle is predicted but at least one run ends more than "
+                                  "25 % away from its amplitude"}
+    OK = frozenset({"stable-cycle"})
 
     rpm: float
     predicted: float
     from_inside: float
     from_outside: float
     t_end: float
+
+    _json_extra = ("stable_cycle", "status", "message")
 
     @property
     def stable_cycle(self) -> bool:
@@ -358,10 +407,20 @@ class LimitCycleCheck:
         return bool(np.isfinite(p) and abs(self.from_inside / p - 1) < 0.25
                     and abs(self.from_outside / p - 1) < 0.25)
 
-    def to_dict(self) -> dict:
-        return {"rpm": self.rpm, "predicted": self.predicted, "from_inside": self.from_inside,
-                "from_outside": self.from_outside, "t_end": self.t_end,
-                "stable_cycle": self.stable_cycle}
+    @property
+    def status(self) -> str:
+        if self.stable_cycle:
+            return "stable-cycle"
+        return "off-prediction" if np.isfinite(self.predicted) else "no-cycle-predicted"
+
+    @property
+    def message(self) -> str:
+        runs = (f"runs from inside and outside end at y amplitudes {self.from_inside:.3g} m "
+                f"and {self.from_outside:.3g} m after {self.t_end:g} s at {self.rpm:.6g} rpm")
+        if not np.isfinite(self.predicted):
+            return f"no limit cycle predicted at this speed; {runs}"
+        return (f"{runs}, against the predicted {self.predicted:.3g} m"
+                + ("" if self.stable_cycle else " (not within 25 %)"))
 
 
 def check_limit_cycle(model: Bearing, hopf: HopfPoint, d_rpm: float = 300.0,
@@ -525,7 +584,7 @@ def basin_of_attraction(model: Bearing, x_eq: np.ndarray, rpm: float, half_width
 
 
 @dataclass(frozen=True)
-class ForcedResponse:
+class ForcedResponse(Result):
     """Steady orbit under a rotating unbalance.
 
     Attributes
@@ -537,8 +596,22 @@ class ForcedResponse:
     linear_amplitude_y : float
         Amplitude of y predicted by the linearisation ``|[(j Omega - A)^-1 b]_y| F``.
     outcome : str
-        ``"diverged"`` if a gap closed.
+        "steady" (ran to the end), "diverged" (a gap closed) or "integrator failed
+        (...)".
+    status : str
+        One of ``STATUSES`` (from ``outcome``): "steady" (``ok``), "diverged" or
+        "integrator-failed".
+    message : str
+        The outcome and the amplitudes, in one sentence.
+    t, x : numpy.ndarray
+        Times (s) and states of the run (not in ``to_dict``).
     """
+
+    STATUSES = {"steady": "the run reached its end with all gaps open (not a test of "
+                          "periodicity)",
+                "diverged": "a gap closed (below 2 % of the nominal gap) during the run",
+                "integrator-failed": "the integrator stopped with an error"}
+    OK = frozenset({"steady"})
 
     rpm: float
     unbalance: float
@@ -550,10 +623,23 @@ class ForcedResponse:
     t: np.ndarray
     x: np.ndarray
 
-    def to_dict(self) -> dict:
-        return {k: getattr(self, k) for k in ("rpm", "unbalance", "force", "amplitude_y",
-                                              "amplitude_x", "linear_amplitude_y",
-                                              "outcome")}
+    _json_exclude = ("t", "x")
+    _json_extra = ("status", "message")
+
+    @property
+    def status(self) -> str:
+        if self.outcome in ("steady", "diverged"):
+            return self.outcome
+        return "integrator-failed"
+
+    @property
+    def message(self) -> str:
+        amp = (f"y amplitude {self.amplitude_y:.4g} m (linear prediction "
+               f"{self.linear_amplitude_y:.4g} m), x amplitude {self.amplitude_x:.4g} m")
+        what = {"steady": "steady orbit", "diverged": "diverged (a gap closed)"}.get(
+            self.outcome, self.outcome)
+        return (f"{what} under an unbalance of {self.unbalance:.4g} kg m ({self.force:.4g} N) "
+                f"at {self.rpm:.6g} rpm: {amp}")
 
 
 def unbalance_force(t, rpm: float, unbalance: float) -> tuple:

@@ -14,8 +14,8 @@ from typing import ClassVar, Literal
 import numpy as np
 from pydantic import Field, field_validator, model_validator
 
-from magsus.constants import G
 from magsus.config import StrictModel, load_system
+from magsus.constants import G
 
 Kind = Literal["single-magnet", "two-magnet", "four-magnet"]
 

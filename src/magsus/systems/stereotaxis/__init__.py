@@ -35,8 +35,6 @@ from magsus.systems.stereotaxis.model import (
 )
 from magsus.systems.stereotaxis.tables import (
     PUBLISHED,
-    TABLE_10_2_DIRECTIONS,
-    TABLE_10_2_POINTS_CM,
     TableSet,
     sign_matched,
     table_data,
@@ -55,6 +53,9 @@ from magsus.systems.stereotaxis.statistics import (
     helmet_statistics,
     random_cases,
 )
+from magsus.systems.stereotaxis.analysis import (
+    analyze,
+)
 
 __all__ = [
     "ALPHA_MIN_MAX",
@@ -72,8 +73,6 @@ __all__ = [
     "parse_skid",
     "solve",
     "PUBLISHED",
-    "TABLE_10_2_DIRECTIONS",
-    "TABLE_10_2_POINTS_CM",
     "TableSet",
     "sign_matched",
     "table_data",
@@ -87,4 +86,5 @@ __all__ = [
     "ILL_CONDITIONED_RATIO",
     "helmet_statistics",
     "random_cases",
+    "analyze",
 ]

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
-from typing import ClassVar
+from typing import ClassVar, Literal
 
 import numpy as np
 from pydantic import field_validator, model_validator
@@ -198,6 +198,7 @@ class MSSSystem(StrictModel):
 
     toml_kind: ClassVar[str | None] = "stereotaxis system (magsus mss)"
 
+    kind: Literal["stereotaxis-helmet"] = "stereotaxis-helmet"
     name: str
     description: str = ""
     seed_moment: float

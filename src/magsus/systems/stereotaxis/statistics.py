@@ -6,12 +6,12 @@ newton, over random (point, direction) samples of its operating region.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.inverse import skid as st
+from magsus.results import Serializable
 from magsus.systems.stereotaxis.model import dipole_matrices
 from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
 
@@ -24,7 +24,7 @@ ILL_CONDITIONED_RATIO = 1e-3
 
 
 @dataclass(frozen=True)
-class HelmetStats:
+class HelmetStats(Serializable):
     """No-skid and unlimited-skid behaviour of a helmet over random operating points.
 
     ``samples`` (point, direction) pairs uniform in the operating region and on the sphere;
@@ -45,12 +45,6 @@ class HelmetStats:
     unlimited_norm_pct: tuple[float, float, float]
     no_skid_norms: np.ndarray
     unlimited_norms: np.ndarray
-
-    def to_dict(self) -> dict[str, Any]:
-        d = {k: getattr(self, k) for k in self.__dataclass_fields__}
-        d["no_skid_norms"] = self.no_skid_norms.tolist()
-        d["unlimited_norms"] = self.unlimited_norms.tolist()
-        return d
 
 
 def random_cases(system: MSSSystem, n: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -91,7 +85,7 @@ def helmet_statistics(system: MSSSystem | None = None, samples: int = 4000,
     B, D = dipole_matrices(system, P)
     r = st.no_skid_batch(B, D, system.seed_moment, F, alpha_min=system.alpha_min)
     norm = np.sqrt(r.cost)
-    ok = r.status != 2
+    ok = r.status != st.STATUS_NONE
     pct = (50, 90, 99)
 
     def _pct(v: np.ndarray) -> tuple[float, float, float]:

@@ -4,76 +4,52 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from magsus.inverse import skid as st
+from magsus.results import Serializable
+from magsus.reference.meeker1996 import (
+    TABLE_10_2_DIRECTIONS,
+    TABLE_10_2_POINTS_CM,
+    TABLE_10_3,
+    TABLE_10_4,
+    TABLE_10_5,
+)
 from magsus.systems.stereotaxis.model import dipole_matrices
 from magsus.systems.stereotaxis.schema import COIL_ORDER, MSSSystem, _builtin
 
 # ----------------------------------------------------------------------------------------
-# Tables 10.2-10.5 (published values as printed; see the notes for print errors)
+# Tables 10.2-10.5: published values as printed, from magsus.reference.meeker1996 (the
+# print error of Table 10.5 row 3.2 is in its notes and in ``TABLE_10_5_REPAIRED`` there)
 # ----------------------------------------------------------------------------------------
 
-TABLE_10_2_POINTS_CM = np.array([
-    [1.50, 7.40, -4.68], [2.88, 2.09, -2.89], [-5.78, 0.28, -4.34],
-    [4.15, -7.29, 6.79], [5.00, 5.00, 0.00], [-3.30, -4.23, 5.04]])
-"""Table 10.2 test points, cm (as printed)."""
 
-TABLE_10_2_DIRECTIONS = np.array([
-    [-0.936, 0.338, -0.094], [0.736, -0.624, 0.259], [-0.101, -0.678, -0.727],
-    [0.456, -0.234, -0.858], [0.707, 0.707, 0.00], [0.506, -0.046, 0.860]])
-"""Table 10.2 desired force directions (as printed, normalised before use)."""
+def _by_column(table: dict) -> dict:
+    """A Table 10.3-10.5 of magsus.reference (example -> row) as columns."""
+    rows = list(table.values())
+    out = {"currents": [None if r[0] is None else list(r[0]) for r in rows],
+           "alpha": [r[1] for r in rows]}
+    if len(rows[0]) > 2:
+        out["skid_deg"] = [r[2] for r in rows]
+    return out
 
-PUBLISHED = {
-    "10.3": {  # no skid: currents A/N, alpha T/N (None: no solution printed)
-        "currents": [[20161, 20165, 1389, 13041, 14300, 15803],
-                     [-3847, 4082, 5616, -1675, -990, 639],
-                     [-3735, -5304, -3057, -3112, -2348, -1571],
-                     [6496, 6580, 5000, 2805, 2506, 4002],
-                     [669, -16, 669, -16, -1359, -1359],
-                     None],
-        "alpha": [0.0, 40.7, 0.0, 0.0, 0.85, -4.18],
-    },
-    "10.4": {  # limited skid, 20 degrees
-        "currents": [[1196, 855, 856, 191, -477, -1717],
-                     [-431, 1068, 1721, 154, -778, -1671],
-                     [-610, -2755, 971, 730, 441, 917],
-                     [3052, 2709, 1533, -1073, 1994, 1698],
-                     [669, -16, 669, -16, -1360, -1360],
-                     [600, 1282, -574, -2089, 1214, 577]],
-        "alpha": [0.0, 8.05, 0.94, 0.0, 0.85, 0.97],
-        "skid_deg": [19.9, 19.9, 8.49, 18.04, 0.0, 8.94],
-    },
-    "10.5": {  # unlimited skid; row 3.2 +Z printed 2290, physics gives ~290 (print error)
-        "currents": [[-1832, -273, 69, 1116, 1025, 226],
-                     [135, -1442, 1334, -251, -226, 2290],
-                     [362, -298, 1537, -277, -953, -784],
-                     [-1132, 942, -1423, 993, 2210, -724],
-                     [-31, -849, 31, 849, 0, 0],
-                     [-459, 1439, 254, -297, 91, -1186]],
-        "alpha": [9.73, 9.08, 8.69, 16.78, 8.09, 10.8],
-        "skid_deg": [90.58, 103.68, 83.75, 57.81, 90.0, 118.02],
-    },
-}
-"""Tables 10.3-10.5 as printed (Meeker 1996, pp. for section 10.2)."""
+
+PUBLISHED = {"10.3": _by_column(TABLE_10_3), "10.4": _by_column(TABLE_10_4),
+             "10.5": _by_column(TABLE_10_5)}
+"""Tables 10.3-10.5 as printed (Meeker 1996, section 10.2), by column: ``currents`` (A/N per
+example; None: no solution printed), ``alpha`` (T/N) and, for 10.4-10.5, ``skid_deg``. Row
+3.2 of 10.5 keeps the printed +Z = 2290 (physics: about 290)."""
 
 
 @dataclass(frozen=True)
-class TableSet:
+class TableSet(Serializable):
     """Our solutions for the six Table 10.2 cases in the three skid modes."""
 
     none: tuple[st.SkidSolution, ...]
     limited: tuple[st.SkidSolution, ...]
     unlimited: tuple[st.SkidSolution, ...]
     skid_deg: float
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"none": [s.to_dict() for s in self.none],
-                "limited": [s.to_dict() for s in self.limited],
-                "unlimited": [s.to_dict() for s in self.unlimited],
-                "skid_deg": self.skid_deg}
 
 
 def tables(system: MSSSystem | None = None, skid_deg: float | None = None,

@@ -12,6 +12,7 @@ import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.inverse import skid as st
+from magsus.results import Serializable
 from magsus.systems.stereotaxis.model import check_point, dipole_matrices
 from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
 
@@ -20,13 +21,14 @@ from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
 # ----------------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
-class DirectionMap:
+class DirectionMap(Serializable):
     """Current norm and worst coil current per newton over force directions at one point.
 
     ``theta_deg`` (polar angle from +z) x ``phi_deg`` (azimuth) grid; per mode arrays of shape
     (ntheta, nphi), +inf where no aligned solution; ``singular`` marks no-skid directions
     whose G is rank deficient (sigma_min/sigma_max < rank_rtol); ``sigma_ratio`` of G;
-    ``det`` of the no-skid G (its zero set is the singular set of directions).
+    ``det`` of the no-skid G (its zero set is the singular set of directions; not in
+    ``to_dict``).
     """
 
     point_cm: np.ndarray
@@ -38,10 +40,7 @@ class DirectionMap:
     sigma_ratio: np.ndarray
     det: np.ndarray
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"point_cm": self.point_cm, "theta_deg": self.theta_deg, "phi_deg": self.phi_deg,
-                "norm": self.norm, "worst": self.worst, "singular": self.singular,
-                "sigma_ratio": self.sigma_ratio}
+    _json_exclude = ("det",)
 
 
 def _limited_grid_batch(B: np.ndarray, D: np.ndarray, g: float, F: np.ndarray,
@@ -160,7 +159,7 @@ def direction_map(point_cm: Any, system: MSSSystem | None = None, ntheta: int = 
 
 
 @dataclass(frozen=True)
-class WorkspaceSlice:
+class WorkspaceSlice(Serializable):
     """Maps over a plane of the operating region for a set of force directions.
 
     ``u_cm``, ``v_cm``: grid axes (the two in-plane coordinates); per mode arrays
@@ -182,9 +181,6 @@ class WorkspaceSlice:
     def median(self, mode: str, what: str = "norm") -> np.ndarray:
         """Median over the force directions (inf counts as large), shape (nu, nv)."""
         return np.median(getattr(self, what)[mode], axis=-1)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {k: getattr(self, k) for k in self.__dataclass_fields__}
 
 
 def generic_directions(n: int = 16) -> np.ndarray:
