@@ -328,7 +328,7 @@ def test_library_errors_carry_the_file(tmp_path):
     assert exc.value.source == f and exc.value.key == "gap"
     _, source = read_toml("two-magnet")
     assert source == "built-in system 'rotor-two-magnet'"
-    assert load_rotor_system("two-magnet").kind == "two-magnet"
+    assert load_rotor_system("two-magnet").layout == "two-magnet"
 
 
 def test_workers_without_basin(capsys):

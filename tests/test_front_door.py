@@ -115,3 +115,18 @@ def test_planar_array_currents_in_amperes_with_turns(tmp_path):
     ft = a.force_torque_per_unit_current
     fz = float(ft["Fz_N"] @ a.equilibrium_currents_SI)
     assert fz == pytest.approx(a.core.moment * a.bxz.value, rel=1e-9)
+
+
+def test_rotor_files_of_the_older_form_still_load(tmp_path):
+    """Before the kind key, rotor files gave their layout as kind = "two-magnet"."""
+    text = _builtin_text("rotor-two-magnet").replace('kind = "rotor"\nlayout = "two-magnet"',
+                                                     'kind = "two-magnet"')
+    assert 'kind = "two-magnet"' in text
+    f = tmp_path / "old.toml"
+    f.write_text(text)
+    old = magsus.load(f)
+    assert old.kind == "rotor" and old.layout == "two-magnet"
+    assert old == magsus.load("two-magnet").model_copy(update={"source": old.source})
+    f.write_text(text.replace('kind = "two-magnet"', 'kind = "two-magnet"\nlayout = "four-magnet"'))
+    with pytest.raises(ConfigError, match="disagree"):
+        magsus.load(f)

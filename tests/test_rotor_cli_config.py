@@ -37,7 +37,7 @@ poles = [[-1000.0, 0.0], [-1000.0, 0.0], [-100.0, 100.0], [-100.0, -100.0]]
 def test_builtin_systems_load():
     for name in ("single-magnet", "two-magnet", "four-magnet"):
         s = load_rotor_system(name)
-        assert s.kind == name
+        assert s.layout == name and s.kind == "rotor"
 
 
 @pytest.mark.parametrize("old, new, key, words", [

@@ -122,7 +122,7 @@ def check_unbalance(system: RotorSystem, unbalance: float | None, source: str = 
 def _bias_currents(system: RotorSystem) -> tuple[float, float]:
     """Bias currents E0/R of the top and bottom magnets, A (eqs 17, 22)."""
     v, r = system.voltages, system.magnet.resistance
-    return v[0] / r, v[1 if system.kind == "two-magnet" else 2] / r
+    return v[0] / r, v[1 if system.layout == "two-magnet" else 2] / r
 
 
 def no_balance_reason(system: RotorSystem) -> str:
@@ -134,7 +134,7 @@ def no_balance_reason(system: RotorSystem) -> str:
     from magsus.systems.rotor.models import Bearing
     from magsus.systems.rotor.schema import GAP_RANGE
 
-    if system.kind == "single-magnet":
+    if system.layout == "single-magnet":
         return ("the single-magnet balance (eq 16) has no positive gap: check rotor.mass, "
                 "gravity, voltages and the magnet values (SI units)")
     w = system.rotor.mass * system.gravity
@@ -166,7 +166,7 @@ def no_balance_reason(system: RotorSystem) -> str:
 def uncontrollable_reason(system: RotorSystem, direction, method: str) -> str:
     """Why the zero-speed design model (App. A linearisation, eq 23) is not controllable
     for this system and input direction."""
-    if system.kind == "single-magnet":
+    if system.layout == "single-magnet":
         return (f"the linearisation of eq 13 loses rank for these values (voltages "
                 f"{list(system.voltages)} V): check them")
     v = direction if direction is not None else (system.control.input_direction_y
@@ -184,7 +184,7 @@ def uncontrollable_reason(system: RotorSystem, direction, method: str) -> str:
                     "(direction= in Python, --direction on the command line, or "
                     "control.input_direction_y in the file)")
     e = system.voltages
-    if system.kind == "four-magnet" and e[1] == 0 and e[3] == 0:
+    if system.layout == "four-magnet" and e[1] == 0 and e[3] == 0:
         return ("the right and left magnets have no bias (voltages[1] = voltages[3] = 0): "
                 "the force ~ I^2 has no first-order change with the current about I = 0, so "
                 "the x axis cannot be controlled (eq 27); give them a bias voltage")
@@ -366,7 +366,7 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
                                       and np.any(np.asarray(direction, float) != 0)):
         raise ConfigError(f"input direction must be two finite numbers, not both zero, got "
                           f"{direction}")
-    if sysm.kind == "single-magnet":
+    if sysm.layout == "single-magnet":
         if speed or sweep or simulate or basin or unbalance:
             raise ConfigError("the single-magnet model has no speed, sweep, simulation or "
                               "basin (no eddy currents); use two-magnet or four-magnet")

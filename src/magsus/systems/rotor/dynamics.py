@@ -118,7 +118,7 @@ def design_controller(model: Bearing, poles, *, method: str = "direction",
     a, b = model.design_model(design_force)
     poles = np.asarray(poles, dtype=complex)
     rk = controllability_rank(a, b)
-    if model.kind == "two-magnet":
+    if model.layout == "two-magnet":
         blocks = [(list(range(4)), [0, 1], direction_y, "y")]
     else:
         blocks = [(Y_STATES, [0, 2], direction_y, "y"), (X_STATES, [1, 3], direction_x, "x")]
@@ -159,7 +159,7 @@ def audit_published(model: Bearing, system: RotorSystem) -> ds.GainAudit:
     printed state order and with y and ydot exchanged, for both feedback signs."""
     a, b = model.design_model()
     kp = published_gains(system)
-    if model.kind == "two-magnet":
+    if model.layout == "two-magnet":
         swap = [1, 0, 2, 3]
         poles = ds.poles_from_pairs(system.control.poles)
     else:
@@ -279,7 +279,7 @@ def equilibria(model: Bearing, rpm: float = 0.0) -> list[Equilibrium]:
     the net static force over the displacement: a sign-change scan plus Brent for two
     magnets, multi-start Powell-hybrid (``scipy.optimize.root``) over a grid for four.
     """
-    if model.kind == "two-magnet":
+    if model.layout == "two-magnet":
         pos = [np.array([0.0, y]) for y in _equilibria_positions_1d(model, rpm)]
         pos.sort(key=lambda r: abs(r[1]))
     else:
@@ -300,7 +300,7 @@ def inside_clearance(model: Bearing) -> Callable[[np.ndarray], bool]:
     def ok(x):
         if not np.all(np.isfinite(x)):
             return False
-        r = np.array([0.0, x[1]]) if model.kind == "two-magnet" else np.array([x[3], x[1]])
+        r = np.array([0.0, x[1]]) if model.layout == "two-magnet" else np.array([x[3], x[1]])
         g = model.gaps(r)
         return bool(np.all(g > 0.01 * model.gap) and np.all(g < 1.99 * model.gap))
     return ok
@@ -531,7 +531,7 @@ def transient(model: Bearing, x_eq: np.ndarray, rpm: float, offset, t_end: float
     x0 = np.array(x_eq, dtype=float)
     dx, dy_ = offset
     x0[1] += dy_
-    if model.kind == "four-magnet":
+    if model.layout == "four-magnet":
         x0[3] += dx
     tr = sim.simulate(lambda x, p: model.rhs(x, p), x0, t_end, rpm,
                       jac=lambda x, p: model.jacobian(x, p), method=method,
@@ -699,13 +699,13 @@ def forced_response(model: Bearing, x_eq: np.ndarray, rpm: float, unbalance: flo
                               "unbalance")
     om = rpm * 2 * np.pi / 60
     t_end = revolutions * 2 * np.pi / om
-    jx = 0 if model.kind == "two-magnet" else 2   # index of xdot in the state (four magnets)
+    jx = 0 if model.layout == "two-magnet" else 2   # index of xdot in the state (four magnets)
 
     def rhs(t, x):
         dx = model.rhs(x, rpm)
         fx, fy = unbalance_force(t, rpm, unbalance)
         dx[0] = dx[0] + fy / model.mass
-        if model.kind == "four-magnet":
+        if model.layout == "four-magnet":
             dx[jx] = dx[jx] + fx / model.mass
         return dx
 
@@ -718,11 +718,11 @@ def forced_response(model: Bearing, x_eq: np.ndarray, rpm: float, unbalance: flo
                     events=gap_event)
     sel = sol.t >= sol.t[-1] - n_last * 2 * np.pi / om
     ay = float(0.5 * np.ptp(sol.y[1, sel]))
-    ax = float(0.5 * np.ptp(sol.y[3, sel])) if model.kind == "four-magnet" else 0.0
+    ax = float(0.5 * np.ptp(sol.y[3, sel])) if model.layout == "four-magnet" else 0.0
     a = model.jacobian(x_eq, rpm)
     b = np.zeros(model.n_states, dtype=complex)
     b[0] = 1.0 / model.mass
-    if model.kind == "four-magnet":
+    if model.layout == "four-magnet":
         b[jx] = -1j / model.mass     # phasors of (f cos, -f sin) are (-j f, f) up to phase
     resp = np.linalg.solve(1j * om * np.eye(model.n_states) - a, b)
     f = unbalance * om**2

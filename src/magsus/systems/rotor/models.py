@@ -60,8 +60,8 @@ class SingleMagnet:
 
     @classmethod
     def from_system(cls, system: RotorSystem, gains=None) -> SingleMagnet:
-        if system.kind != "single-magnet":
-            raise ConfigError(f"expected a single-magnet system, got {system.kind}",
+        if system.layout != "single-magnet":
+            raise ConfigError(f"expected a single-magnet system, got {system.layout}",
                               source=system.name)
         m, r = system.magnet, system.rotor
         alpha, beta = em.circuit_constants(m.turns, m.pole_area, m.core_path_length,
@@ -187,7 +187,7 @@ class Bearing:
         Appendix B (eddy currents) or Appendix A (no speed dependence).
     """
 
-    kind: str
+    layout: str
     mass: float
     gravity: float
     gap: float
@@ -205,7 +205,7 @@ class Bearing:
     axes: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self):
-        object.__setattr__(self, "axes", _AXES[self.kind])
+        object.__setattr__(self, "axes", _AXES[self.layout])
         object.__setattr__(self, "e0", np.asarray(self.e0, dtype=float))
         object.__setattr__(self, "gains", np.asarray(self.gains, dtype=float).reshape(
             self.n_magnets, self.n_states))
@@ -216,8 +216,8 @@ class Bearing:
                     harmonics: int | None = None, gap: float | None = None) -> Bearing:
         """Build the model; the nominal gap defaults to the system's ``gap`` or, for
         ``"balance"``, the zero-speed lift balance of :func:`balance_gap`."""
-        if system.kind not in _AXES:
-            raise ConfigError(f"expected a two- or four-magnet system, got {system.kind}",
+        if system.layout not in _AXES:
+            raise ConfigError(f"expected a two- or four-magnet system, got {system.layout}",
                               source=system.name)
         m, r = system.magnet, system.rotor
         alpha, beta = em.circuit_constants(m.turns, m.pole_area, m.core_path_length,
@@ -229,7 +229,7 @@ class Bearing:
         n_mag = len(system.voltages)
         n_states = 4 if n_mag == 2 else 8
         k = np.zeros((n_mag, n_states)) if gains is None else np.asarray(gains, float)
-        model = cls(system.kind, r.mass, system.gravity, 1e-3, np.array(system.voltages),
+        model = cls(system.layout, r.mass, system.gravity, 1e-3, np.array(system.voltages),
                     m.resistance, alpha, beta, m.turns, float(np.cos(np.radians(
                         m.pole_angle_deg))), eddy, r.diameter, k, force_model)
         if gap is None:
@@ -249,7 +249,7 @@ class Bearing:
 
     @property
     def n_dof(self) -> int:
-        return 1 if self.kind == "two-magnet" else 2
+        return 1 if self.layout == "two-magnet" else 2
 
     @property
     def n_states(self) -> int:
@@ -272,7 +272,7 @@ class Bearing:
 
     @property
     def state_names(self) -> tuple[str, ...]:
-        if self.kind == "two-magnet":
+        if self.layout == "two-magnet":
             return ("ydot", "y", "I1", "I3")
         return ("ydot", "y", "xdot", "x", "I1", "I2", "I3", "I4")
 
@@ -290,7 +290,7 @@ class Bearing:
 
     def _split(self, s):
         """Displacement r (2, ...), velocity rdot (2, ...), currents (n_mag, ...)."""
-        if self.kind == "two-magnet":
+        if self.layout == "two-magnet":
             z = np.zeros_like(s[0])
             r = np.stack([z, s[1]])
             rd = np.stack([z, s[0]])
@@ -341,7 +341,7 @@ class Bearing:
         ax = self.axes
         # surface motion of a clockwise rotor at magnet k: e_p = (a_y, -a_x)
         fy = ax[:, 1] @ fa - ax[:, 0] @ fp
-        if self.kind == "two-magnet":
+        if self.layout == "two-magnet":
             return np.zeros_like(fy), fy   # x constrained: drag coupling neglected (paper)
         fx = ax[:, 0] @ fa + ax[:, 1] @ fp
         return fx, fy
@@ -366,7 +366,7 @@ class Bearing:
         out = np.empty(np.broadcast_shapes(s.shape, di.shape[:0] + s.shape))
         out[0] = fy / self.mass - self.gravity
         out[1] = s[0]
-        if self.kind == "four-magnet":
+        if self.layout == "four-magnet":
             out[2] = fx / self.mass
             out[3] = s[2]
         out[2 * self.n_dof:] = di
@@ -408,7 +408,7 @@ class Bearing:
         nd = self.n_dof
         kk = self.gains
         ki = kk[:, 2 * nd:]
-        if self.kind == "two-magnet":
+        if self.layout == "two-magnet":
             kr = kk[:, [1]]
             pos = r[1:2]
         else:
@@ -425,7 +425,7 @@ class Bearing:
         """Full state at rest at displacement ``r = (x, y)``."""
         r = np.asarray(r, dtype=float)
         cur = self.steady_currents(r)
-        if self.kind == "two-magnet":
+        if self.layout == "two-magnet":
             return np.concatenate([[0.0, r[1]], cur])
         return np.concatenate([[0.0, r[1], 0.0, r[0]], cur])
 
@@ -445,7 +445,7 @@ def balance_gap(model: Bearing, rpm: float = 0.0) -> float:
     """
     from scipy.optimize import brentq
 
-    top, bot = 0, (1 if model.kind == "two-magnet" else 2)
+    top, bot = 0, (1 if model.layout == "two-magnet" else 2)
     i0 = model.i0
 
     def resid(delta):

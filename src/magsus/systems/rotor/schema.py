@@ -250,13 +250,18 @@ class ControlSpec(StrictModel):
 
 
 class RotorSystem(StrictModel):
-    """A rotor-bearing system of Hebbale & Taylor (one, two or four magnets)."""
+    """A rotor-bearing system of Hebbale & Taylor (one, two or four magnets).
+
+    ``kind = "rotor"`` with ``layout`` ("single-magnet", "two-magnet" or "four-magnet");
+    files written before the kind key gave the layout as ``kind`` and are still read.
+    """
 
     toml_kind: ClassVar[str | None] = "rotor-bearing system (magsus rotor)"
 
     name: str
     source: str = ""
-    kind: Kind
+    kind: Literal["rotor"] = "rotor"
+    layout: Kind
     gravity: float = G  # m/s^2 (magsus.constants.G)
     voltages: list[float]
     gap: float | Literal["balance"] = "balance"
@@ -264,6 +269,20 @@ class RotorSystem(StrictModel):
     magnet: MagnetSpec
     eddy: EddySpec = EddySpec()
     control: ControlSpec
+
+    @model_validator(mode="before")
+    @classmethod
+    def _layout_given_as_kind(cls, data):
+        """``kind = "two-magnet"`` (the older form) means ``layout = "two-magnet"``."""
+        if isinstance(data, dict) and data.get("kind") in N_MAGNETS:
+            data = dict(data)
+            layout = data.pop("kind")
+            if data.get("layout", layout) != layout:
+                raise ValueError(f"kind = {layout!r} (the older way to give the layout) and "
+                                 f"layout = {data['layout']!r} disagree: give kind = \"rotor\" "
+                                 "and one layout")
+            data["layout"], data["kind"] = layout, "rotor"
+        return data
 
     @field_validator("gravity")
     @classmethod
@@ -292,9 +311,9 @@ class RotorSystem(StrictModel):
 
     @model_validator(mode="after")
     def _consistent(self):
-        n = N_MAGNETS[self.kind]
+        n = N_MAGNETS[self.layout]
         if len(self.voltages) != n:
-            raise ValueError(f"voltages: a {self.kind} system needs {n} voltages, "
+            raise ValueError(f"voltages: a {self.layout} system needs {n} voltages, "
                              f"got {len(self.voltages)}")
         if self.voltages[0] <= 0:
             raise ValueError("voltages: the top magnet voltage must be positive to carry "
@@ -306,32 +325,32 @@ class RotorSystem(StrictModel):
                     "bias only reverses the coil connection, the force ~ I^2 attracts either "
                     "way; the sign conventions of the bias currents E0/R (eqs 17, 22) and of "
                     "the design's input directions take E0 >= 0)")
-        if self.kind == "single-magnet" and self.gap != "balance":
+        if self.layout == "single-magnet" and self.gap != "balance":
             raise ValueError("gap: the single-magnet gap follows from the weight balance "
                              "(eq 16); write gap = \"balance\" or leave it out")
         _check_circuit(self)
-        if self.kind == "single-magnet":
+        if self.layout == "single-magnet":
             _check_single_balance(self)
         c = self.control
-        if self.kind != "four-magnet" and c.input_direction_x is not None:
-            raise ValueError(f"control.input_direction_x: a {self.kind} system has no x-axis "
+        if self.layout != "four-magnet" and c.input_direction_x is not None:
+            raise ValueError(f"control.input_direction_x: a {self.layout} system has no x-axis "
                              "design (only the four-magnet bearing has right and left "
                              "magnets); remove the key")
-        if self.kind == "single-magnet" and c.input_direction_y is not None:
+        if self.layout == "single-magnet" and c.input_direction_y is not None:
             raise ValueError("control.input_direction_y: the single magnet has one input, "
                              "there is no direction to choose; remove the key")
-        n_states = N_STATES[self.kind]
-        if len(self.control.poles) != (4 if self.kind != "single-magnet" else 3):
+        n_states = N_STATES[self.layout]
+        if len(self.control.poles) != (4 if self.layout != "single-magnet" else 3):
             raise ValueError(f"control.poles: need {4 if n > 1 else 3} poles for a "
-                             f"{self.kind} system (per axis)")
-        shape = f"shape ({n} x {n_states}): one row per input ({INPUT_NAMES[self.kind]})"
+                             f"{self.layout} system (per axis)")
+        shape = f"shape ({n} x {n_states}): one row per input ({INPUT_NAMES[self.layout]})"
         for row in self.control.published_gains:
             if len(row) != n_states:
                 raise ValueError(f"control.published_gains: rows need {n_states} entries "
-                                 f"for a {self.kind} system, {shape}")
+                                 f"for a {self.layout} system, {shape}")
         rows = len(self.control.published_gains)
         if rows and rows != n:
-            raise ValueError(f"control.published_gains: a {self.kind} system has {n} gain "
+            raise ValueError(f"control.published_gains: a {self.layout} system has {n} gain "
                              f"row{'s' if n > 1 else ''}, {shape}; got {rows}")
         if n > 1:
             m = self.magnet
