@@ -179,3 +179,86 @@ def test_bias_linearization_of_the_nsns_eight_pole_bearing():
     assert op.position_stiffness_N_per_m == pytest.approx(
         op.position_stiffness_N_per_m[0, 0] * np.eye(2), abs=1e-12)
     assert op.load_capacity_N > 0 and not op.notes
+
+
+TWELVE_SI = """
+kind = "radial-bearing"
+name = "twelve"
+description = "a 12-pole radial bearing of our own, in SI"
+area = 3.0e-4
+turns = 80
+gap = 0.6e-3
+{poles}
+[operating_point]
+bias_flux = 0.4
+bias_pattern = "NS"
+b_sat = 1.4
+coil_resistance = 0.8
+""".format(poles="\n".join(f"[[poles]]\nangle_deg = {15 + 30 * j}" for j in range(12)))
+
+TWELVE_APP_A = """
+kind = "radial-bearing"
+name = "twelve"
+units = "nondimensional"
+area = 1.0
+turns = 1.0
+gap = 1.0
+{poles}
+""".format(poles="\n".join(f"[[poles]]\nangle_deg = {15 + 30 * j}" for j in range(12)))
+
+
+def _strict(capsys):
+    import json
+
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.slow
+def test_twelve_pole_si_bearing_faults_and_direct_law_match_the_app_a_form(tmp_path, capsys):
+    """A 12-pole SI bearing runs --faults --max-failed 2 and --direct-optimal with SI
+    results, and its non-dimensional figures equal those of the same bearing written in
+    Appendix A form."""
+    from magsus.cli import main
+
+    si, nd = tmp_path / "twelve.toml", tmp_path / "twelve-app-a.toml"
+    si.write_text(TWELVE_SI)
+    nd.write_text(TWELVE_APP_A)
+    scale = 3.0e-4 * 1.4**2 / MU0                       # a b_sat^2 / mu0, N
+    for f in (si, nd):
+        assert main(["bearing", "--system", str(f), "--faults", "--max-failed", "2",
+                     "--fault-starts", "8", "--fault-workers", "1", "--json"]) == 0
+        if f == si:
+            a = _strict(capsys)
+        else:
+            b = _strict(capsys)
+    assert len(a["fault_cases"]) == len(b["fault_cases"]) >= 3
+    for ca, cb in zip(a["fault_cases"], b["fault_cases"]):
+        assert ca["active"] == cb["active"]
+        assert ca["f_max"] == pytest.approx(cb["f_max"], rel=1e-9)
+        assert ca["load_capacity_N"] == pytest.approx(cb["f_max"] * scale, rel=1e-9)
+    assert a["reference_load_capacity_N"] == pytest.approx(a["reference_f_max"] * scale)
+    assert "load_capacity_N" not in b["fault_cases"][0]
+    for f in (si, nd):
+        assert main(["bearing", "--system", str(f), "--direct-optimal", "--bias", "0.25",
+                     "--saturation", "none", "--directions", "24", "--json"]) == 0
+        if f == si:
+            da = _strict(capsys)
+        else:
+            db = _strict(capsys)
+    assert da["saturation_force"]["minimum"] == pytest.approx(
+        db["saturation_force"]["minimum"], rel=1e-9)
+    assert da["si"]["saturation_force_N"] == pytest.approx(
+        db["saturation_force"]["minimum"] * scale, rel=1e-9)
+    current = 0.6e-3 * 1.4 / (MU0 * 80)
+    assert da["si"]["bias_currents_A"] == pytest.approx(
+        [v * current for v in db["bias_vector"]], rel=1e-12)
+    assert "si" not in db
+
+
+def test_an_si_bearing_without_b_sat_is_refused_for_faults(tmp_path, capsys):
+    from tests.clihelp import run_bad
+
+    f = tmp_path / "t.toml"
+    f.write_text(TWELVE_SI.replace("b_sat = 1.4\n", ""))
+    err = run_bad(capsys, ["bearing", "--system", str(f), "--faults"])
+    assert "--b-sat" in err and "non-dimensional form of App. A" in err

@@ -64,7 +64,19 @@ def _summary_rows(d: dict[str, Any]) -> list[tuple[str, str]]:
          f"({100 * te['relative_to_bias']:.3g} % of the bias), {te['n_points']} points"),
         ("slew gain |di/df| at f = 0 (unit i_o)",
          ", ".join(f"{k} {v:.5g}" for k, v in d["slew_gain"].items())),
-    ]
+    ] + _si_rows(d.get("si"))
+
+
+def _si_rows(si: dict[str, Any] | None) -> list[tuple[str, str]]:
+    """The SI values of an SI bearing (none for a non-dimensional one)."""
+    if not si:
+        return []
+    s = si["scales"]
+    return [("SI: bias currents, A", ", ".join(f"{v:.4g}" for v in si["bias_currents_A"])),
+            ("SI: first force at b_sat, N", f"{si['saturation_force_N']:.5g}"),
+            ("SI: largest force, N", f"{si['max_force_N']:.5g}"),
+            ("SI: units (force, current, b_sat)",
+             f"{s['force_N']:.5g} N, {s['current_A']:.5g} A, {s['flux_T']:g} T")]
 
 
 def run_direct(args: argparse.Namespace, console) -> int:
@@ -86,7 +98,8 @@ def run_direct(args: argparse.Namespace, console) -> int:
     if not 4 <= n_dir <= MAX_DIRECTIONS:
         raise ConfigError(f"--directions must be between 4 and {MAX_DIRECTIONS} (got {n_dir})")
     res = direct_analysis(getattr(args, "system", "sym8"), float(args.bias),
-                          args.saturation, float(getattr(args, "back_iron", 1.0)), n_dir)
+                          args.saturation, float(getattr(args, "back_iron", 1.0)), n_dir,
+                          b_sat=getattr(args, "b_sat", None))
     d = res.to_dict()
     if getattr(args, "json", False):
         print(to_json(d))

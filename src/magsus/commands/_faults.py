@@ -71,7 +71,7 @@ def fault_table(args: argparse.Namespace, progress=None) -> dict[str, Any]:
     workers = check_workers(getattr(args, "fault_workers", None))
     k = getattr(args, "max_failed", 3)
     return table(_bearing(args), 3 if k is None else int(k), _options(args), workers=workers,
-                 progress=progress)
+                 progress=progress, b_sat=getattr(args, "b_sat", None))
 
 
 def failed_map_result(args: argparse.Namespace) -> dict[str, Any]:
@@ -79,11 +79,14 @@ def failed_map_result(args: argparse.Namespace) -> dict[str, Any]:
     from magsus.inverse.faults import parse_failed
     from magsus.systems.radial_bearing import check_fault_bearing, check_workers
     from magsus.systems.radial_bearing import failed_map_result as one_map
+    from magsus.systems.radial_bearing.units import in_unit_form
 
     workers = check_workers(getattr(args, "fault_workers", None))
-    bearing = check_fault_bearing(_bearing(args))
+    bearing = _bearing(args)
+    b_sat = getattr(args, "b_sat", None)
+    check_fault_bearing(in_unit_form(bearing, b_sat, "the fault search")[0])
     active = parse_failed(getattr(args, "failed", "") or "", bearing.n)
-    return one_map(bearing, active, _options(args), workers=workers)
+    return one_map(bearing, active, _options(args), workers=workers, b_sat=b_sat)
 
 
 def _pct(v: float | None) -> str:
@@ -96,20 +99,28 @@ def _print_table(d: dict[str, Any], console) -> None:
 
     t = Table(title=f"Fault tolerance of {d['system']} (Meeker 1996, App. A.1): "
               f"load-capacity-optimal W, up to {d['max_failed']} failed coils")
-    for c in ("case", "coils on", "f_max", "relative %", "local optima", "residual",
-              "ring 1'i"):
+    si = "scales" in d
+    cols = ["case", "coils on", "f_max", "relative %"] + (["load capacity N"] if si else []) + [
+        "local optima", "residual", "ring 1'i"]
+    for c in cols:
         t.add_column(c, justify="right" if c != "coils on" else "left")
     # every unique map keeps its number (the App. A.1 order), solved or not
     solved = {c["active"]: c for c in d["fault_cases"]}
     for k, act in enumerate(dict.fromkeys(m["representative"] for m in d["maps"]), 1):
         c = solved.get(act)
         if c is None:
-            t.add_row(str(k), act, "no W", "-", "-", "-", "-")
+            t.add_row(str(k), act, "no W", *["-"] * (len(cols) - 3))
             continue
         t.add_row(str(k), c["active"], f"{c['f_max']:.6f}",
-                  _pct(c["relative_load_capacity"]), str(c["n_local_optima"]),
+                  _pct(c["relative_load_capacity"]),
+                  *([f"{c['load_capacity_N']:.5g}"] if si else []), str(c["n_local_optima"]),
                   f"{c['residual']:.1e}", f"{c['ring_current']:.3f}")
     console.print(t)
+    if si:
+        s = d["scales"]
+        console.print(f"SI bearing solved in the non-dimensional form of App. A: force unit "
+                      f"a b_sat^2/mu0 = {s['force_N']:.5g} N, current unit g_o b_sat/(mu0 N) = "
+                      f"{s['current_A']:.5g} A, b_sat = {s['flux_T']:g} T")
     nmaps = sum(1 for m in d["maps"] if m["linearizable"])
     worst = max((m["force_error"] for m in d["maps"] if m["linearizable"]), default=0.0)
     console.print(f"{len(d['maps'])} failure maps, {nmaps} linearized via symmetry "

@@ -118,7 +118,9 @@ def track_given(p: argparse.ArgumentParser, dests: set[str]) -> None:
             action.__class__ = _tracked_class(type(action))
 
 
-FLAGS = {"iron_width": "--iron-width", "max_failed": "--max-failed", "workers": "--fault-workers",
+FLAGS = {"b_sat": "--b-sat", "bias_currents": "--bias-currents", "bias_flux": "--bias-flux",
+         "bias_pattern": "--bias-pattern", "wiring": "--wiring",
+         "coil_resistance": "--coil-resistance", "iron_width": "--iron-width", "max_failed": "--max-failed", "workers": "--fault-workers",
          "polish": "--fault-starts", "bias": "--bias", "bias_level": "--bias",
          "back_iron": "--back-iron", "saturation": "--saturation", "failed": "--failed"}
 """The Python parameters of :mod:`magsus.systems.radial_bearing` and the options that set
@@ -162,6 +164,22 @@ def add_system_arguments(p: argparse.ArgumentParser) -> None:
                    help="failed coils, 1-based and comma separated, e.g. 1,3")
     p.add_argument("--seed", type=seed_value, default=0,
                    help="seed of the random Newton starts, an integer >= 0 (default 0)")
+    g = p.add_argument_group("operating point (overrides [operating_point] of the file)")
+    g.add_argument("--bias-currents", metavar="A,A,...",
+                   help="bias current of every coil, A")
+    g.add_argument("--bias-flux", type=float, metavar="T",
+                   help="largest pole-face flux density of the bias, T (with --bias-pattern)")
+    g.add_argument("--bias-pattern", metavar="NSNS",
+                   help="bias polarity per pole, N/S letters repeated over the poles")
+    g.add_argument("--wiring", metavar="W",
+                   help="bias-linearization (u in N) or a JSON matrix, one row per coil "
+                   "(A per A of control input)")
+    g.add_argument("--coil-resistance", metavar="OHM[,OHM...]",
+                   help="coil resistance, ohm (one value or one per coil): copper loss")
+    p.add_argument("--b-sat", type=float, default=None, metavar="T",
+                   help="saturation flux density, T (default: [operating_point] b_sat of the "
+                   "file); an SI bearing needs it for --faults and --direct-optimal, which "
+                   "work in the non-dimensional form of App. A and report SI values too")
 
 
 def seed_value(text: str) -> int:
@@ -209,9 +227,11 @@ def check_direct_system(args: argparse.Namespace) -> None:
     (:meth:`magsus.systems.radial_bearing.RadialBearing.require_unit_form`), checked before
     the other options."""
     from magsus.systems.radial_bearing import RadialBearing
+    from magsus.systems.radial_bearing.units import in_unit_form
 
     bearing = RadialBearing.load(getattr(args, "system", "sym8") or "sym8")
-    bearing.require_unit_form("the direct-optimal law")
+    nd, _ = in_unit_form(bearing, getattr(args, "b_sat", None), "the direct-optimal law")
+    nd.require_unit_form("the direct-optimal law")
 
 
 def failed_list(args: argparse.Namespace) -> list[int]:
@@ -238,13 +258,55 @@ def run_single(args: argparse.Namespace, console) -> int:
     from magsus.results import to_json
     from magsus.systems.radial_bearing import analyze_bearing
 
-    res = analyze_bearing(args.system, failed_list(args), seed=args.seed)
+    res = analyze_bearing(args.system, failed_list(args), seed=args.seed,
+                          **operating_options(args))
     d = res.to_dict()
     if args.json:
         print(to_json(d))
         return 0
     print_analysis(d, console)
+    if res.operating_point is not None:
+        print_operating_point(res.operating_point, console)
     return 0
+
+
+def operating_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The operating-point options given (they override the file's [operating_point])."""
+    import json
+
+    from magsus.errors import ConfigError
+
+    out: dict[str, Any] = {}
+    for dest in ("bias_currents", "coil_resistance"):
+        text = getattr(args, dest, None)
+        if text is not None:
+            try:
+                vals = [float(v) for v in text.split(",")]
+            except ValueError:
+                raise ConfigError(f"{dest} expects comma-separated numbers, got {text!r}",
+                                  param=dest) from None
+            out[dest] = vals if dest == "bias_currents" or len(vals) > 1 else vals[0]
+    for dest in ("bias_flux", "bias_pattern", "b_sat"):
+        if getattr(args, dest, None) is not None:
+            out[dest] = getattr(args, dest)
+    w = getattr(args, "wiring", None)
+    if w is not None:
+        try:
+            out["wiring"] = w if w == "bias-linearization" else json.loads(w)
+        except ValueError:
+            raise ConfigError("wiring is bias-linearization or a matrix written as JSON, e.g. "
+                              f"[[1,0],[-1,0],...] (got {w!r})", param="wiring") from None
+    if out and set(out) == {"b_sat"}:
+        return {}                     # b_sat alone serves the other modes too
+    return out
+
+
+def print_operating_point(op, console) -> None:
+    """The operating point with its units (:meth:`OperatingPoint.summary`)."""
+    from rich.markup import escape
+
+    console.print("[bold]operating point[/bold]")
+    console.print(escape(op.summary()))
 
 
 def _matrix_table(title: str, A: np.ndarray, rows: list[str], cols: list[str]):

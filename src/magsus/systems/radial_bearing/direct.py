@@ -21,8 +21,9 @@ from magsus.inverse.lookup import build_table
 from magsus.inverse.saturation import nsns_bias_law, saturation_onset, trace_hard
 from magsus.inverse.smooth_saturation import trace_smooth
 from magsus.reference.meeker1996 import SEC_9_2_SATURATION_FORCE
-from magsus.results import Serializable
+from magsus.results import Serializable, plain
 from magsus.systems.radial_bearing.model import RadialBearing
+from magsus.systems.radial_bearing.units import UnitScales, in_unit_form
 
 #: The first-saturation force printed in section 9.2 (full back iron, c = 0.25), 0.713:
 #: :data:`magsus.reference.meeker1996.SEC_9_2_SATURATION_FORCE`.
@@ -302,28 +303,61 @@ class DirectAnalysis(Serializable):
     table_error: dict[str, Any]
     slew_gain: dict[str, float]
     notes: tuple[str, ...] = field(default_factory=tuple)
+    scales: UnitScales | None = None
 
     _json_rename = {"back_iron": "back_iron_width"}
+    _json_exclude = ("scales",)
     _json_extra = ("units",)
 
     @property
     def units(self) -> str:
-        """The direct-optimal law works in the non-dimensional form of App A."""
+        """The direct-optimal law works in the non-dimensional form of App A (an SI bearing
+        is converted, and its SI values are under ``si``)."""
         return "non-dimensional (App A)"
 
+    @property
+    def si(self) -> dict[str, Any] | None:
+        """The SI values of an SI bearing: bias currents (A), first saturating force and
+        largest force (N, worst direction), power i'i (A^2) and peak flux (T) versus force,
+        with the scales used (None for a non-dimensional bearing)."""
+        sc = self.scales
+        if sc is None:
+            return None
+        F, current, b = sc.force_N, sc.current_A, sc.flux_T
+        return {"scales": sc.to_dict(), "bias_currents_A": self.bias_vector * current,
+                "saturation_force_N": self.saturation_force["minimum"] * F,
+                "max_force_N": self.max_force["minimum"] * F,
+                "force_N": np.asarray(self.power["force"]) * F,
+                "power_A2": {k: {s: np.asarray(v[s]) * current**2 for s in ("min", "mean", "max")}
+                             for k, v in self.power.items() if isinstance(v, dict)},
+                "peak_flux_T": {k: {s: np.asarray(v[s]) * b for s in ("min", "mean", "max")}
+                                for k, v in self.peak_flux.items() if isinstance(v, dict)}}
 
-def direct_analysis(system: str = "sym8", bias: float = 0.25, saturation: str = "hard",
-                    back_iron: float = 1.0, n_dir: int = 72, s_max: float = 1.0,
-                    n_samples: int = 11, table_check: int = 100,
-                    progress=None) -> DirectAnalysis:
+    def to_dict(self) -> dict[str, Any]:
+        out = super().to_dict()
+        if self.scales is not None:        # SI bearings only: the non-dimensional JSON stays
+            out["si"] = plain(self.si)
+        return out
+
+
+def direct_analysis(system: str | RadialBearing = "sym8", bias: float = 0.25,
+                    saturation: str = "hard", back_iron: float = 1.0, n_dir: int = 72,
+                    s_max: float = 1.0, n_samples: int = 11, table_check: int = 100,
+                    progress=None, b_sat: float | None = None) -> DirectAnalysis:
     """Direct-optimal current law of a radial bearing, with the numbers a designer needs.
 
     Parameters
     ----------
-    system : str
-        Non-dimensional radial bearing (default the built-in ``sym8`` of App A).
+    system : str or RadialBearing
+        A radial bearing (default the built-in ``sym8`` of App A). An SI bearing (equal gaps
+        and turns) is converted to the non-dimensional form (:mod:`.units`) with ``b_sat``,
+        and the result carries its SI values too (``si``).
     bias : float
-        Bias level c (i_o = c NSNS), default 0.25 as in sections 9.2 and 9.4.
+        Bias level c (i_o = c NSNS) in units of g_o b_sat/(mu0 N), default 0.25 as in
+        sections 9.2 and 9.4.
+    b_sat : float, optional
+        Saturation flux density of an SI bearing, T (default: its file's
+        ``[operating_point] b_sat``).
     saturation : {"hard", "none", "smooth"}
         "hard": flux limits |V_s i| <= 1 (section 9.4); "none": the unsaturated law of eq. 7.2;
         "smooth": the extended formulation of section 9.3 with the silicon-iron B-H curve of
@@ -344,7 +378,10 @@ def direct_analysis(system: str = "sym8", bias: float = 0.25, saturation: str = 
     if not (s_max > 0 and np.isfinite(s_max)):
         raise ConfigError("s_max must be positive")
     say = progress or (lambda msg: None)
-    setup = bearing_setup(system, bias, back_iron)
+    bearing = system if isinstance(system, RadialBearing) else RadialBearing.load(system)
+    nd, scales = in_unit_form(bearing, b_sat, "the direct-optimal law")
+    setup = bearing_setup(nd, bias, back_iron)
+    system = bearing.name
     say("direct law: saturation onset")
     on = saturation_onset(setup.M, setup.bias, setup.stator.Vs, n_dir=n_dir)
     sat = {"angles_deg": np.degrees(np.arctan2(on.directions[:, 1], on.directions[:, 0])),
@@ -353,7 +390,8 @@ def direct_analysis(system: str = "sym8", bias: float = 0.25, saturation: str = 
            "section": [setup.stator.labels[r] if r >= 0 else None for r in on.section]}
     hard = saturation == "hard"
     if saturation == "smooth":
-        return _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say)
+        return _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say,
+                                scales)
     if hard:
         say("direct law: maximum load with hard flux limits")
         mf = max_force_hard(setup, n_dir)
@@ -377,7 +415,7 @@ def direct_analysis(system: str = "sym8", bias: float = 0.25, saturation: str = 
     pf["power"]["n_directions"] = pf["peak_flux"]["n_directions"] = n_pf
     return DirectAnalysis(system, setup.bias, saturation, back_iron, sat, mf,
                           pf["power"], pf["peak_flux"], err, _gains(setup),
-                          _printed_note(setup, on))
+                          _printed_note(setup, on), scales)
 
 
 def _printed_note(setup, on) -> tuple[str, ...]:
@@ -396,7 +434,7 @@ def _gains(setup):
     return {"NSNS": slew_gain(setup.M, nsns), "NNSS": slew_gain(setup.M, nnss)}
 
 
-def _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say):
+def _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say, scales=None):
     """direct_analysis for --saturation smooth (extended formulation, section 9.3)."""
     from magsus.inverse.lookup import ForceTable, table_error
     from magsus.inverse.smooth_saturation import SaturatingBearing
@@ -446,4 +484,4 @@ def _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say):
              "peak_flux is the nonlinear model's own flux in units of b_sat",
              ) + _printed_note(setup, on)
     return DirectAnalysis(setup.name, setup.bias, "smooth", setup.back_iron_width, sat, mf, power,
-                          flux, err, _gains(setup), notes)
+                          flux, err, _gains(setup), notes, scales)

@@ -28,6 +28,7 @@ from magsus.inverse.faults import SearchOptions, map_string, optimize_W, solve_c
 from magsus.inverse.ring import catalogue_ring_current, ring_current
 from magsus.parallel import default_workers
 from magsus.systems.radial_bearing.model import RadialBearing
+from magsus.systems.radial_bearing.units import UnitScales, in_unit_form
 
 MAX_FAULT_POLES = 32
 """Largest bearing the fault search takes: one failure map of a 32-pole bearing already takes
@@ -124,8 +125,13 @@ def case_dict(sol, ref: float | None, stator) -> dict[str, Any]:
 
 def fault_table(bearing: RadialBearing, max_failed: int = 3,
                 options: SearchOptions | None = None, *, workers: int | None = None,
-                progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
+                progress: Callable[[int, int], None] | None = None,
+                b_sat: float | None = None) -> dict[str, Any]:
     """Solve the failure-map catalogue of ``bearing``; the JSON-ready table.
+
+    An SI bearing (equal gaps and turns) is solved in the non-dimensional form of App. A
+    (:mod:`.units`, flux in units of ``b_sat``, T: the argument or the file's
+    ``[operating_point] b_sat``) and every case gains ``load_capacity_N``.
 
     Raises
     ------
@@ -136,6 +142,7 @@ def fault_table(bearing: RadialBearing, max_failed: int = 3,
     """
     workers = check_workers(workers)
     k = 3 if max_failed is None else int(max_failed)
+    bearing, scales = in_unit_form(bearing, b_sat, "the fault search")
     model = check_fault_bearing(bearing, k)
     options = options or search_options()
     cat = solve_catalogue(model, k, options, workers=workers, progress=progress)
@@ -148,7 +155,7 @@ def fault_table(bearing: RadialBearing, max_failed: int = 3,
     pairs = [(m["active"], np.array(m["W"])) for m in cat.maps if m["linearizable"]]
     i_all, where_all = catalogue_ring_current(model.stator, pairs)
     i_no1, where_no1 = catalogue_ring_current(model.stator, pairs, exclude_failed=(1,))
-    return {
+    out = {
         "system": model.name, "n_coils": model.n, "max_failed": k,
         "back_iron_width": model.stator.back_iron_width,
         "ring_free": bool(options.ring_free),
@@ -160,14 +167,33 @@ def fault_table(bearing: RadialBearing, max_failed: int = 3,
         "ring": {"i_max": i_all, "i_max_map": where_all,
                  "i_max_without_one_coil": i_no1, "i_max_without_one_coil_map": where_no1},
     }
+    return _with_si(out, scales)
+
+
+def _with_si(out: dict[str, Any], scales: UnitScales | None) -> dict[str, Any]:
+    """Add the SI values of an SI bearing to a fault result (the non-dimensional ones stay):
+    ``load_capacity_N = f_max * a b_sat^2 / mu0`` per case, the scales, the ring current in A."""
+    if scales is None:
+        return out
+    out = dict(out, units="SI (solved in the non-dimensional form of App. A)",
+               scales=scales.to_dict(),
+               reference_load_capacity_N=out["reference_f_max"] * scales.force_N)
+    for key in ("fault_cases", "fault_case"):
+        if key in out:
+            cases = out[key] if isinstance(out[key], list) else [out[key]]
+            for c in cases:
+                c["load_capacity_N"] = c["f_max"] * scales.force_N
+                c["ring_current_A"] = c["ring_current"] * scales.current_A
+    return out
 
 
 def failed_map_result(bearing: RadialBearing, active: Sequence[bool],
-                      options: SearchOptions | None = None, *, workers: int | None = None
-                      ) -> dict[str, Any]:
+                      options: SearchOptions | None = None, *, workers: int | None = None,
+                      b_sat: float | None = None) -> dict[str, Any]:
     """Optimal W for one failure map (``active[j]`` False for a failed coil), with its load
-    capacity relative to the intact bearing's."""
+    capacity relative to the intact bearing's (SI bearings as in :func:`fault_table`)."""
     workers = check_workers(workers)
+    bearing, scales = in_unit_form(bearing, b_sat, "the fault search")
     model = check_fault_bearing(bearing)
     options = options or search_options()
     sol = optimize_W(model, active, options, workers=workers)
@@ -179,6 +205,7 @@ def failed_map_result(bearing: RadialBearing, active: Sequence[bool],
                                   f"load capacity: {exc}") from None
     else:
         ref = sol.f_max
-    return {"system": model.name, "failed": [j + 1 for j, a in enumerate(active) if not a],
-            "active": map_string(active), "reference_f_max": ref,
-            "fault_case": case_dict(sol, ref, model.stator)}
+    return _with_si({"system": model.name,
+                     "failed": [j + 1 for j, a in enumerate(active) if not a],
+                     "active": map_string(active), "reference_f_max": ref,
+                     "fault_case": case_dict(sol, ref, model.stator)}, scales)

@@ -77,3 +77,27 @@ def unit_form(bearing: RadialBearing, b_sat: float) -> tuple[RadialBearing, Unit
                         name=c.name)
     scales = UnitScales(g0 * b_sat / (MU0 * turns), amax * b_sat**2 / MU0, float(b_sat), g0)
     return dataclasses.replace(bearing, circuit=nd, config=None, bias=None, bias_level=None), scales
+
+
+def b_sat_of(bearing: RadialBearing, b_sat: float | None = None) -> float | None:
+    """``b_sat`` (T) if given, else the file's ``[operating_point] b_sat``, else None."""
+    if b_sat is not None:
+        return float(b_sat)
+    cfg = bearing.config.operating_point if bearing.config is not None else None
+    return None if cfg is None or cfg.b_sat is None else float(cfg.b_sat)
+
+
+def in_unit_form(bearing: RadialBearing, b_sat: float | None = None, what: str = "this analysis"
+                 ) -> tuple[RadialBearing, UnitScales | None]:
+    """The bearing in the non-dimensional form of App. A and the scales back to SI (None for
+    a bearing that is non-dimensional already). An SI bearing needs ``b_sat`` (argument or
+    ``[operating_point] b_sat``): flux is measured in it."""
+    if bearing.is_nondimensional:
+        return bearing, None
+    b = b_sat_of(bearing, b_sat)
+    if b is None:
+        raise ConfigError(f"{what} works in the non-dimensional form of App. A, with flux in "
+                          "units of b_sat: for an SI bearing give b_sat (T), in "
+                          "[operating_point] or as an argument", source=bearing.source,
+                          param="b_sat")
+    return unit_form(bearing, b)
