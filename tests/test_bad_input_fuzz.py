@@ -219,8 +219,9 @@ def test_mss_directory_as_system(tmp_path, capsys):
 # ------------------------------------------------------------------ rotor TOML and options
 ROTOR = [
     (r'^gap = "balance"', 'gap = "Balance"', "key 'gap'", '"balance"'),
-    (r'^kind = "two-magnet"', 'kind = "three-magnet"', "key 'kind'", "'two-magnet'"),
-    (r'^kind = "two-magnet"', 'kind = "four-magnet"', "voltages", "needs 4 voltages"),
+    (r'^layout = "two-magnet"', 'layout = "three-magnet"', "key 'layout'", "'two-magnet'"),
+    (r'^layout = "two-magnet"', 'layout = "four-magnet"', "voltages", "needs 4 voltages"),
+    (r'^kind = "rotor"', 'kind = "rotors"', "key 'kind'", "'rotor'"),
     (r"^voltages = \[7.5, 2.5\]", "voltages = [7.5, 7.5]", "voltages",
      "top magnet must be stronger"),
     (r"^voltages = \[7.5, 2.5\]", "voltages = [7.5, 2.5, 1]", "voltages", "needs 2 voltages"),

@@ -336,8 +336,8 @@ def wrong_kind(model: type[BaseModel], data: Any, source: str) -> ConfigError | 
             and theirs in COMMAND_OF_KIND:
         what = getattr(model, "toml_kind", None) or mine
         return ConfigError(f"this file describes a {theirs} (kind = {theirs!r}), not a "
-                           f"{what}: use {COMMAND_OF_KIND[theirs]}", source=source,
-                           key="kind")
+                           f"{what}: it is a system for another magsus command, "
+                           f"{COMMAND_OF_KIND[theirs]}", source=source, key="kind")
     missing = [n for n, f in fields.items() if f.is_required() and n not in data]
     unknown = [k for k in data if k not in fields]
     if not missing or not unknown or len(missing) + len(unknown) < 3:

@@ -24,7 +24,8 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.faults import SearchOptions, map_string, optimize_W, solve_catalogue
+from magsus.inverse.fault_catalogue import solve_catalogue
+from magsus.inverse.faults import SearchOptions, map_string, optimize_W
 from magsus.inverse.ring import catalogue_ring_current, ring_current
 from magsus.parallel import default_workers
 from magsus.systems.radial_bearing.model import RadialBearing
@@ -78,6 +79,11 @@ def search_options(seed: int = 0, ring_free: bool = False, polish: int | None = 
     return SearchOptions(**kw)
 
 
+def _check_max_failed(n: int, max_failed: int | None) -> None:
+    if max_failed is not None and not 0 <= max_failed < n:
+        raise ConfigError(f"max_failed must be between 0 and {n - 1}", param="max_failed")
+
+
 def check_fault_bearing(bearing: RadialBearing, max_failed: int | None = None) -> RadialBearing:
     """``bearing`` if the fault search can take it, else a ConfigError saying why.
 
@@ -87,8 +93,7 @@ def check_fault_bearing(bearing: RadialBearing, max_failed: int | None = None) -
     tolerances absolute. Any other file would give a false verdict (e.g. "not linearizable").
     """
     n = bearing.n
-    if max_failed is not None and not 0 <= max_failed < n:
-        raise ConfigError(f"max_failed must be between 0 and {n - 1}", param="max_failed")
+    _check_max_failed(n, max_failed)
     radial = bearing.k == 2 and bool(bearing.angles_deg)
     if radial or not bearing.is_nondimensional:
         bearing.require_unit_form("the fault search", keys=("gap", "turns", "area"),
@@ -142,6 +147,7 @@ def fault_table(bearing: RadialBearing, max_failed: int = 3,
     """
     workers = check_workers(workers)
     k = 3 if max_failed is None else int(max_failed)
+    _check_max_failed(bearing.n, k)
     bearing, scales = in_unit_form(bearing, b_sat, "the fault search")
     model = check_fault_bearing(bearing, k)
     options = options or search_options()

@@ -96,8 +96,9 @@ def in_unit_form(bearing: RadialBearing, b_sat: float | None = None, what: str =
         return bearing, None
     b = b_sat_of(bearing, b_sat)
     if b is None:
-        raise ConfigError(f"{what} works in the non-dimensional form of App. A, with flux in "
-                          "units of b_sat: for an SI bearing give b_sat (T), in "
-                          "[operating_point] or as an argument", source=bearing.source,
-                          param="b_sat")
+        raise ConfigError(f"b_sat (T) is needed: {what} works in the non-dimensional form of "
+                          "App. A, with flux in units of the saturation flux density, and this "
+                          "file is in SI units; give b_sat (in [operating_point] or as an "
+                          'argument), or write the bearing with units = "nondimensional"',
+                          source=bearing.source, param="b_sat")
     return unit_form(bearing, b)
