@@ -130,3 +130,21 @@ def test_rotor_files_of_the_older_form_still_load(tmp_path):
     f.write_text(text.replace('kind = "two-magnet"', 'kind = "two-magnet"\nlayout = "four-magnet"'))
     with pytest.raises(ConfigError, match="disagree"):
         magsus.load(f)
+
+
+@pytest.mark.parametrize("name", ["single-magnet", "two-magnet", "four-magnet"])
+def test_rotor_statespace_poles_are_the_equilibrium_eigenvalues(name):
+    """The closed loop linearized about the central equilibrium: poles = its eigenvalues to
+    1e-9 relative; inputs are the magnet voltages, states named with units."""
+    result = magsus.analyze(magsus.load(name))
+    ss = result.to_statespace()
+    poles = np.asarray(ss.poles())
+    for z in result.equilibria[0].eigenvalues:
+        assert np.min(np.abs(poles - z)) <= 1e-9 * max(1.0, abs(z))
+    assert all(lab.endswith("(V)") for lab in ss.input_labels)
+    assert all(lab.endswith(("(m)", "(m/s)", "(A)")) for lab in ss.state_labels)
+    # B is the voltage response: a current responds to its own magnet's voltage
+    b = np.asarray(ss.B)
+    assert np.all(np.abs(b).max(axis=0) > 0)
+    with pytest.raises(ConfigError, match="equilibrium must be between"):
+        result.to_statespace(equilibrium=99)

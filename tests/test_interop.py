@@ -53,3 +53,36 @@ def test_magpylib_collection_structure_and_checks():
         to_magpylib(coils, [1.0])
     with pytest.raises(Exception, match="loops must be two positive integers"):
         to_magpylib(coils, loops=(0, 3))
+
+
+def test_helmet_to_magpylib_matches_the_dipole_matrices():
+    """system.to_magpylib(currents) of the MSS: B at 100 random points of its operating region
+    equals B[p] i of the field engine (eq 4.5) within the stated 1e-6."""
+    import magsus
+    from magsus.systems.stereotaxis.model import dipole_matrices
+
+    helmet = magsus.load("mss")
+    rng = np.random.default_rng(3)
+    r = helmet.region
+    lo, hi = np.array([r.x[0], r.y[0], r.z[0]]), np.array([r.x[1], r.y[1], r.z[1]])
+    pts = lo + (hi - lo) * rng.random((100, 3))
+    cur = rng.uniform(-5, 5, 6)
+    Bm = helmet.to_magpylib(cur).getB(pts)
+    B, _ = dipole_matrices(helmet, pts)
+    Be = np.einsum("pij,j->pi", B, cur)
+    assert np.abs(Bm - Be).max() <= 1e-6 * np.abs(Be).max()
+    with pytest.raises(Exception, match="6 values, one per coil"):
+        helmet.to_magpylib([1.0])
+
+
+def test_planar_array_to_magpylib_matches_the_field_engine():
+    import magsus
+    from magsus.systems.planar_array.coefficients import coil_array
+
+    array = magsus.load("lgmss-5coil")
+    rng = np.random.default_rng(4)
+    pts = rng.uniform(-0.3, 0.3, size=(100, 3))          # around the core (origin)
+    cur = rng.uniform(-1e5, 1e5, 5)                       # ampere-turns (no turns given)
+    Bm = array.to_magpylib(cur).getB(pts)
+    Be = field_map(list(coil_array(array)), pts, cur).B
+    assert np.abs(Bm - Be).max() <= 1e-6 * np.abs(Be).max()

@@ -22,8 +22,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--system", default="lgmss-5coil",
                    help="built-in system (lgmss-5coil, lgmss-6coil, lgmss-7coil, "
                         "lgmss-8coil) or a TOML file (default: lgmss-5coil)")
-    p.add_argument("--fields", choices=("published", "geometry"), default="published",
-                   help="per-coil coefficients: as printed in the paper (published) or "
+    p.add_argument("--fields", choices=("published", "geometry"), default=None,
+                   help="per-coil coefficients: as printed in the paper (published, the "
+                        "default when the file has a [published] table) or "
                         "computed from the coil geometry (geometry)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
@@ -55,6 +56,8 @@ def run(args: argparse.Namespace, console) -> int:
     from magsus.systems.planar_array.schema import load_lgmss
 
     system = load_lgmss(args.system)
+    if args.fields is None:
+        args.fields = "published" if system.published is not None else "geometry"
     if args.fields == "published" and system.published is None:
         raise ConfigError("this system has no [published] coefficient table; use "
                           "--fields geometry", source=str(args.system), key="published")

@@ -257,6 +257,27 @@ class LgmssSystem(StrictModel):
                 raise ValueError(f"'{name}' holds a value that is not finite")
         return v
 
+    def to_magpylib(self, currents=None, loops=(8, 8)):
+        """The coil array as a ``magpylib.Collection`` of current loops
+        (:func:`magsus.interop.magpylib.to_magpylib`; 8 x 8 loops per winding, within 1e-6 of
+        the field engine away from the windings).
+
+        Parameters
+        ----------
+        currents : sequence of float, optional
+            Current of each coil in A when ``coils.turns`` is given, else in ampere-turns;
+            default 1 (A or A-turn) in every coil.
+        """
+        from magsus.interop.magpylib import to_magpylib
+        from magsus.systems.planar_array.coefficients import coil_array
+
+        n = self.coils.count
+        cur = [1.0] * n if currents is None else list(currents)
+        if len(cur) != n:
+            raise ValueError(f"currents must be {n} values, one per coil")
+        turns = self.coils.turns or 1.0
+        return to_magpylib(list(coil_array(self)), [c * turns for c in cur], loops=loops)
+
     @model_validator(mode="after")
     def _name(self) -> "LgmssSystem":
         if not self.name:

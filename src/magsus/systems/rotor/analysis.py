@@ -232,8 +232,33 @@ class RotorAnalysis(Result):
     forced: Any = None
     notes: tuple[str, ...] = ()
     extra: dict = field(default_factory=dict)
+    model: Any = field(default=None, repr=False, compare=False)
 
-    _json_exclude = ("folds", "sweep", "transient", "extra")
+    _json_exclude = ("folds", "sweep", "transient", "extra", "model")
+
+    def to_statespace(self, equilibrium: int = 0):
+        """The closed loop linearized about an equilibrium (default the central one) as a
+        ``control.StateSpace``: states as named by the model (m, m/s, A), inputs the magnet
+        voltages on top of the feedback law (V), all states as outputs. Its poles are the
+        eigenvalues of that equilibrium."""
+        from magsus.interop.control import statespace
+
+        a, b, states, inputs = linearization(self, equilibrium)
+        return statespace(a, b, states=states, inputs=inputs, name=self.system)
+
+    def summary(self) -> str:
+        """A few lines for a person: gains, poles, equilibria and their stability."""
+        lines = [f"{self.system}: gains {self.gains_source}, speed {self.speed_rpm:g} rpm"
+                 + (f", nominal gap {self.nominal_gap * 1e3:.4f} mm" if self.nominal_gap
+                    else ""),
+                 f"closed-loop poles (design model): {fmt_poles(self.closed_loop_poles)} 1/s"]
+        for k, e in enumerate(self.equilibria):
+            lines.append(f"equilibrium {k + 1}: {e.message}")
+        for h in self.hopf:
+            lines.append(f"Hopf at {h.rpm:.1f} rpm ({h.kind})")
+        lines += [f"fold at {f:.1f} rpm" for f in self.folds]
+        lines += [f"note: {n}" for n in self.notes]
+        return "\n".join(lines)
     _json_rename = {"forced": "forced_response"}
     _json_extra = ("status", "message")
 
@@ -277,9 +302,49 @@ class _SingleEq(dy.LinearStability):
     eigenvalues: np.ndarray
 
 
-def _single(system: RotorSystem, gains: str) -> RotorAnalysis:
+SINGLE_STATE_SCALE = (1e-4, 0.1, 1.0)
+"""Scales (m, m/s, A) of the single-magnet state for its difference Jacobian."""
+
+
+def _single_jacobian(m: SingleMagnet, x: np.ndarray) -> np.ndarray:
     from magsus.dynamics.continuation import jacobian_fd
 
+    return jacobian_fd(lambda s, p: m.rhs(s), x, 0.0, scale=list(SINGLE_STATE_SCALE))
+
+
+def linearization(result: RotorAnalysis, equilibrium: int = 0
+                  ) -> tuple[np.ndarray, np.ndarray, list[str], list[str]]:
+    """``(A, B, states, inputs)`` of the closed loop about equilibrium ``equilibrium`` of an
+    analysis: A the difference Jacobian its eigenvalues come from, B = d(dX/dt)/dE the
+    response to a change of the magnet voltages on top of the feedback law (V)."""
+    m = result.model
+    if m is None or not result.equilibria:
+        raise ConfigError("the analysis has no equilibrium to linearize about",
+                          param="equilibrium")
+    if not 0 <= equilibrium < len(result.equilibria):
+        raise ConfigError(f"equilibrium must be between 0 and {len(result.equilibria) - 1}",
+                          param="equilibrium")
+    x = np.asarray(result.equilibria[equilibrium].state, dtype=float)
+    h = 1e-6
+    if isinstance(m, SingleMagnet):
+        a = _single_jacobian(m, x)
+        b = ((m.__class__(**{**m.__dict__, "e0": m.e0 + h}).rhs(x)
+              - m.__class__(**{**m.__dict__, "e0": m.e0 - h}).rhs(x)) / (2 * h))[:, None]
+        return a, b, ["x (m)", "dx/dt (m/s)", "I (A)"], ["E (V)"]
+    rpm = result.speed_rpm
+    a = m.jacobian(x, rpm)
+    e = m.voltages(x)
+    cols = []
+    for j in range(e.size):
+        d = np.zeros(e.size)
+        d[j] = h
+        cols.append((m.rhs(x, rpm, e + d) - m.rhs(x, rpm, e - d)) / (2 * h))
+    units = {"y": "m", "x": "m", "ydot": "m/s", "xdot": "m/s"}
+    states = [f"{s} ({units.get(s, 'A')})" for s in m.state_names]
+    return a, np.column_stack(cols), states, [f"E{j + 1} (V)" for j in range(e.size)]
+
+
+def _single(system: RotorSystem, gains: str) -> RotorAnalysis:
     sm = SingleMagnet.from_system(system)
     a, b = sm.linear_model()
     poles = ds.poles_from_pairs(system.control.poles)
@@ -292,14 +357,13 @@ def _single(system: RotorSystem, gains: str) -> RotorAnalysis:
     m = sm.with_gains(k[0])
     eqs = []
     for x in m.equilibria():
-        ev = np.linalg.eigvals(jacobian_fd(lambda s, p: m.rhs(s), x, 0.0,
-                                           scale=[1e-4, 0.1, 1.0]))
+        ev = np.linalg.eigvals(_single_jacobian(m, x))
         eqs.append(_SingleEq(x, ev[np.lexsort((ev.imag, ev.real))]))
     cond = m.stability_conditions()
     return RotorAnalysis(system.name, gains, k, poles, ds.closed_loop_poles(a, b, k), 0.0,
                          tuple(eqs), nominal_gap=sm.x0,
                          extra={"stability_conditions_eq20": list(cond),
-                                "A": a, "B": b})
+                                "A": a, "B": b}, model=m)
 
 
 def bearing_model(system: RotorSystem, gains: str = "placed", direction=None,
@@ -440,4 +504,5 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
             raise ConfigError(f"no equilibrium at {speed} rpm for a forced response")
         forced = dy.forced_response(model, eqs[0].state, speed, unbalance)
     return RotorAnalysis(sysm.name, gains, model.gains, poles, cl, float(speed), eqs, hopf,
-                         folds, audit, model.gap, br, tr, bas, forced, tuple(notes))
+                         folds, audit, model.gap, br, tr, bas, forced, tuple(notes),
+                         model=model)

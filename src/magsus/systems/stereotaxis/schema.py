@@ -13,6 +13,7 @@ import numpy as np
 from pydantic import field_validator, model_validator
 
 from magsus.config import StrictModel, load_system
+from magsus.errors import ConfigError
 
 COIL_ORDER = ("-X", "+X", "-Y", "+Y", "-Z", "+Z")
 """Column order of Tables 10.3-10.5."""
@@ -318,6 +319,25 @@ class MSSSystem(StrictModel):
         if self.coil is not None:
             return np.array([c.turns for c in self.coil])
         return np.repeat([getattr(self.pairs, ax).turns for ax in "xyz"], 2)
+
+    def to_magpylib(self, currents=None, loops=(8, 8)):
+        """The helmet's coils as a ``magpylib.Collection`` of current loops
+        (:func:`magsus.interop.magpylib.to_magpylib`; 8 x 8 loops per winding, within 1e-6 of
+        the field engine away from the windings).
+
+        Parameters
+        ----------
+        currents : sequence of float, optional
+            Current of each coil, A (per turn; :attr:`coil_names` order); default 1 A each.
+        """
+        from magsus.interop.magpylib import to_magpylib
+
+        cur = np.ones(len(self.turns)) if currents is None else np.asarray(currents, float)
+        if cur.shape != self.turns.shape:
+            raise ConfigError(f"currents must be {self.turns.size} values, one per coil (A)",
+                              param="currents")
+        return to_magpylib(self.coils(), cur * self.turns, loops=loops,
+                           names=list(self.coil_names))
 
     @property
     def max_current(self) -> np.ndarray:
