@@ -148,3 +148,25 @@ def test_rotor_statespace_poles_are_the_equilibrium_eigenvalues(name):
     assert np.all(np.abs(b).max(axis=0) > 0)
     with pytest.raises(ConfigError, match="equilibrium must be between"):
         result.to_statespace(equilibrium=99)
+
+
+API = Path(__file__).resolve().parents[1] / "docs" / "api.md"
+
+
+@pytest.mark.slow
+def test_api_page_examples_run():
+    """Every python block of docs/api.md runs, in order, in one namespace."""
+    blocks = re.findall(r"```python\n(.*?)```", API.read_text(encoding="utf-8"), re.S)
+    assert len(blocks) >= 6
+    ns: dict = {}
+    for k, code in enumerate(blocks):
+        exec(compile(code, f"docs/api.md block {k + 1}", "exec"), ns)  # noqa: S102 - the page
+
+
+def test_load_and_analyze_doctests():
+    import doctest
+
+    import magsus.systems
+
+    res = doctest.testmod(magsus.systems)
+    assert res.attempted >= 3 and res.failed == 0

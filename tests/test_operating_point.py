@@ -4,6 +4,8 @@ force and a brute-force search."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -262,3 +264,56 @@ def test_an_si_bearing_without_b_sat_is_refused_for_faults(tmp_path, capsys):
     f.write_text(TWELVE_SI.replace("b_sat = 1.4\n", ""))
     err = run_bad(capsys, ["bearing", "--system", str(f), "--faults"])
     assert "--b-sat" in err and "non-dimensional form of App. A" in err
+
+
+def _pd(kp=6000.0, kd=8.0, wf=2 * np.pi * 2000):
+    import control
+
+    return control.tf([kd * wf + kp, kp * wf], [1.0, wf])     # kp + kd s wf / (s + wf)
+
+
+def test_bearing_coefficients_at_zero_frequency(ross):
+    """k(w -> 0) = K_i C(0) - K_x and c(w -> 0) = K_i C'(0) (the controller's DC gain and
+    its derivative gain), the ROSS sign (F = -(k + j w c) x)."""
+    from magsus.interop.ross import bearing_coefficients
+
+    op = operating_point(ross)
+    C = _pd()
+    co = bearing_coefficients(op, C, [1e-6, 1e-5])
+    k0 = op.current_gain_N_per_A * np.real(C(0)) - op.position_stiffness_N_per_m
+    assert co["kxx"][0] == pytest.approx(k0[0, 0], rel=1e-9)
+    assert co["kyy"][0] == pytest.approx(k0[1, 1], rel=1e-9)
+    assert abs(co["kxy"][0]) <= 1e-9 * abs(k0[0, 0])
+    assert co["cxx"][0] == pytest.approx(op.current_gain_N_per_A[0, 0] * 8.0, rel=1e-6)
+    with pytest.raises(ConfigError, match="positive angular frequencies"):
+        bearing_coefficients(op, C, [0.0, 1.0])
+
+
+def test_ross_elements(ross):
+    """With the extra installed: ROSS's own magnet becomes a MagneticBearingElement with our
+    k_i (to 1e-9); another layout a BearingElement whose 0 Hz coefficients are K_i C(0) - K_x."""
+    rs = pytest.importorskip("ross")
+    from magsus.systems.radial_bearing import analyze_bearing
+
+    res = analyze_bearing(ross)
+    el = res.to_ross(3, _pd())
+    assert isinstance(el, rs.MagneticBearingElement) and el.n == 3
+    assert el.ki == pytest.approx(res.operating_point.current_gain_N_per_A[0, 0], rel=1e-9)
+    assert -el.ks / np.cos(ALPHA) == pytest.approx(
+        res.operating_point.position_stiffness_N_per_m[0, 0], rel=1e-9)
+    twelve = RadialBearing.load(_written_twelve())
+    r12 = analyze_bearing(twelve)
+    C = _pd(kp=1.0e6 / 1.0, kd=300.0)
+    e12 = r12.to_ross(0, C, frequencies=[1e-3, 10.0, 100.0])
+    assert isinstance(e12, rs.BearingElement) and not isinstance(e12, rs.MagneticBearingElement)
+    op = r12.operating_point
+    k0 = op.current_gain_N_per_A[0, 0] * np.real(C(1e-3j)) - op.position_stiffness_N_per_m[0, 0]
+    assert e12.kxx[0] == pytest.approx(k0, rel=1e-9)
+
+
+def _written_twelve():
+    import tempfile
+
+    f = Path(tempfile.mkdtemp()) / "twelve.toml"
+    f.write_text(TWELVE_SI)
+    return f

@@ -17,13 +17,12 @@ import numpy as np
 from magsus.actuators.circuit import ReluctanceActuator
 from magsus.actuators.quadratic import QuadraticActuator, failed_coil_matrix, row_space
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.bias import (BiasLinearization, analytic_W, bias_residual, find_W,
-                                 is_symmetric_bearing, opposed_pole_P, rescale_bias)
+from magsus.inverse.bias import BiasLinearization, bias_residual, find_W, rescale_bias
+from magsus.inverse.bias_analytic import analytic_W, is_symmetric_bearing, opposed_pole_P
 from magsus.inverse.realizability import RealizabilityReport, assess
 from magsus.results import Serializable, plain
 from magsus.systems.radial_bearing.model import RadialBearing
 from magsus.systems.radial_bearing.operating_point import OperatingPoint, operating_point
-
 
 W_RESIDUAL_TOL = 1e-6
 """Largest max|W'M_jW - M_hat_j| (eq. 6.11) of a W that counts as a bias linearization. The
@@ -195,6 +194,12 @@ class BearingAnalysis(Serializable):
             lines.append(op.summary())
         lines += [f"note: {n}" for n in d["notes"]]
         return "\n".join(lines)
+
+    def to_ross(self, n: int, controller, **kw):
+        """A ROSS bearing element at shaft node ``n`` (:func:`magsus.interop.ross.to_ross`)."""
+        from magsus.interop.ross import to_ross
+
+        return to_ross(self, n, controller, **kw)
 
     def to_statespace(self, mass: float):
         """The rigid mass ``m x'' = K_x x + K_i u`` at the operating point
