@@ -17,7 +17,6 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from clihelp import has, run_bad, written
-
 from magsus.cli import main
 
 HEAD = 'name = "x"\nunits = "nondimensional"\narea = 1.0\nturns = 1.0\ngap = 1.0\n'
@@ -48,7 +47,8 @@ def test_catalogue_never_starts_more_workers_than_tasks(monkeypatch):
     import concurrent.futures as cf
 
     import magsus.parallel as par
-    from magsus.inverse.faults import SearchOptions, solve_catalogue
+    from magsus.inverse.fault_catalogue import solve_catalogue
+    from magsus.inverse.faults import SearchOptions
     from magsus.systems.radial_bearing import sym8_model
 
     asked: list[tuple[int, int]] = []
@@ -108,12 +108,16 @@ FORCE = [
     # gaps of one series loop change by opposite amounts: the forces cancel
     (HEAD + 'directions = ["x"]\n' + gradients([[1], [-1]]),
      ("are all zero", "cancel", "series flux loop")),
+    # values each within its unit's physical range whose force scale still underflows
+    (HEAD.replace("gap = 1.0", "gap = 1e3").replace("area = 1.0", "area = 1e-14")
+     + radial([0, 90, 180, 270]), ("underflow", "gap 1000", "outside any physical range")),
+    (HEAD.replace("area = 1.0", "area = 1e-14").replace("gap = 1.0", "gap = 100.0")
+     + radial([0, 90, 180, 270]), ("underflow", "area 1e-14")),
+    ('name = "x"\nunits = "SI"\narea = 1e-14\nturns = 1\ngap = 10.0\n'
+     + radial([0, 90, 180, 270]), ("underflow", "N/A^2", "area 1e-14", "SI units")),
+    # and beyond the ranges the value itself is named at load time
     (HEAD.replace("gap = 1.0", "gap = 1e300") + radial([0, 90, 180, 270]),
-     ("underflow", "gap 1e+300", "outside any physical range")),
-    (HEAD.replace("area = 1.0", "area = 1e-300") + radial([0, 90, 180, 270]),
-     ("underflow", "area 1e-300")),
-    ('name = "x"\nunits = "SI"\narea = 1e-300\nturns = 100\ngap = 1e-3\n'
-     + radial([0, 90, 180, 270]), ("underflow", "N/A^2", "area 1e-300", "SI units")),
+     ("key 'gap'", "1e+300 m is outside any physical range")),
     (HEAD.replace("turns = 1.0", "turns = 1e20") + radial([0, 90, 180, 270]),
      ("overflow", "turns 1e+20")),
     (HEAD + gradients([[1e300, 0], [0, 1e300], [-1e300, 0], [0, -1e300]]),
@@ -197,7 +201,8 @@ def test_reference_f_max_is_never_invented():
     """Without the all-coils-on map there is no reference load capacity (App. A.1): the
     catalogue says None (it used to fall back to another map's f_max or to 1.0)."""
     from magsus.errors import InfeasibleError
-    from magsus.inverse.faults import SearchOptions, solve_catalogue
+    from magsus.inverse.fault_catalogue import solve_catalogue
+    from magsus.inverse.faults import SearchOptions
     from magsus.systems.radial_bearing import sym8_model
 
     opts = SearchOptions(newton_starts=60, polish=3, analytic_starts=0, polish_analytic=0)
@@ -212,7 +217,7 @@ def test_reference_f_max_is_never_invented():
 def test_fault_table_without_reference_is_an_error(monkeypatch, capsys):
     """If the intact bearing cannot be linearized, --faults says so (exit 2) instead of
     printing relative load capacities against a made-up reference."""
-    import magsus.inverse.faults as F
+    import magsus.inverse.fault_catalogue as F
     import magsus.systems.radial_bearing.faults as RF
 
     def no_reference(model, k, opts, **kw):
@@ -315,7 +320,10 @@ def test_pole_angles_accepted_iff_separated(angles, turns):
     on the circle; a copy of a pole shifted by a whole turn is always refused."""
     from pydantic import ValidationError
 
-    from magsus.systems.radial_bearing.schema import MIN_POLE_SEPARATION_DEG, ReluctanceActuatorModel
+    from magsus.systems.radial_bearing.schema import (
+        MIN_POLE_SEPARATION_DEG,
+        ReluctanceActuatorModel,
+    )
 
     def check(ang):
         data = {"name": "p", "units": "nondimensional", "area": 1.0, "turns": 1.0, "gap": 1.0,

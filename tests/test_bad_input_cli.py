@@ -51,7 +51,7 @@ def test_lgmss_missing_published_names_the_file(tmp_path, capsys):
     text = builtin_text("lgmss-5coil")
     p = tmp_path / "nopub.toml"
     p.write_text(text[:text.index("[published]")], encoding="utf-8")
-    err = run_bad(capsys, ["lgmss", "--system", str(p)])
+    err = run_bad(capsys, ["lgmss", "--system", str(p), "--fields", "published"])
     _words(err, "nopub.toml", "key 'published'", "--fields geometry")
 
 
@@ -80,7 +80,7 @@ def test_rotor_bad_toml(tmp_path, capsys, old, new, key, words):
 def test_rotor_overflowing_resistance(tmp_path, capsys):
     f = variant(tmp_path, "rotor-two-magnet", "resistance = 3.0", "resistance = 1e-300")
     err = run_bad(capsys, ["rotor", "--system", f, "--json"])
-    _words(err, "lift balance", "not finite")
+    _words(err, "key 'magnet.resistance'", "1e-300 ohm is outside any physical range")
 
 
 BEARING = [
@@ -89,7 +89,7 @@ BEARING = [
     ("angle_deg = 22.5", "angle_deg = nan", "key 'poles[0].angle_deg'", "finite"),
     ("angle_deg = 67.5", "angle_deg = 22.5", "poles 1 and 2", "same angle"),
     ("area = 1.0", 'area = "1"', "key 'area'", "not text"),
-    ("gap = 1.0", "gap = 1e-300", "overflow", "physical range"),
+    ("gap = 1.0", "gap = 1e-300", "key 'gap'", "1e-300 m is outside any physical range"),
 ]
 
 
@@ -104,7 +104,7 @@ MSS = [
     ("seed_moment = 0.016", "seed_moment = nan", "key 'seed_moment'", "finite"),
     ("x = [-0.10, 0.10]", "x = [-0.10, inf]", "key 'region.x[1]'", "finite"),
     ("winding_density = 2.072e6    #", "winding_density = 2.072e300    #",
-     "fields per ampere overflow", "physical range"),
+     "key 'pairs.x.winding_density'", "turns/m^2 is outside any physical range"),
 ]
 
 

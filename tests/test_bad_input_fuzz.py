@@ -62,11 +62,11 @@ def test_lgmss_careless_toml_no_key(tmp_path, capsys, old, new, words):
 
 
 def test_lgmss_coils_at_one_point_are_refused(tmp_path, capsys):
-    """All five coils on a circle of radius 1 nm: the windings overlap (refused before any
+    """All five coils on a circle of radius 1 um: the windings overlap (refused before any
     field is computed; the fields could not be set independently anyway)."""
     text = builtin_text("lgmss-5coil")
     text = text[:text.index("[published]")].replace("location_radius = 0.7",
-                                                    "location_radius = 1e-9")
+                                                    "location_radius = 1e-6")
     f = written(tmp_path, text)
     err = run_bad(capsys, ["lgmss", "--system", f, "--fields", "geometry", "--json"])
     has(err, "careless.toml", "key 'coils'", "overlap", "less than two outer radii")

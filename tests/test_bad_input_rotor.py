@@ -228,11 +228,11 @@ def test_uncontrollable_causes_are_named_in_the_file(tmp_path, capsys, old, new,
 @pytest.mark.parametrize("old, new, words", [
     (r"^mass = 15.6", "mass = 1e6", ("weight M g = 9.807e+06 N exceeds the largest net lift",
                                      "3509 N")),
-    (r"^gravity = .*$", "gravity = 9.8e6", ("exceeds the largest net lift",)),
-    (r"^resistance = 3.0", "resistance = 1e300", ("exceeds the largest net lift",
-                                                  "bias currents")),
+    (r"^gravity = .*$", "gravity = 980.0", ("exceeds the largest net lift",)),
+    (r"^resistance = 3.0", "resistance = 1e8", ("exceeds the largest net lift",
+                                                "bias currents")),
     (r"^mass = 15.6", "mass = 1e-9", ("even at a 50 mm gap", "more than the weight")),
-    (r"^voltages = .*$", "voltages = [7.5e6, 2.5]", ("even at a 50 mm gap",)),
+    (r"^voltages = .*$", "voltages = [7.5e4, 2.5]", ("even at a 50 mm gap",)),
     (r"^turns = 800", "turns = 1e12", ("even at a 50 mm gap",)),
 ])
 def test_no_balance_says_weight_versus_force(tmp_path, capsys, old, new, words):

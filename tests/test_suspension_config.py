@@ -72,8 +72,9 @@ def test_published_fields_need_published_table(tmp_path, capsys):
     p.write_text(text)
     s = load_lgmss(p)                       # valid without [published] ...
     assert s.published is None
-    assert main(["lgmss", "--system", str(p)]) == 2     # ... but not for --fields published
+    assert main(["lgmss", "--system", str(p), "--fields", "published"]) == 2  # not for this
     assert "[published]" in capsys.readouterr().err
+    assert main(["lgmss", "--system", str(p)]) == 0     # the default is then the geometry
 
 
 def test_builtins_load():

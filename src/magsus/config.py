@@ -94,6 +94,19 @@ class StrictModel(BaseModel):
                                  f"{what}, not {str(bad).lower()}")
         return v
 
+    @field_validator("*", mode="after")
+    @classmethod
+    def _physical_range(cls, v: Any, info: ValidationInfo) -> Any:
+        """Values outside the physical range of their unit (:data:`magsus.formats.RANGES`)
+        are refused with the unit: subnormal and near-overflow numbers never reach the
+        analyses."""
+        from magsus.formats import out_of_range
+
+        why = out_of_range(cls.__name__, info.field_name or "", v)
+        if why:
+            raise ValueError(why)
+        return v
+
 
 BUILTIN_ALIASES: dict[str, str] = {
     "sym8": "bearing-sym8", "asym6": "bearing-asym6", "sym4": "bearing-sym4",

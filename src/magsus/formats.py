@@ -143,6 +143,44 @@ MEANINGS: dict[tuple[str, str], tuple[str, str]] = {
                                          "(E = E0 + K X)"),
 }
 
+RANGES: dict[str, tuple[float, float]] = {
+    "m": (1e-7, 1e3), "m^2": (1e-14, 1e2), "m^3": (1e-18, 1e3), "kg": (1e-9, 1e6),
+    "kg m^2": (1e-18, 1e6), "A/m": (1e-3, 1e8), "A/m^2": (1.0, 1e11), "T": (1e-9, 10.0),
+    "T/m": (1e-9, 1e4), "A": (1e-9, 1e6), "ohm": (1e-9, 1e9), "S/m": (1e-3, 1e9),
+    "m/s^2": (1e-3, 1e3), "V": (1e-9, 1e5), "turns/m^2": (1.0, 1e10),
+}
+"""Physical range of the magnitude of a nonzero value, per unit (the unit column of
+:data:`MEANINGS`): a subnormal or near-overflow number, or one far outside any machine, is
+refused at load time with the key and the unit. Zero is left to the key's own check (a
+length that must be positive says so), and so are the keys with their own range (the seed
+moment, alpha_min, the design poles, b_sat, the bias flux)."""
+
+
+def out_of_range(model: str, key: str, value: Any) -> str | None:
+    """Why ``value`` of ``key`` (a field of model class ``model``) is outside the physical
+    range of its unit (looking into lists), or None."""
+    unit = MEANINGS.get((model, key), ("", ""))[0]
+    rng = RANGES.get(unit)
+    if rng is None:
+        return None
+    lo, hi = rng
+    for v in _numbers(value):
+        if v != 0 and not lo <= abs(v) <= hi:
+            return (f"{v:g} {unit} is outside any physical range (magnitude between {lo:g} "
+                    f"and {hi:g} {unit}, or 0)")
+    return None
+
+
+def _numbers(value: Any):
+    if isinstance(value, bool):
+        return
+    if isinstance(value, int | float):
+        yield float(value)
+    elif isinstance(value, list | tuple):
+        for v in value:
+            yield from _numbers(v)
+
+
 KIND_MODELS = {
     "planar-array": ("magsus.systems.planar_array.schema", "LgmssSystem", "magsus lgmss"),
     "radial-bearing": ("magsus.systems.radial_bearing.schema", "ReluctanceActuatorModel",
