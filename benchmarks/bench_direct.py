@@ -33,7 +33,7 @@ from magsus.actuators.circuit import symmetric_radial_bearing  # noqa: E402
 from magsus.errors import InfeasibleError  # noqa: E402
 from magsus.inverse.direct import solve_direct  # noqa: E402
 from magsus.inverse.lookup import build_table, table_error  # noqa: E402
-from magsus.inverse.saturation import direct_slsqp  # noqa: E402
+from magsus.inverse.saturation_slsqp import direct_slsqp  # noqa: E402
 
 
 def main() -> dict:

@@ -36,10 +36,12 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
+from magsus.inverse import fault_catalogue as FC  # noqa: E402
+from magsus.inverse import fault_equations as FE  # noqa: E402
 from magsus.inverse import faults as F  # noqa: E402
+from magsus.parallel import single_threaded_blas  # noqa: E402
 from magsus.reference import meeker1996 as pub  # noqa: E402
 from magsus.systems.radial_bearing import sym8_model  # noqa: E402
-from magsus.parallel import single_threaded_blas  # noqa: E402
 
 PUBLISHED = dict(zip(pub.APP_A_1_CASES, pub.APP_A_1_RELATIVE_LOAD_CAPACITY))
 PLAIN_CAP = 400
@@ -65,7 +67,7 @@ def main() -> dict:
     model = sym8_model(0.5, 0.5)
     opts = F.SearchOptions(seed=0)
     t0 = time.perf_counter()
-    cat = F.solve_catalogue(model, 3, opts, workers=2)
+    cat = FC.solve_catalogue(model, 3, opts, workers=2)
     t_cat = time.perf_counter() - t0
     ref = cat.reference_f_max
     best = {s.active: s.f_max for s in cat.unique}
@@ -78,7 +80,7 @@ def main() -> dict:
         for s in cat.unique:
             if s.active.count("0") != nf + 1:
                 continue
-            for img, op in F.unique_orbit_ops(F.parse_active(s.active), group):
+            for img, op in FC.unique_orbit_ops(F.parse_active(s.active), group):
                 if all(a or not b for a, b in zip(F.parse_active(active), img)):
                     out.append((s.f_max, op.apply_W(s.W)))
                     break
@@ -103,13 +105,13 @@ def main() -> dict:
 
                 def plain_fn(seed=seed):
                     # random seed -> Newton -> polish, generated lazily 4 at a time
-                    Ms, Vk, C, K = F._reduced(model, act)
+                    Ms, Vk, C, K = FE._reduced(model, act)
                     rng = np.random.default_rng(seed)
 
                     def gen():
                         while True:
-                            W0 = F._project(rng.uniform(-1, 1, (4, K.shape[1], 3)), C)
-                            Wn, ok = F._newton_batch(W0, Ms, C=C)
+                            W0 = FE._project(rng.uniform(-1, 1, (4, K.shape[1], 3)), C)
+                            Wn, ok = FE._newton_batch(W0, Ms, C=C)
                             yield from Wn[ok]
                     return gen(), C, Ms, Vk
 

@@ -21,8 +21,9 @@ import numpy as np
 
 from magsus.dynamics import simulate as sim
 from magsus.systems.rotor import dynamics as dy
-from magsus.systems.rotor.schema import load_rotor_system
 from magsus.systems.rotor.analysis import bearing_model
+from magsus.systems.rotor.schema import load_rotor_system
+from magsus.systems.rotor.transients import basin_of_attraction
 
 
 def main() -> None:
@@ -56,7 +57,7 @@ def main() -> None:
 
     n = args.basin_n
     t0 = time.perf_counter()
-    res = dy.basin_of_attraction(m4, eq.state, 2500.0, 2.4e-4, n=n, workers=args.workers)
+    res = basin_of_attraction(m4, eq.state, 2500.0, 2.4e-4, n=n, workers=args.workers)
     out["four_magnet_basin"] = {"seconds": time.perf_counter() - t0, "target_s": 60.0,
                                 "grid": [n, n], "workers": args.workers,
                                 "converged_fraction": res.converged_fraction,

@@ -7,14 +7,22 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from magsus.actuators.circuit import (asymmetric_six_pole, radial_bearing,
-                                      symmetric_radial_bearing)
+from magsus.actuators.circuit import asymmetric_six_pole, radial_bearing, symmetric_radial_bearing
 from magsus.actuators.quadratic import QuadraticActuator
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.bias import (CurrentLaw, M_hat, analytic_W, bias_residual, change_frame,
-                                 constraint_jacobian, constraints, find_isotropic_space, find_W,
-                                 isotropic_decomposition, opposed_pole_P, rescale_bias,
-                                 solve_newton)
+from magsus.inverse.bias import (
+    CurrentLaw,
+    M_hat,
+    bias_residual,
+    change_frame,
+    constraint_jacobian,
+    constraints,
+    find_isotropic_space,
+    find_W,
+    rescale_bias,
+    solve_newton,
+)
+from magsus.inverse.bias_analytic import analytic_W, isotropic_decomposition, opposed_pole_P
 from magsus.reference import meeker1996 as pub
 
 

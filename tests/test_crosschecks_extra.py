@@ -13,11 +13,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as hs
 from scipy.optimize import minimize
 
-from magsus.dynamics import continuation as cont
 from magsus.constants import MU0
+from magsus.dynamics import continuation as cont
 from magsus.fields import field_tensors
 from magsus.geometry import Coil
 from magsus.inverse import skid as st
+from magsus.inverse.limited_skid import limited_skid
+from magsus.inverse.unlimited_skid import unlimited_skid, unlimited_skid_sphere
 from magsus.systems import stereotaxis as mw
 
 seeds = hs.integers(0, 2**31 - 1)
@@ -52,7 +54,7 @@ def test_limited_skid_not_worse_than_a_fine_cone_grid(name):
     B, D = mw.dipole_matrices(s, P)
     g = s.seed_moment
     for k in range(2):
-        sol = st.limited_skid(B[k], D[k], g, F[k], eps_max_deg=10.0, alpha_min=0.5)
+        sol = limited_skid(B[k], D[k], g, F[k], eps_max_deg=10.0, alpha_min=0.5)
         grid = st.no_skid_batch(B[k], D[k], g, F[k], fhat=_polar_cone(F[k], 10.0),
                                 alpha_min=0.5).cost.min()
         assert sol.cost <= grid * (1 + 1e-9)
@@ -74,8 +76,8 @@ def test_unlimited_newton_equals_sphere_search_on_the_eight_coil_helmet(corners)
     B, D = mw.dipole_matrices(corners, P)
     g = corners.seed_moment
     for k in range(3):
-        u = st.unlimited_skid(B[k], D[k], g, F[k], n_starts=100)
-        s = st.unlimited_skid_sphere(B[k], D[k], g, F[k], n_grid=8000)
+        u = unlimited_skid(B[k], D[k], g, F[k], n_starts=100)
+        s = unlimited_skid_sphere(B[k], D[k], g, F[k], n_grid=8000)
         assert u.cost / u.alpha == pytest.approx(s["C"], rel=1e-8)
         for i in (u.currents, s["currents"]):
             assert np.linalg.norm(st.seed_force(B[k], D[k], g, i) - F[k]) < 1e-9

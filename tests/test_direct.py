@@ -9,9 +9,9 @@ from scipy.optimize import minimize
 from magsus.actuators.circuit import symmetric_radial_bearing
 from magsus.actuators.electrical import minimum_bias_magnitude
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.direct import (bias_direction_search, kkt_residual, one_dof_exact,
-                                   ray_directions, reduced_curvature, scaled_solution,
-                                   slew_gain, slew_matrix, solve_direct, trace_rays)
+from magsus.inverse.direct import one_dof_exact, scaled_solution, solve_direct, trace_rays
+from magsus.inverse.direct_bias import bias_direction_search, slew_gain, slew_matrix
+from magsus.inverse.direct_problem import kkt_residual, ray_directions, reduced_curvature
 from magsus.reference import meeker1996 as pub
 
 M8 = symmetric_radial_bearing(8).M()
@@ -222,7 +222,7 @@ def test_weighted_cost_matches_slsqp():
     Q = np.diag(np.linspace(0.5, 2.0, 8))
     f = np.array([0.4, -0.3])
     i, _ = solve_direct(M8, IO, f[None], Q)
-    from magsus.inverse.saturation import direct_slsqp
+    from magsus.inverse.saturation_slsqp import direct_slsqp
 
     x, cost, _ = direct_slsqp(M8, IO, f, Q, starts=3)
     d = i[0] - IO

@@ -11,9 +11,9 @@ that reproduces the printed 0.713 (b_max = 1.18402, (1 / b_max)^2 = 0.7133).
 import numpy as np
 import pytest
 
-from magsus.inverse.direct import ray_directions
-from magsus.systems.radial_bearing import direct as study
+from magsus.inverse.direct_problem import ray_directions
 from magsus.studies.direct import POWER_FLUX_DIRECTIONS
+from magsus.systems.radial_bearing import direct as study
 
 
 @pytest.fixture(scope="module")

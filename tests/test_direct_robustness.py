@@ -16,11 +16,13 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from magsus.actuators.circuit import symmetric_radial_bearing
-from magsus.errors import InfeasibleError
-from magsus.inverse.direct import kkt_residual, solve_direct, trace_rays
-from magsus.inverse.saturation import (HardPath, hard_slsqp, saturation_onset,
-                                       trace_hard)
 from magsus.actuators.stator import stator_flux_map
+from magsus.errors import InfeasibleError
+from magsus.inverse.direct import solve_direct, trace_rays
+from magsus.inverse.direct_problem import kkt_residual
+from magsus.inverse.hard_saturation import HardPath, trace_hard
+from magsus.inverse.saturation import saturation_onset
+from magsus.inverse.saturation_slsqp import hard_slsqp
 from magsus.systems.radial_bearing import direct as study
 
 ACT = symmetric_radial_bearing(8)
@@ -263,7 +265,7 @@ def test_half_back_iron_hard_limits_reach_the_true_maximum():
     it): every ray ends at the load capacity that SLSQP finds independently, symmetric
     directions agree, and the CLI runs."""
     from magsus.cli import main
-    from magsus.inverse.saturation import max_load_slsqp
+    from magsus.inverse.saturation_slsqp import max_load_slsqp
     from magsus.systems.radial_bearing.direct import bearing_setup, max_force_hard
 
     st = bearing_setup("sym8", 0.25, 0.5)
@@ -281,7 +283,7 @@ def test_half_back_iron_hard_limits_reach_the_true_maximum():
 
 def test_max_load_slsqp_refuses_a_zero_direction():
     from magsus.errors import ConfigError
-    from magsus.inverse.saturation import max_load_slsqp
+    from magsus.inverse.saturation_slsqp import max_load_slsqp
     from magsus.systems.radial_bearing.direct import bearing_setup
 
     st = bearing_setup("sym8", 0.25, 1.0)

@@ -1,12 +1,18 @@
-"""Study-level pieces of the direct-optimal section (src/magsus/studies/direct.py)."""
+"""Study-level pieces of the direct-optimal section (src/magsus/studies/direct/)."""
 
 import numpy as np
 import pytest
 
 from magsus.errors import ConfigError
-from magsus.inverse.saturation import max_load_slsqp, saturation_onset
-from magsus.systems.radial_bearing.direct import (bearing_setup, bias_law_currents, limit_label,
-                                   load_capacity_vs_bias, max_force_hard)
+from magsus.inverse.saturation import saturation_onset
+from magsus.inverse.saturation_slsqp import max_load_slsqp
+from magsus.systems.radial_bearing.direct import (
+    bearing_setup,
+    bias_law_currents,
+    limit_label,
+    load_capacity_vs_bias,
+    max_force_hard,
+)
 
 
 @pytest.fixture(scope="module")

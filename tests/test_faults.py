@@ -11,14 +11,25 @@ from hypothesis import strategies as st
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.bias import bias_residual
 from magsus.inverse.capacity import load_capacity
-from magsus.inverse.faults import (SearchOptions, enumerate_failure_maps, force_error,
-                                   map_string, optimize_W, parse_active, parse_failed,
-                                   position_correction, solve_catalogue,
-                                   unique_failure_maps)
+from magsus.inverse.fault_catalogue import force_error, solve_catalogue
+from magsus.inverse.fault_position import position_correction
+from magsus.inverse.faults import (
+    SearchOptions,
+    enumerate_failure_maps,
+    map_string,
+    optimize_W,
+    parse_active,
+    parse_failed,
+    unique_failure_maps,
+)
+from magsus.inverse.ring import (
+    catalogue_ring_current,
+    decoupled_inductance,
+    ring_current,
+    ring_design,
+)
 from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing import sym8_model
-from magsus.inverse.ring import (catalogue_ring_current, decoupled_inductance, ring_current,
-                                 ring_design)
 
 
 @pytest.fixture(scope="module")
@@ -370,7 +381,7 @@ def test_report_section(catalogue, tmp_path):
 
 def test_minimize_ring_current_keeps_capacity(catalogue, model):
     """Among W with the optimal f_max (slack 1e-6) the ring current can only go down."""
-    from magsus.inverse.faults import minimize_ring_current
+    from magsus.inverse.fault_position import minimize_ring_current
 
     sol = catalogue.solution("01011111")
     s2 = minimize_ring_current(model, sol, slack=1e-6)

@@ -24,9 +24,11 @@ from hypothesis import strategies as hs
 from magsus.cli import main
 from magsus.config import load_system
 from magsus.errors import ConfigError
+from magsus.inverse import skid as st
+from magsus.inverse.limited_skid import limited_skid
+from magsus.inverse.unlimited_skid import unlimited_skid, unlimited_skid_sphere
 from magsus.reference import meeker1996 as ref
 from magsus.systems import stereotaxis as mw
-from magsus.inverse import skid as st
 
 
 @pytest.fixture(scope="module")
@@ -259,8 +261,8 @@ def test_unlimited_newton_agrees_with_sphere(BD):
     same optimum as Newton on eqs 10.4 (example 3.1; cost 1e-6 rel, currents 1e-3 rel)."""
     B, D = BD[0][0], BD[1][0]
     f = ref.TABLE_10_2_DIRECTIONS[0]
-    s = st.unlimited_skid(B, D, 0.016, f, n_starts=120)
-    sph = st.unlimited_skid_sphere(B, D, 0.016, f, n_grid=6000)
+    s = unlimited_skid(B, D, 0.016, f, n_starts=120)
+    sph = unlimited_skid_sphere(B, D, 0.016, f, n_grid=6000)
     c, _ = mw.sign_matched(sph["currents"], s.currents)
     assert sph["cost"] / sph["alpha"] == pytest.approx(s.cost / s.alpha, rel=1e-6)
     assert np.allclose(c, s.currents, rtol=1e-3, atol=0.5)
@@ -301,9 +303,9 @@ def test_property_unlimited_mss(system, p, f):
     B, D = mw.dipole_matrices(system, np.array(p) / 100)
     B, D = B[0], D[0]
     fu = st.unit_vectors(f)
-    u = st.unlimited_skid(B, D, system.seed_moment, fu, n_starts=80)
+    u = unlimited_skid(B, D, system.seed_moment, fu, n_starts=80)
     assert np.linalg.norm(st.seed_force(B, D, system.seed_moment, u.currents) - fu) <= 1e-9
-    lim = st.limited_skid(B, D, system.seed_moment, fu, 10.0, alpha_min=0.5, grid_step_deg=1.0)
+    lim = limited_skid(B, D, system.seed_moment, fu, 10.0, alpha_min=0.5, grid_step_deg=1.0)
     if lim.ok:
         assert u.cost / u.alpha <= lim.cost / lim.alpha * (1 + 1e-6)
 
@@ -480,7 +482,7 @@ def _table_misses(B, D, n_starts=40):
             e3 = max(e3, rel)
     for k in range(6):
         pub = np.array(ref.TABLE_10_5_REPAIRED[f"3.{k + 1}"][0], float)
-        u = st.unlimited_skid(B[k], D[k], 0.016, ref.TABLE_10_2_DIRECTIONS[k], n_starts=n_starts)
+        u = unlimited_skid(B[k], D[k], 0.016, ref.TABLE_10_2_DIRECTIONS[k], n_starts=n_starts)
         c, _ = mw.sign_matched(u.currents, pub)
         nz = pub != 0
         e5 = max(e5, float(np.max(np.abs(c[nz] / pub[nz] - 1))))
@@ -593,6 +595,6 @@ def test_table_10_5_rounding_sensitivity_3_6(system):
     dirs = np.vstack([f0, np.repeat(f0[None], 6, 0), f0 + 5e-4 * E])
     B, D = mw.dipole_matrices(system, pts)
     pub = np.array(ref.TABLE_10_5["3.6"][0], float)
-    iz = [mw.sign_matched(st.unlimited_skid(B[j], D[j], 0.016, dirs[j], n_starts=40).currents,
+    iz = [mw.sign_matched(unlimited_skid(B[j], D[j], 0.016, dirs[j], n_starts=40).currents,
                           pub)[0][4] for j in range(13)]
     assert (max(iz) - min(iz)) / iz[0] > 0.02

@@ -19,9 +19,10 @@ from magsus.actuators.dipole import aligned_force
 from magsus.cli import main
 from magsus.config import validate
 from magsus.errors import ConfigError
+from magsus.inverse import skid as st
+from magsus.inverse.unlimited_skid import unlimited_skid, unlimited_skid_batch
 from magsus.reference.meeker1996 import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
 from magsus.systems import stereotaxis as mw
-from magsus.inverse import skid as st
 
 GAMMA = 0.016
 MSS = mw.load_mss("mss")
@@ -98,7 +99,7 @@ def test_corner_helmet_no_skid_and_unlimited_forces(u, v, w, fx, fy, fz):
     sol = st.no_skid(B[0], D[0], GAMMA, f)
     if sol.status != "no-aligned-solution":
         _check_no_skid(B[0], D[0], f, sol)
-    un = st.unlimited_skid(B[0], D[0], GAMMA, f, n_starts=40)
+    un = unlimited_skid(B[0], D[0], GAMMA, f, n_starts=40)
     force = aligned_force(B[0], D[0], GAMMA, un.currents)
     assert np.allclose(force, f, atol=1e-8)
 
@@ -175,7 +176,7 @@ def test_helmet_statistics_more_coils_remove_singularities():
     P, F = mw.random_cases(CORNERS, 100)
     B, D = mw.dipole_matrices(CORNERS, P)
     r = st.no_skid_batch(B, D, GAMMA, F)
-    u = st.unlimited_skid_batch(B, D, GAMMA, F, n_starts=8)
+    u = unlimited_skid_batch(B, D, GAMMA, F, n_starts=8)
     c_unl = u["cost"] / u["alpha"]
     ok = (r.alpha > 0) & np.isfinite(r.cost) & np.isfinite(c_unl)   # alpha = 0: C undefined
     c_none = r.cost[ok] / r.alpha[ok]

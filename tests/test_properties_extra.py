@@ -149,7 +149,7 @@ def test_direct_optimal_small_force_unit():
 # ------------------------------------------------------------------ hard flux limits
 def test_hard_limits_path_passes_a_double_event():
     """Regression: two symmetric flux limits reached together made the active set cycle."""
-    from magsus.inverse.saturation import trace_hard
+    from magsus.inverse.hard_saturation import trace_hard
     from magsus.systems.radial_bearing.direct import bearing_setup
 
     setup = bearing_setup("sym8", 0.001, 1.0)

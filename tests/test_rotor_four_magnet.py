@@ -8,6 +8,7 @@ from magsus.systems.rotor import design as d
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.models import Bearing
 from magsus.systems.rotor.schema import load_rotor_system
+from magsus.systems.rotor.transients import basin_of_attraction, transient
 
 
 @pytest.fixture(scope="module")
@@ -96,8 +97,8 @@ def test_transient_at_2500_rpm(model):
     """Fig. 11: at 2500 rpm small offsets converge, larger ones diverge."""
     eq = dy.equilibria(model, pub.FOUR_TRANSIENT_RPM)[0]
     assert eq.stable
-    small = dy.transient(model, eq.state, 2500.0, (2e-5, 2e-5))
-    large = dy.transient(model, eq.state, 2500.0, (1e-4, 1e-4))
+    small = transient(model, eq.state, 2500.0, (2e-5, 2e-5))
+    large = transient(model, eq.state, 2500.0, (1e-4, 1e-4))
     assert small.outcome == "converged"
     assert large.outcome == "diverged"
 
@@ -105,8 +106,8 @@ def test_transient_at_2500_rpm(model):
 def test_basin_grid_parallel_with_progress(model):
     eq = dy.equilibria(model, 2500.0)[0]
     seen = []
-    res = dy.basin_of_attraction(model, eq.state, 2500.0, 2e-4, n=3, workers=2,
-                                 progress=lambda k, n: seen.append((k, n)))
+    res = basin_of_attraction(model, eq.state, 2500.0, 2e-4, n=3, workers=2,
+                              progress=lambda k, n: seen.append((k, n)))
     assert res.outcome.shape == (3, 3)
     assert res.outcome[1, 1] == "converged"
     assert res.outcome[0, 0] == "diverged" and res.outcome[2, 2] == "diverged"

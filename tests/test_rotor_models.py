@@ -72,11 +72,12 @@ def test_forced_response_small_unbalance_is_linear():
     predicts (within 2 %)."""
     from magsus.systems.rotor import dynamics as dy
     from magsus.systems.rotor.analysis import bearing_model
+    from magsus.systems.rotor.transients import forced_response
 
     m, _, _ = bearing_model(load_rotor_system("two-magnet"))
     eq = dy.equilibria(m, 2500.0)[0]
     om = 2500 * 2 * np.pi / 60
-    r = dy.forced_response(m, eq.state, 2500.0, 5.0 / om**2, revolutions=30)
+    r = forced_response(m, eq.state, 2500.0, 5.0 / om**2, revolutions=30)
     assert r.outcome == "steady"
     assert r.amplitude_y == pytest.approx(r.linear_amplitude_y, rel=0.02)
 
@@ -97,15 +98,16 @@ def test_forced_response_result_protocol():
     """A small unbalance gives a steady orbit (ok); one of 2000 N closes a gap (not ok)."""
     from magsus.systems.rotor import dynamics as dy
     from magsus.systems.rotor.analysis import bearing_model
+    from magsus.systems.rotor.transients import forced_response
 
     m, _, _ = bearing_model(load_rotor_system("two-magnet"))
     eq = dy.equilibria(m, 2500.0)[0]
     om = 2500 * 2 * np.pi / 60
-    r = dy.forced_response(m, eq.state, 2500.0, 5.0 / om**2, revolutions=5)
+    r = forced_response(m, eq.state, 2500.0, 5.0 / om**2, revolutions=5)
     assert r.ok and r.status == "steady" == r.outcome and r.status in r.STATUSES
     assert r.message.startswith("steady orbit")
     d = r.to_dict()
     assert d["ok"] is True and d["outcome"] == "steady" and "t" not in d and "x" not in d
-    bad = dy.forced_response(m, eq.state, 2500.0, 2000.0 / om**2, revolutions=5)
+    bad = forced_response(m, eq.state, 2500.0, 2000.0 / om**2, revolutions=5)
     assert not bad.ok and bad.status == "diverged" == bad.outcome
     assert "a gap closed" in bad.message

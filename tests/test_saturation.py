@@ -4,14 +4,15 @@ import numpy as np
 import pytest
 
 from magsus.actuators.circuit import symmetric_radial_bearing
+from magsus.actuators.stator import stator_flux_map
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.bias import bias_residual
 from magsus.inverse.capacity import load_capacity
 from magsus.inverse.direct import trace_rays
-from magsus.inverse.saturation import (hard_slsqp, nsns_bias_law, saturation_onset,
-                                       saturation_onset_slsqp, trace_hard)
+from magsus.inverse.hard_saturation import trace_hard
+from magsus.inverse.saturation import nsns_bias_law, saturation_onset
+from magsus.inverse.saturation_slsqp import hard_slsqp, saturation_onset_slsqp
 from magsus.inverse.smooth_saturation import HorseshoePair, bh_linear, trace_smooth
-from magsus.actuators.stator import stator_flux_map
 from magsus.reference import meeker1996 as pub
 
 ACT = symmetric_radial_bearing(8)

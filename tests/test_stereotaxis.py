@@ -11,6 +11,12 @@ from hypothesis import strategies as hs
 
 from magsus.errors import ConfigError
 from magsus.inverse import skid as st
+from magsus.inverse.limited_skid import limited_skid
+from magsus.inverse.unlimited_skid import (
+    unlimited_skid,
+    unlimited_skid_batch,
+    unlimited_skid_sphere,
+)
 
 GAMMA = 0.016  # A m^2, the MSS seed
 
@@ -201,7 +207,7 @@ def test_limited_skid_constraints(seed, amin):
     the seed's stable orientation is the promised f_hat inside the cone (eq 10.24), and it
     costs no more than the no-skid solution (the cone contains eps = 0)."""
     B, D, f = random_BD(seed)
-    r = st.limited_skid(B, D, GAMMA, f, eps_max_deg=15.0, alpha_min=amin, grid_step_deg=1.0)
+    r = limited_skid(B, D, GAMMA, f, eps_max_deg=15.0, alpha_min=amin, grid_step_deg=1.0)
     assert r.status != st.STATUS_NONE
     e1, e2 = np.radians(r.eps_deg)
     assert e1 ** 2 + e2 ** 2 <= np.radians(15.0) ** 2 * (1 + 1e-9)
@@ -218,8 +224,8 @@ def test_limited_skid_constraints(seed, amin):
 
 def test_limited_refinement_not_worse_than_grid():
     B, D, f = random_BD(11)
-    coarse = st.limited_skid(B, D, GAMMA, f, 20.0, grid_step_deg=2.0, refine=False)
-    fine = st.limited_skid(B, D, GAMMA, f, 20.0, grid_step_deg=2.0, refine=True)
+    coarse = limited_skid(B, D, GAMMA, f, 20.0, grid_step_deg=2.0, refine=False)
+    fine = limited_skid(B, D, GAMMA, f, 20.0, grid_step_deg=2.0, refine=True)
     assert fine.cost <= coarse.cost * (1 + 1e-12)
 
 
@@ -234,7 +240,7 @@ def test_unlimited_skid_force_and_optimality(seed):
     (eq 4.12, 1e-9 rel), satisfies eq 10.4, and is no costlier than the independent
     orientation-sphere formulation (1e-6 rel; the sphere grid can only be >= the optimum)."""
     B, D, f = random_BD(seed)
-    r = st.unlimited_skid(B, D, GAMMA, f, n_starts=150, seed=1)
+    r = unlimited_skid(B, D, GAMMA, f, n_starts=150, seed=1)
     i = r.currents
     assert np.allclose(aligned_force(B, D, i), f, atol=1e-9)
     assert r.n_minima >= 1 and len(r.minima) == r.n_minima
@@ -242,7 +248,7 @@ def test_unlimited_skid_force_and_optimality(seed):
     assert np.allclose(r.field_direction, B @ i / np.linalg.norm(B @ i))
     costs = [m["J"] for m in r.minima]
     assert costs == sorted(costs)
-    sph = st.unlimited_skid_sphere(B, D, GAMMA, f, n_grid=4000)
+    sph = unlimited_skid_sphere(B, D, GAMMA, f, n_grid=4000)
     J_newton = GAMMA * (i @ i) / r.alpha           # iota'iota = gamma i'i / |B i| (eq 10.1)
     J_sphere = GAMMA * sph["C"]
     assert J_newton <= J_sphere * (1 + 1e-6)
@@ -266,9 +272,9 @@ def test_unlimited_batch_matches_single():
     B = np.array([c[0] for c in cases])
     D = np.array([c[1] for c in cases])
     F = np.array([c[2] for c in cases])
-    bat = st.unlimited_skid_batch(B, D, GAMMA, F, n_starts=60)
+    bat = unlimited_skid_batch(B, D, GAMMA, F, n_starts=60)
     for k in range(3):
-        one = st.unlimited_skid(B[k], D[k], GAMMA, F[k], n_starts=150)
+        one = unlimited_skid(B[k], D[k], GAMMA, F[k], n_starts=150)
         assert bat["cost"][k] >= one.cost * (1 - 1e-8)       # best of fewer starts
         assert np.allclose(aligned_force(B[k], D[k], bat["currents"][k]), F[k], atol=1e-9)
 
@@ -298,9 +304,9 @@ def test_bad_shapes_and_skid_angle():
     with pytest.raises(ConfigError, match="6 coils"):
         st.no_skid(B[:, :5], D[..., :5], GAMMA, f)
     with pytest.raises(ConfigError, match="half-angle"):
-        st.limited_skid(B, D, GAMMA, f, eps_max_deg=95.0)
+        limited_skid(B, D, GAMMA, f, eps_max_deg=95.0)
     with pytest.raises(ConfigError, match="n_starts"):
-        st.unlimited_skid(B, D, GAMMA, f, n_starts=0)
+        unlimited_skid(B, D, GAMMA, f, n_starts=0)
 
 
 def test_cross_check_with_dipole_actuator():

@@ -29,7 +29,8 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.direct import _as_problem, _check_bias, trace_rays
+from magsus.inverse.direct import trace_rays
+from magsus.inverse.direct_problem import _as_problem, _check_bias
 from magsus.results import Serializable
 
 __all__ = ["ForceTable", "build_table", "table_error"]
@@ -249,7 +250,7 @@ def _exact(M, i_o, Q, D, s_grid, C=None, b_sat=1.0, smooth=None):
             bad = [m for st, m in zip(path.status, path.message) if st != "ok"]
             raise InfeasibleError("cannot tabulate the direct-optimal law: " + bad[0])
         return path.currents
-    from magsus.inverse.saturation import trace_hard
+    from magsus.inverse.hard_saturation import trace_hard
 
     out = []
     for d in D:
@@ -372,7 +373,7 @@ def table_error(table: ForceTable, M, i_o, Q=None, *, n_check: int = 200, rng=0,
 
     The exact law is the direct-optimal inverse of Meeker (1996) eq. 7.2
     (:func:`magsus.inverse.direct.trace_rays`), with hard flux limits eq. 9.21
-    (:func:`magsus.inverse.saturation.trace_hard`) when ``C`` is given, or the smooth
+    (:func:`magsus.inverse.hard_saturation.trace_hard`) when ``C`` is given, or the smooth
     saturation law of section 9.3 (:func:`magsus.inverse.smooth_saturation.trace_smooth`)
     when ``smooth`` is given. Pass the same problem the table was built from
     (:func:`build_table`); this is not checked.

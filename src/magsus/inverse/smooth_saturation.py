@@ -9,8 +9,8 @@ every pole leg, back-iron and journal section (:class:`SaturatingBearing`, non-d
 in App A).  B-H curves: :func:`bh_silicon_iron` (the dissertation's silicon iron) and
 :func:`bh_linear`.
 
-Hard flux limits (section 9.4) and the saturation onset of the unsaturated law (section 9.2)
-are in :mod:`magsus.inverse.saturation`.
+Hard flux limits (section 9.4) are in :mod:`magsus.inverse.hard_saturation` and the
+saturation onset of the unsaturated law (section 9.2) in :mod:`magsus.inverse.saturation`.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from magsus.actuators.quadratic import QuadraticActuator, row_space
-from magsus.inverse.bias import (analytic_W, bias_residual, find_W)
+from magsus.inverse.bias import analytic_W, bias_residual, find_W
 from magsus.inverse.realizability import RealizabilityReport, assess
 from magsus.reference import meeker1996 as pub
 
@@ -40,11 +40,13 @@ NOTES = (
     "the printed 6 digits.",
     "The printed H of eq. 6.19 is corrupted; matset.dat (App. A.2.4) decodes it as every "
     "column pair a <= b of W for each M_j, which is what the Newton iteration uses.",
-    "Eq. 9.11 as printed omits the factor 1/2 of df/di = 2H; magsus.actuators.electrical reports both.",
+    "Eq. 9.11 as printed omits the factor 1/2 of df/di = 2H; magsus.actuators.electrical "
+    "reports both.",
 )
 
 
 def _cmp(quantity, ours, published, tol, note="", unit=""):
+    """A comparison (Comparison keywords) judged within ``tol`` absolute when both numeric."""
     ok = None
     if isinstance(ours, float | int) and isinstance(published, float | int):
         ok = bool(abs(ours - published) <= tol)
@@ -54,8 +56,11 @@ def _cmp(quantity, ours, published, tol, note="", unit=""):
 
 def worked_examples() -> dict[str, Any]:
     """Compute every worked example of ch. 3, 5, 6, 8.1-8.3 and App. A (no printing)."""
-    from magsus.actuators.circuit import (asymmetric_six_pole, symmetric_radial_bearing,
-                                     three_dof_actuator)
+    from magsus.actuators.circuit import (
+        asymmetric_six_pole,
+        symmetric_radial_bearing,
+        three_dof_actuator,
+    )
     from magsus.constants import MU0
     from magsus.inverse.realizability import bias_vector_test, pencil_test
 
@@ -80,7 +85,13 @@ def worked_examples() -> dict[str, Any]:
 
 
 def all_comparisons() -> list[dict[str, Any]]:
+    """Every comparison of the section, as Comparison keyword dicts, in section order."""
     ex = worked_examples()
+    return _circuit_comparisons(ex) + _appendix_a_comparisons(ex) + _bias_comparisons(ex)
+
+
+def _circuit_comparisons(ex: dict) -> list[dict[str, Any]]:
+    """Eqs 3.21, 3.25-3.26, 3.33, 3.35: V and the reduced M_j of the ch 3 examples."""
     c = []
     c.append(_cmp("eq 3.21: V of the asymmetric 6-pole bearing, entry (3,3), units "
                   "mu0 N/(9 g_o)", float(ex["V321"][2, 2]), float(pub.EQ_3_21[2, 2]), 1e-9))
@@ -104,6 +115,12 @@ def all_comparisons() -> list[dict[str, Any]]:
                   float(12 * ex["M3dof"][2, 1, 1]), 4.0, 1e-9))
     c.append(_cmp("eq 3.35: M_beta row 4 (lost in print), entry (4,2)",
                   float(12 * ex["M3dof"][2, 3, 1]), -1.0, 1e-9, note="restored by symmetry"))
+    return c
+
+
+def _appendix_a_comparisons(ex: dict) -> list[dict[str, Any]]:
+    """App A: M_x, M_y and their derivatives of the symmetric 8-pole bearing (repairs noted)."""
+    c = []
     c.append(_cmp("App A: M_x(1,1)", float(ex["M8"][0, 0, 0]),
                   float(pub.APP_A_MX_TOPLEFT[0, 0]), pub.TOL6))
     # Two misprinted entries are compared with their repaired values; the notes say what
@@ -126,6 +143,12 @@ def all_comparisons() -> list[dict[str, Any]]:
                   float(pub.APP_A_DMY_DX_ROWS_7_8[0, 7]), pub.TOL6))
     c.append(_cmp("App A: dM_y/dy (1,4)", float(ex["dM8"][1, 1, 0, 3]),
                   float(pub.APP_A_DMY_DY[0, 3]), 5.1e-9))
+    return c
+
+
+def _bias_comparisons(ex: dict) -> list[dict[str, Any]]:
+    """Sections 8.1.1 and 8.3 (a W and its residuals) and Theorems 5.1-5.2 (5.2.1, eq 5.22)."""
+    c = []
     w4 = ex["W4"].W
     c.append(_cmp("8.1.1: W (coil 1 failed) entry (3,2) = -2/(cq), q = c = 1",
                   float(w4[2, 1]), -2.0, 1e-12))
@@ -198,7 +221,13 @@ def short_verdict(rep: RealizabilityReport) -> str:
 
 
 def tables() -> list[dict[str, Any]]:
+    """The tables of the section, as Table keyword dicts."""
     ex = worked_examples()
+    return [_table_8_3(ex), _table_failed_adjacent(ex)]
+
+
+def _table_8_3(ex: dict) -> dict[str, Any]:
+    """Section 8.3: our Newton W of the asymmetric bearing beside the W of eq 8.8."""
     W = ex["W83"].W
     rows = tuple((j + 1, *[round(float(v), 6) for v in W[j]],
                   *[float(v) for v in pub.EQ_8_8_W[j]]) for j in range(5))
@@ -209,7 +238,11 @@ def tables() -> list[dict[str, Any]]:
           "note": "W is not unique (eq 6.11 has a manifold of solutions); both satisfy "
                   "eqs 8.6-8.7: residuals "
                   f"{ex['W83'].residual:.2e} (ours) and {ex['res88']:.2e} (eq 8.8)."}
+    return t1
 
+
+def _table_failed_adjacent(ex: dict) -> dict[str, Any]:
+    """Ch 5-6 on App A's bearing: realizability with 0-7 adjacent coils failed."""
     act = QuadraticActuator(ex["M8"])
     rows2 = []
     reasons = []
@@ -233,7 +266,7 @@ def tables() -> list[dict[str, Any]]:
                    "combination of the M_j and w_hat the common null space. Full reasons "
                    "(every failing condition, else Theorem 5.1): "
                    + " | ".join(reasons))}
-    return [t1, t2]
+    return t2
 
 
 def pencil_cases() -> list[tuple[str, str, np.ndarray]]:
@@ -330,44 +363,56 @@ def figure_force_map(figdir: Path) -> str | None:
 
 
 def data() -> dict[str, Any]:
+    """The results.json entry: the W of section 8.3, residuals and App A's M_j."""
     ex = worked_examples()
     return {"W_8_3_ours": ex["W83"].W.tolist(), "W_8_3_residual": ex["W83"].residual,
             "W_8_8_published_residual": ex["res88"], "M_appendix_A": ex["M8"].tolist()}
 
 
+def _fig_pencils(figdir: Path):
+    """Theorem 5.1 (section 5.2.1, eq 5.20): the pencil eigenvalues of three bearings."""
+    from magsus.report.model import Figure
+
+    iv = semidefinite_intervals(pencil_cases()[2][2])
+    iv_text = " and ".join(f"{a:.1f}-{b:.1f} deg" for a, b in iv) or "no sampled angle"
+    return Figure(figure_force_map(figdir),
+                  "Theorem 5.1 pencil test: eigenvalues of cos(theta) M_1 + sin(theta) M_2 "
+                  "versus theta (0-180 deg covers every direction; at theta + 180 deg the "
+                  "pencil is the negative). Circles: eigenvalue zero crossings (section "
+                  "5.2.1). Left: the asymmetric 6-pole bearing of Table 3.1 after the "
+                  "reduction of eq. 3.24 (eqs. 3.25-3.26, N/A^2): indefinite at every angle. "
+                  "Middle and right: the App. A 8-pole bearing (non-dimensional units "
+                  "a mu0 N^2/g_o^2) with coils 1-4 failed (00001111; coil 1 first, "
+                  "1 = working): still indefinite everywhere, so all forces can be made "
+                  "(Theorem 6.1 fails, so there is no bias linearization); with coils 1-5 "
+                  "failed (00000111) the pencil is semidefinite for theta in "
+                  f"{iv_text} (shaded, between two zero crossings; star: the angle "
+                  "pencil_test reports), so forces f with f'c of one sign there cannot "
+                  "be produced (the rotation-invariant intact bearing "
+                  "and the examples of eq. 5.22 and section 5.2.1 give theta-independent "
+                  "eigenvalues and are not drawn).")
+
+
+def _summary(comps) -> str:
+    """The section summary: what is reproduced and the tally."""
+    from magsus.report.model import tally
+
+    return ("Magnetic-circuit force matrices M_j (ch. 3, App. A), "
+            "realizability tests (ch. 5) and generalized bias linearization "
+            "(ch. 6, 8.1-8.3) reproduced from the dissertation's worked "
+            "examples. Printed matrices with print damage are compared on "
+            "their intact entries; each repair is stated in the notes. "
+            "Comparisons: {} within tolerance, {} outside, {} not "
+            "comparable.".format(*tally(comps)))
+
+
 def report_section(figdir: Path, progress=None):
     """The "Quadratic actuators" report section: worked examples, published vs computed."""
-    from magsus.report.model import Comparison, Figure, Section, Table, tally
+    from magsus.report.model import Comparison, Section, Table
 
     if progress:
         progress("quadratic actuators: worked examples")
     comps = tuple(Comparison(**c) for c in all_comparisons())
-    iv = semidefinite_intervals(pencil_cases()[2][2])
-    iv_text = " and ".join(f"{a:.1f}-{b:.1f} deg" for a, b in iv) or "no sampled angle"
     tabs = tuple(Table(**t) for t in tables())
-    figs = (Figure(figure_force_map(figdir),
-                   "Theorem 5.1 pencil test: eigenvalues of cos(theta) M_1 + sin(theta) M_2 "
-                   "versus theta (0-180 deg covers every direction; at theta + 180 deg the "
-                   "pencil is the negative). Circles: eigenvalue zero crossings (section "
-                   "5.2.1). Left: the asymmetric 6-pole bearing of Table 3.1 after the "
-                   "reduction of eq. 3.24 (eqs. 3.25-3.26, N/A^2): indefinite at every angle. "
-                   "Middle and right: the App. A 8-pole bearing (non-dimensional units "
-                   "a mu0 N^2/g_o^2) with coils 1-4 failed (00001111; coil 1 first, "
-                   "1 = working): still indefinite everywhere, so all forces can be made "
-                   "(Theorem 6.1 fails, so there is no bias linearization); with coils 1-5 "
-                   "failed (00000111) the pencil is semidefinite for theta in "
-                   f"{iv_text} (shaded, between two zero crossings; star: the angle "
-                   "pencil_test reports), so forces f with f'c of one sign there cannot "
-                   "be produced (the rotation-invariant intact bearing "
-                   "and the examples of eq. 5.22 and section 5.2.1 give theta-independent "
-                   "eigenvalues and are not drawn)."),)
-    return Section(REPORT_TITLE,
-                   summary=("Magnetic-circuit force matrices M_j (ch. 3, App. A), "
-                            "realizability tests (ch. 5) and generalized bias linearization "
-                            "(ch. 6, 8.1-8.3) reproduced from the dissertation's worked "
-                            "examples. Printed matrices with print damage are compared on "
-                            "their intact entries; each repair is stated in the notes. "
-                            "Comparisons: {} within tolerance, {} outside, {} not "
-                            "comparable.".format(*tally(comps))),
-                   comparisons=comps, tables=tabs, figures=figs, notes=NOTES,
-                   data=data())
+    return Section(REPORT_TITLE, summary=_summary(comps), comparisons=comps, tables=tabs,
+                   figures=(_fig_pencils(figdir),), notes=NOTES, data=data())

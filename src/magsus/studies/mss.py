@@ -14,6 +14,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from magsus.reference.meeker1996 import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
+
 REPORT_ORDER = 40
 REPORT_TITLE = "Magnetic stereotaxis (Meeker 1996, ch 10)"
 
@@ -23,6 +25,13 @@ MODE_LABEL = {"none": "no skid", "limited": "limited skid (20 deg)",
 
 
 def _comparisons(data: dict) -> list:
+    """Tables 10.3-10.5: every published current, alpha, cost and skid angle."""
+    return (_no_skid_comparisons(data) + _limited_skid_comparisons(data)
+            + _unlimited_skid_comparisons(data))
+
+
+def _no_skid_comparisons(data: dict) -> list:
+    """Table 10.3: no-skid currents and alpha."""
     from magsus.report import Comparison
 
     out = []
@@ -47,6 +56,14 @@ def _comparisons(data: dict) -> list:
                                              if ex == "1.6" else ""),
             a, ap, "max(0.1, 2 %)", abs(a - ap) <= max(0.1, 0.02 * abs(ap)), "T/N",
             "status " + r["status"]))
+    return out
+
+
+def _limited_skid_comparisons(data: dict) -> list:
+    """Table 10.4: limited-skid cost i'i (ours at most the published + 1 %)."""
+    from magsus.report import Comparison
+
+    out = []
     for r in data["tables"]["10.4"]:
         ex = r["example"]
         out.append(Comparison(
@@ -60,6 +77,15 @@ def _comparisons(data: dict) -> list:
                if r["alpha_published"] > 0 else
                "published alpha = 0: their field at the seed vanishes, so the seed "
                "orientation, hence the force, of the published currents cannot be checked")))
+    return out
+
+
+def _unlimited_skid_comparisons(data: dict) -> list:
+    """Table 10.5: unlimited-skid currents (sign of the vector matched), alpha, skid angle."""
+    from magsus.report import Comparison
+
+    out = []
+    order = data["coil_order"]
     for r in data["tables"]["10.5"]:
         ex = r["example"]
         pubv = np.array(r["published"], float)
@@ -87,18 +113,28 @@ def _comparisons(data: dict) -> list:
 
 
 def _tables(data: dict) -> list:
+    """Tables 10.3-10.5, ours beside the published rows."""
+    return [_table_10_3(data), _table_10_4(data), _table_10_5(data)]
+
+
+def _table_10_3(data: dict):
+    """Table 10.3: no-skid currents and alpha, ours and published."""
     from magsus.report import Table
 
-    order = data["coil_order"]
-    tabs = []
     rows = []
     for r in data["tables"]["10.3"]:
         o = ["-" if not np.isfinite(x) else round(float(x)) for x in r["ours"]]
         p = r["published"] or ["-"] * 6
         rows.append((r["example"], "ours", *o, round(float(r["alpha"]), 3), r["status"]))
         rows.append(("", "published", *p, r["alpha_published"], ""))
-    tabs.append(Table("Table 10.3: no-skid currents, A/N", ("#", "", *order, "alpha T/N",
-                                                              "status"), tuple(rows)))
+    return Table("Table 10.3: no-skid currents, A/N",
+                 ("#", "", *data["coil_order"], "alpha T/N", "status"), tuple(rows))
+
+
+def _table_10_4(data: dict):
+    """Table 10.4: limited-skid currents, alpha, skid angle and cost, ours and published."""
+    from magsus.report import Table
+
     rows = []
     for r in data["tables"]["10.4"]:
         rows.append((r["example"], "ours", *[round(float(x)) for x in r["ours"]],
@@ -107,10 +143,17 @@ def _tables(data: dict) -> list:
         rows.append(("", "published", *[int(x) for x in r["published"]], r["alpha_published"],
                      r["skid_published"], f"{r['cost_published']:.4g}",
                      f"ours {r['cheaper_by_pct']:.1f} % cheaper"))
-    tabs.append(Table("Table 10.4: limited-skid (20 deg) currents, A/N",
-                      ("#", "", *order, "alpha T/N", "skid deg", "i'i", "note"), tuple(rows),
-                      note="Ours: grid of 0.5 deg over the whole cone refined by SLSQP from the "
-                      "4 best separated grid minima; the dissertation searched a coarser grid."))
+    return Table("Table 10.4: limited-skid (20 deg) currents, A/N",
+                 ("#", "", *data["coil_order"], "alpha T/N", "skid deg", "i'i", "note"),
+                 tuple(rows),
+                 note="Ours: grid of 0.5 deg over the whole cone refined by SLSQP from the "
+                 "4 best separated grid minima; the dissertation searched a coarser grid.")
+
+
+def _table_10_5(data: dict):
+    """Table 10.5: unlimited-skid currents, alpha and skid angle, ours and published."""
+    from magsus.report import Table
+
     rows = []
     for r in data["tables"]["10.5"]:
         rows.append((r["example"], "ours", *[round(float(x)) for x in r["ours"]],
@@ -118,15 +161,15 @@ def _tables(data: dict) -> list:
                      r["n_minima"]))
         rows.append(("", "published", *[int(x) for x in r["published"]], r["alpha_published"],
                      r["skid_published"], ""))
-    tabs.append(Table("Table 10.5: unlimited-skid currents, A/N (sign of the whole vector "
-                      "matched to the published one)",
-                      ("#", "", *order, "alpha T/N", "skid deg", "distinct minima"),
-                      tuple(rows), note="Row 3.2 +Z is printed 2290; the physics gives ~290."))
-    return tabs
+    return Table("Table 10.5: unlimited-skid currents, A/N (sign of the whole vector "
+                 "matched to the published one)",
+                 ("#", "", *data["coil_order"], "alpha T/N", "skid deg", "distinct minima"),
+                 tuple(rows), note="Row 3.2 +Z is printed 2290; the physics gives ~290.")
 
 
 def _skid_figure(m, title: str, path: Path, cone_deg: float | None = None,
                  best: tuple[float, float] | None = None, published_deg: float | None = None):
+    """Figures 10.3/10.4 style: log current norm over the skid angles, singular set marked."""
     from magsus.plotting import new_figure, save
 
     fig, ax = new_figure(size=(5.6, 4.6))
@@ -158,6 +201,7 @@ def _skid_figure(m, title: str, path: Path, cone_deg: float | None = None,
 
 
 def _direction_figure(dm, path: Path):
+    """Log current norm over the force directions at one point, one panel per skid mode."""
     from magsus.plotting import new_figure, save
 
     fig, axs = new_figure(1, 3, size=(12.5, 3.8))
@@ -182,6 +226,7 @@ def _direction_figure(dm, path: Path):
 
 
 def _slice_figure(slices, what: str, path: Path):
+    """Median current norm or worst coil current over workspace planes, per skid mode."""
     from magsus.plotting import new_figure, save
 
     fig, axs = new_figure(len(slices), 3, size=(12.5, 3.6 * len(slices)), squeeze=False)
@@ -214,6 +259,7 @@ def _slice_figure(slices, what: str, path: Path):
 
 
 def _helmet_table(stats) -> Any:
+    """Ch 11 (more coils): six- against eight-coil helmets over random operating cases."""
     from magsus.report import Table
 
     rows = []
@@ -236,6 +282,7 @@ def _helmet_table(stats) -> Any:
 
 
 def _helmet_figure(stats, path: Path):
+    """Distribution of the current norm per newton for each helmet (no and unlimited skid)."""
     from magsus.plotting import new_figure, save
 
     fig, ax = new_figure(size=(7.0, 4.2))
@@ -255,87 +302,106 @@ def _helmet_figure(stats, path: Path):
     return save(fig, path)
 
 
-def report_section(figdir: Path, progress: Callable[[str], None] | None = None):
-    """The Magnetic stereotaxis section of ``magsus report``."""
-    from magsus.systems import stereotaxis as mw
+def _fig_10_3(system, figdir: Path):
+    """Figure 10.3 style: no-skid current norm around the force direction of example 1.2."""
     from magsus.inverse import skid as st
-    from magsus.report import Figure, Section
+    from magsus.report import Figure
+    from magsus.systems import stereotaxis as mw
 
-    say = progress or (lambda msg: None)
-    figdir = Path(figdir)
-    system = mw.load_mss()
-    g = system.seed_moment
-    say("MSS: Tables 10.3-10.5")
-    data = mw.table_data(system)
-    comps = _comparisons(data)
-    tables = _tables(data)
-    figs = []
-
-    say("MSS: skid-angle maps (Figures 10.3, 10.4)")
-    B, D = mw.dipole_matrices(system, mw.TABLE_10_2_POINTS_CM / 100)
-    F = mw.TABLE_10_2_DIRECTIONS
-    m3 = st.skid_map(B[1], D[1], g, F[1], extent_deg=45.0, n=121, rotate="force")
-    figs.append(Figure(_skid_figure(
+    B, D = mw.dipole_matrices(system, TABLE_10_2_POINTS_CM / 100)
+    F = TABLE_10_2_DIRECTIONS
+    m3 = st.skid_map(B[1], D[1], system.seed_moment, F[1], extent_deg=45.0, n=121,
+                     rotate="force")
+    return Figure(_skid_figure(
         m3, "No-skid current norm, force direction of example 1.2 rotated by (eps1, eps2)",
         figdir / "mss_fig10_3.png"),
         "Style of Figure 10.3: 2-norm of the no-skid currents (A/N) for the force direction of "
         "example 1.2 rotated by eps1, eps2 (eq 10.20), with the singular set det G = 0 "
-        "(white): the nominal direction (+) is regular but singular directions lie close by."))
+        "(white): the nominal direction (+) is regular but singular directions lie close by.")
+
+
+def _fig_10_4(system, data: dict, figdir: Path):
+    """Figure 10.4 style: limited-skid current norm over the seed orientation, example 2.1."""
+    from magsus.inverse import skid as st
+    from magsus.report import Figure
+    from magsus.systems import stereotaxis as mw
+
+    B, D = mw.dipole_matrices(system, TABLE_10_2_POINTS_CM / 100)
+    F = TABLE_10_2_DIRECTIONS
     lim21 = data["tables"]["10.4"][0]
-    m4 = st.skid_map(B[0], D[0], g, F[0], extent_deg=20.0, n=121, rotate="field")
-    figs.append(Figure(_skid_figure(
+    m4 = st.skid_map(B[0], D[0], system.seed_moment, F[0], extent_deg=20.0, n=121,
+                     rotate="field")
+    return Figure(_skid_figure(
         m4, "Limited skid: current norm vs dipole orientation, example 2.1",
         figdir / "mss_fig10_4.png", cone_deg=20.0, best=tuple(lim21["eps_deg"]),
         published_deg=19.9),
         "Style of Figure 10.4: 2-norm of the currents (A/N) for the force of example 2.1 with "
         "the seed held at orientation eps1, eps2 (eq 10.23). The no-skid orientation (+) lies "
-        "next to a ridge of singularities; the optimum (star) is near the edge of the cone."))
+        "next to a ridge of singularities; the optimum (star) is near the edge of the cone.")
 
-    say("MSS: direction maps")
-    dm = mw.direction_map(mw.TABLE_10_2_POINTS_CM[1], system, ntheta=31, nphi=60,
-                          n_starts=16)
-    figs.append(Figure(_direction_figure(dm, figdir / "mss_directions.png"),
-                       "Current norm per newton over all force directions at the point of "
-                       "example 1.2, for each skid mode (limited: 2-degree grid over the cone; "
-                       "unlimited: Newton from 16 starts per direction; grey: no start "
-                       "converged)."))
-    say("MSS: workspace slices")
-    slices = [mw.workspace_slice("z", 0.0, n=9, system=system, n_starts=6),
-              mw.workspace_slice("y", 0.0, n=9, system=system, n_starts=6)]
-    figs.append(Figure(_slice_figure(slices, "norm", figdir / "mss_workspace_norm.png"),
-                       "Median over 16 force directions in general position of the current "
-                       "norm per newton on the planes z = 0 and y = 0 of the operating region, "
-                       "per skid mode; cyan x: points where one of the directions is (nearly) "
-                       "singular for the no-skid problem (sigma ratio < 1e-3); grey: more than "
-                       "half of the directions have no aligned solution (on the coordinate "
-                       "axes, where two mirror planes of the helmet meet, G is singular for "
-                       "every direction)."))
-    figs.append(Figure(_slice_figure(slices, "worst", figdir / "mss_workspace_worst.png"),
-                       "As above for the worst (largest) coil current per newton; the 100 A "
-                       "limit divided by this is the largest force available."))
-    say("MSS: six- and eight-coil helmets over the operating region")
-    helmets = [mw.helmet_statistics(mw.load_mss(name), samples=4000, unlimited_samples=400)
-               for name in ("mss", "mss-corners")]
-    tables.append(_helmet_table(helmets))
-    figs.append(Figure(_helmet_figure(helmets, figdir / "mss_helmets.png"),
-                       "Distribution of the current norm per newton over 4000 random seed "
-                       "positions and force directions of the operating region (no skid) and "
-                       "400 of them (unlimited skid), for the six-coil MSS and an eight-coil "
-                       "helmet on the cube diagonals. The eight coils sit farther out, so the "
-                       "median case costs more, but the singular and ill-conditioned cases "
-                       "that make the long tail of the six-coil helmet become much rarer "
-                       "(Meeker 1996, ch 11; the curves of the six-coil helmet stop below 1 "
-                       "where no aligned solution exists)."))
-    dir_stats: dict[str, Any] = {}
+
+def _fig_directions(dm, figdir: Path):
+    """Beyond ch 10: current norm over all force directions at example 1.2's point."""
+    from magsus.report import Figure
+
+    return Figure(_direction_figure(dm, figdir / "mss_directions.png"),
+                  "Current norm per newton over all force directions at the point of "
+                  "example 1.2, for each skid mode (limited: 2-degree grid over the cone; "
+                  "unlimited: Newton from 16 starts per direction; grey: no start "
+                  "converged).")
+
+
+def _figs_workspace(slices, figdir: Path) -> list:
+    """Beyond ch 10: current norm and worst coil current per newton over two workspace
+    planes (z = 0, y = 0), per skid mode."""
+    from magsus.report import Figure
+
+    return [Figure(_slice_figure(slices, "norm", figdir / "mss_workspace_norm.png"),
+                   "Median over 16 force directions in general position of the current "
+                   "norm per newton on the planes z = 0 and y = 0 of the operating region, "
+                   "per skid mode; cyan x: points where one of the directions is (nearly) "
+                   "singular for the no-skid problem (sigma ratio < 1e-3); grey: more than "
+                   "half of the directions have no aligned solution (on the coordinate "
+                   "axes, where two mirror planes of the helmet meet, G is singular for "
+                   "every direction)."),
+            Figure(_slice_figure(slices, "worst", figdir / "mss_workspace_worst.png"),
+                   "As above for the worst (largest) coil current per newton; the 100 A "
+                   "limit divided by this is the largest force available.")]
+
+
+def _fig_helmets(helmets, figdir: Path):
+    """Ch 11 (more coils): current per newton over random cases, six against eight coils."""
+    from magsus.report import Figure
+
+    return Figure(_helmet_figure(helmets, figdir / "mss_helmets.png"),
+                  "Distribution of the current norm per newton over 4000 random seed "
+                  "positions and force directions of the operating region (no skid) and "
+                  "400 of them (unlimited skid), for the six-coil MSS and an eight-coil "
+                  "helmet on the cube diagonals. The eight coils sit farther out, so the "
+                  "median case costs more, but the singular and ill-conditioned cases "
+                  "that make the long tail of the six-coil helmet become much rarer "
+                  "(Meeker 1996, ch 11; the curves of the six-coil helmet stop below 1 "
+                  "where no aligned solution exists).")
+
+
+def _direction_stats(dm) -> dict[str, Any]:
+    """Per skid mode: median, finite fraction and largest finite current norm of the
+    direction map."""
+    out: dict[str, Any] = {}
     for m in MODES:
         v = dm.norm[m]
-        dir_stats[m] = {"median": float(np.median(v)),
-                        "finite_fraction": float(np.mean(np.isfinite(v))),
-                        "max_finite": float(np.max(v[np.isfinite(v)]))}
+        out[m] = {"median": float(np.median(v)),
+                  "finite_fraction": float(np.mean(np.isfinite(v))),
+                  "max_finite": float(np.max(v[np.isfinite(v)]))}
+    return out
+
+
+def _summary(comps: list) -> str:
+    """The section summary: what is computed, the conventions and the tally."""
     from magsus.report.model import tally
 
     n_fail = tally(comps)[1]
-    summary = (
+    return (
         "Coil currents per newton that pull the MSS seed (0.016 A m^2) with no skid "
         "(eqs 10.5-10.16), limited skid (eqs 10.17-10.24) and unlimited skid (eqs 10.1-10.4), "
         "recomputed from the Table 10.1 geometry with the coil field engine. Conventions: coil "
@@ -344,31 +410,40 @@ def report_section(figdir: Path, progress: Callable[[str], None] | None = None):
         "currents per turn; alpha in T/N with b = -alpha f_d; physical current "
         "i = iota |B iota|/gamma (eq 4.13 corrected). "
         f"{len(comps) - n_fail} of {len(comps)} comparisons within tolerance.")
-    notes = (
-        "Example 1.1 is nearly singular (sigma_min/sigma_max = 6.5e-3 on the row-scaled G): "
-        "its -Y current is 4.4 % "
-        "above the printed value (3 % asked); rounding of the printed test point alone moves "
-        "it by up to 8 %.",
-        "Example 1.6: the printed direction lies within 6e-5 (relative singular value) of the "
-        "singular set; with the rank tolerance 1e-4 it is treated as rank 5 and eq 10.15 gives "
-        "alpha = -4.16 T/N: no properly aligned solution, as in the text.",
-        "Table 10.4: our search over the whole 20-degree cone finds cheaper orientations than "
-        "the published ones, notably 2.2 (29 %) and 2.4 (25 %).",
-        "Table 10.5: four small entries (3.3 -X and +Y, 3.4 +Y, 3.6 -Z) differ by 2.0-2.9 %; all "
-        "are within 2 % of the largest current of their row. Row 3.2 +Z printed 2290 is a "
-        "print error for ~290 (the printed vector does not produce the force).",
-        "Other readings of Table 10.1 were tried and each fits worse than the printed one "
-        "(largest Table 10.3 / 10.5 current error): face gap between coil centres (1054 % / "
-        "89 %) or outer faces (677 % / 198 %); one filament loop at the mean radius (36 % / "
-        "6.2 %), a current sheet (20 % / 8.7 %) or a flat disc (32 % / 15 %) instead of the "
-        "thick winding; turns rounded to whole layers of a 207.2 turns/cm^2 winding (2.4-3.6 % "
-        "/ 2.3-6.2 %). A free least-squares fit of three global parameters (X/Y coils 2.3 mm "
-        "closer, 1.7 % fewer X/Y and 0.8 % fewer Z turns) would bring every entry within "
-        "tolerance and the 1.5 alpha to 0.855, which points to a slightly different field model "
-        "in the original, but no reading of the table gives it, so it is not adopted.",
-        "Unlimited skid: currents are defined up to the sign of the whole vector (-i gives the "
-        "same force with the seed turned over, skid angle 180 deg minus); we return the sign "
-        "with skid <= 90 deg and compare with the published sign.",
+
+
+NOTES = (
+    "Example 1.1 is nearly singular (sigma_min/sigma_max = 6.5e-3 on the row-scaled G): "
+    "its -Y current is 4.4 % "
+    "above the printed value (3 % asked); rounding of the printed test point alone moves "
+    "it by up to 8 %.",
+    "Example 1.6: the printed direction lies within 6e-5 (relative singular value) of the "
+    "singular set; with the rank tolerance 1e-4 it is treated as rank 5 and eq 10.15 gives "
+    "alpha = -4.16 T/N: no properly aligned solution, as in the text.",
+    "Table 10.4: our search over the whole 20-degree cone finds cheaper orientations than "
+    "the published ones, notably 2.2 (29 %) and 2.4 (25 %).",
+    "Table 10.5: four small entries (3.3 -X and +Y, 3.4 +Y, 3.6 -Z) differ by 2.0-2.9 %; all "
+    "are within 2 % of the largest current of their row. Row 3.2 +Z printed 2290 is a "
+    "print error for ~290 (the printed vector does not produce the force).",
+    "Other readings of Table 10.1 were tried and each fits worse than the printed one "
+    "(largest Table 10.3 / 10.5 current error): face gap between coil centres (1054 % / "
+    "89 %) or outer faces (677 % / 198 %); one filament loop at the mean radius (36 % / "
+    "6.2 %), a current sheet (20 % / 8.7 %) or a flat disc (32 % / 15 %) instead of the "
+    "thick winding; turns rounded to whole layers of a 207.2 turns/cm^2 winding (2.4-3.6 % "
+    "/ 2.3-6.2 %). A free least-squares fit of three global parameters (X/Y coils 2.3 mm "
+    "closer, 1.7 % fewer X/Y and 0.8 % fewer Z turns) would bring every entry within "
+    "tolerance and the 1.5 alpha to 0.855, which points to a slightly different field model "
+    "in the original, but no reading of the table gives it, so it is not adopted.",
+    "Unlimited skid: currents are defined up to the sign of the whole vector (-i gives the "
+    "same force with the seed turned over, skid angle 180 deg minus); we return the sign "
+    "with skid <= 90 deg and compare with the published sign.",
+)
+"""The repairs and readings of ch 10 the section states."""
+
+
+def _helmet_note(helmets) -> str:
+    """Ch 11 (more coils remove the symmetry singularities): six against eight coils."""
+    return (
         f"Beyond the text (ch 11: more coils would remove the symmetry singularities): over "
         f"the same {helmets[0].samples} random cases the six-coil MSS has no aligned no-skid "
         f"solution in {100 * helmets[0].no_aligned_fraction:.1f} % and is ill-conditioned "
@@ -379,12 +454,45 @@ def report_section(figdir: Path, progress: Callable[[str], None] | None = None):
         f"lower, its median {helmets[1].no_skid_norm_pct[0] / helmets[0].no_skid_norm_pct[0]:.1f}x "
         "higher (coils 32 cm out against 16.6-26.4 cm). Symmetric helmets keep symmetry "
         "singularities: example 1.5's plane is a mirror plane of both, where G is rank 5 and "
-        "eqs 10.15-10.16 realign.",
-    )
+        "eqs 10.15-10.16 realign.")
+
+
+def _quiet(msg: str) -> None:
+    """No progress output."""
+
+
+def report_section(figdir: Path, progress: Callable[[str], None] | None = None):
+    """The Magnetic stereotaxis section of ``magsus report``."""
+    from magsus.inverse import skid as st
+    from magsus.report import Section
+    from magsus.systems import stereotaxis as mw
+
+    say = progress or _quiet
+    figdir = Path(figdir)
+    system = mw.load_mss()
+    say("MSS: Tables 10.3-10.5")
+    data = mw.table_data(system)
+    comps = _comparisons(data)
+    tables = _tables(data)
+    say("MSS: skid-angle maps (Figures 10.3, 10.4)")
+    figs = [_fig_10_3(system, figdir), _fig_10_4(system, data, figdir)]
+    say("MSS: direction maps")
+    dm = mw.direction_map(TABLE_10_2_POINTS_CM[1], system, ntheta=31, nphi=60,
+                          n_starts=16)
+    figs.append(_fig_directions(dm, figdir))
+    say("MSS: workspace slices")
+    slices = [mw.workspace_slice("z", 0.0, n=9, system=system, n_starts=6),
+              mw.workspace_slice("y", 0.0, n=9, system=system, n_starts=6)]
+    figs += _figs_workspace(slices, figdir)
+    say("MSS: six- and eight-coil helmets over the operating region")
+    helmets = [mw.helmet_statistics(mw.load_mss(name), samples=4000, unlimited_samples=400)
+               for name in ("mss", "mss-corners")]
+    tables.append(_helmet_table(helmets))
+    figs.append(_fig_helmets(helmets, figdir))
     return Section(
-        title=REPORT_TITLE, summary=summary, comparisons=tuple(comps), tables=tuple(tables),
-        figures=tuple(figs), notes=notes,
-        data={"tables": data["tables"], "direction_map_stats": dir_stats,
+        title=REPORT_TITLE, summary=_summary(comps), comparisons=tuple(comps),
+        tables=tuple(tables), figures=tuple(figs), notes=(*NOTES, _helmet_note(helmets)),
+        data={"tables": data["tables"], "direction_map_stats": _direction_stats(dm),
               "helmets": [{k: v for k, v in h.to_dict().items()
                            if k not in ("no_skid_norms", "unlimited_norms")} for h in helmets],
               "rank_rtol": st.DEFAULT_RANK_RTOL})

@@ -24,6 +24,7 @@ _REPORTED_FIELDS = ("Bx", "Bxxx", "Bxyy", "Bxzz")
 
 
 def _published_view() -> dict:
+    """TP-3229's currents, B_x-null currents, uncontrolled fields and modes, by table."""
     modes, vectors = {}, {}
     for table, rows in tp3229.MODES.items():
         n, case = tp3229.MODE_TABLE_CASE[table]

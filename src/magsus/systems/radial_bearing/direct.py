@@ -16,9 +16,12 @@ from typing import Any
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.direct import ray_directions, slew_gain, trace_rays
+from magsus.inverse.direct import trace_rays
+from magsus.inverse.direct_bias import slew_gain
+from magsus.inverse.direct_problem import ray_directions
+from magsus.inverse.hard_saturation import trace_hard
 from magsus.inverse.lookup import build_table
-from magsus.inverse.saturation import nsns_bias_law, saturation_onset, trace_hard
+from magsus.inverse.saturation import nsns_bias_law, saturation_onset
 from magsus.inverse.smooth_saturation import trace_smooth
 from magsus.reference.meeker1996 import SEC_9_2_SATURATION_FORCE
 from magsus.results import Serializable, plain

@@ -9,28 +9,12 @@ module             what it holds
 ``eddy``           eddy-current lift and drag of the spinning rotor (App. B)
 ``models``         the single-magnet model and the 2/4-magnet bearing (equations of motion)
 ``design``         pole placement, LQR and the audit of the printed gains
-``dynamics``       equilibria, continuation in speed, Hopf and fold, transients, basins
+``dynamics``       equilibria, continuation in speed, Hopf and fold, the limit-cycle check
+``transients``     transients, basins of attraction and the forced response to an unbalance
 ``analysis``       the standard analysis :func:`analyze` and its input checks
 =================  ============================================================================
 """
 
-from magsus.systems.rotor.schema import (
-    ControlSpec,
-    DIRECTION_SCALE,
-    EddySpec,
-    GAP_RANGE,
-    INPUT_NAMES,
-    MAX_HARMONICS,
-    MAX_POLE,
-    MIN_POLE_RATE,
-    MagnetSpec,
-    N_MAGNETS,
-    N_STATES,
-    RotorSpec,
-    RotorSystem,
-    load_rotor_system,
-    normalised_direction,
-)
 from magsus.systems.rotor.analysis import (
     MAX_BASIN,
     MAX_RPM,
@@ -43,6 +27,23 @@ from magsus.systems.rotor.analysis import (
     fmt_poles,
     no_balance_reason,
     uncontrollable_reason,
+)
+from magsus.systems.rotor.schema import (
+    DIRECTION_SCALE,
+    GAP_RANGE,
+    INPUT_NAMES,
+    MAX_HARMONICS,
+    MAX_POLE,
+    MIN_POLE_RATE,
+    N_MAGNETS,
+    N_STATES,
+    ControlSpec,
+    EddySpec,
+    MagnetSpec,
+    RotorSpec,
+    RotorSystem,
+    load_rotor_system,
+    normalised_direction,
 )
 
 __all__ = [

@@ -18,6 +18,7 @@ from magsus.systems.rotor import design as ds
 from magsus.systems.rotor import dynamics as dy
 from magsus.systems.rotor.models import Bearing, SingleMagnet
 from magsus.systems.rotor.schema import RotorSystem, load_rotor_system
+from magsus.systems.rotor.transients import basin_of_attraction, forced_response, transient
 
 
 def _num(v: float) -> str:
@@ -483,8 +484,8 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
             raise ConfigError("simulate needs a positive time in seconds", param="simulate")
         if not eqs:
             raise ConfigError(f"no equilibrium at {speed} rpm to simulate around")
-        tr = dy.transient(model, eqs[0].state, speed, (1e-5, 1e-5), simulate,
-                          stop_at_convergence=False)
+        tr = transient(model, eqs[0].state, speed, (1e-5, 1e-5), simulate,
+                       stop_at_convergence=False)
     bas = None
     if basin:
         if basin < 2:
@@ -493,8 +494,8 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
             raise ConfigError(f"no equilibrium at {speed} rpm for a basin")
         hw = basin_half_width or 0.2 * model.clearance
         cb = (lambda k, n: progress("basin", k, n)) if progress else None
-        bas = dy.basin_of_attraction(model, eqs[0].state, speed, hw, basin, workers=workers,
-                                     progress=cb)
+        bas = basin_of_attraction(model, eqs[0].state, speed, hw, basin, workers=workers,
+                                  progress=cb)
     forced = None
     if unbalance is not None:
         if unbalance < 0 or speed <= 0:
@@ -502,7 +503,7 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
                               param=("unbalance", "speed"))
         if not eqs:
             raise ConfigError(f"no equilibrium at {speed} rpm for a forced response")
-        forced = dy.forced_response(model, eqs[0].state, speed, unbalance)
+        forced = forced_response(model, eqs[0].state, speed, unbalance)
     return RotorAnalysis(sysm.name, gains, model.gains, poles, cl, float(speed), eqs, hopf,
                          folds, audit, model.gap, br, tr, bas, forced, tuple(notes),
                          model=model)

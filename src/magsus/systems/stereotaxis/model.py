@@ -11,6 +11,8 @@ import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.inverse import skid as st
+from magsus.inverse.limited_skid import limited_skid
+from magsus.inverse.unlimited_skid import unlimited_skid
 from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
 
 
@@ -111,6 +113,6 @@ def solve(point_cm: Any, direction: Any, skid: str = "none",
     if mode == "none":
         return st.no_skid(B, D, g, f, alpha_min=system.alpha_min, rank_rtol=rank_rtol)
     if mode == "limited":
-        return st.limited_skid(B, D, g, f, eps_max_deg=ang, alpha_min=system.alpha_min,
-                               rank_rtol=rank_rtol)
-    return st.unlimited_skid(B, D, g, f, n_starts=n_starts)
+        return limited_skid(B, D, g, f, eps_max_deg=ang, alpha_min=system.alpha_min,
+                            rank_rtol=rank_rtol)
+    return unlimited_skid(B, D, g, f, n_starts=n_starts)

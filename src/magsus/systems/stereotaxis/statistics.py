@@ -11,6 +11,7 @@ import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.inverse import skid as st
+from magsus.inverse.unlimited_skid import unlimited_skid_batch
 from magsus.results import Serializable
 from magsus.systems.stereotaxis.model import dipole_matrices
 from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
@@ -93,9 +94,9 @@ def helmet_statistics(system: MSSSystem | None = None, samples: int = 4000,
         return tuple(float(x) for x in np.percentile(v, pct)) if v.size else (np.inf,) * 3
 
     if unlimited_samples:
-        u = st.unlimited_skid_batch(B[:unlimited_samples], D[:unlimited_samples],
-                                    system.seed_moment, F[:unlimited_samples],
-                                    n_starts=n_starts, seed=seed)
+        u = unlimited_skid_batch(B[:unlimited_samples], D[:unlimited_samples],
+                                 system.seed_moment, F[:unlimited_samples],
+                                 n_starts=n_starts, seed=seed)
         un = np.where(np.isfinite(u["cost"]), np.sqrt(u["cost"]), np.inf)
     else:
         un = np.zeros(0)

@@ -8,7 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from magsus.inverse import skid as st
-from magsus.results import Serializable
+from magsus.inverse.limited_skid import limited_skid
+from magsus.inverse.unlimited_skid import unlimited_skid
 from magsus.reference.meeker1996 import (
     TABLE_10_2_DIRECTIONS,
     TABLE_10_2_POINTS_CM,
@@ -16,6 +17,7 @@ from magsus.reference.meeker1996 import (
     TABLE_10_4,
     TABLE_10_5,
 )
+from magsus.results import Serializable
 from magsus.systems.stereotaxis.model import dipole_matrices
 from magsus.systems.stereotaxis.schema import COIL_ORDER, MSSSystem, _builtin
 
@@ -61,9 +63,9 @@ def tables(system: MSSSystem | None = None, skid_deg: float | None = None,
     g = system.seed_moment
     F = TABLE_10_2_DIRECTIONS
     ns = tuple(st.no_skid(B[k], D[k], g, F[k], alpha_min=system.alpha_min) for k in range(6))
-    ls = tuple(st.limited_skid(B[k], D[k], g, F[k], eps_max_deg=skid_deg,
-                               alpha_min=system.alpha_min) for k in range(6))
-    us = tuple(st.unlimited_skid(B[k], D[k], g, F[k], n_starts=n_starts) for k in range(6))
+    ls = tuple(limited_skid(B[k], D[k], g, F[k], eps_max_deg=skid_deg,
+                            alpha_min=system.alpha_min) for k in range(6))
+    us = tuple(unlimited_skid(B[k], D[k], g, F[k], n_starts=n_starts) for k in range(6))
     return TableSet(ns, ls, us, skid_deg)
 
 

@@ -12,6 +12,7 @@ import numpy as np
 
 from magsus.errors import ConfigError
 from magsus.inverse import skid as st
+from magsus.inverse.unlimited_skid import sphere_points, unlimited_skid_batch
 from magsus.results import Serializable
 from magsus.systems.stereotaxis.model import check_point, dipole_matrices
 from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
@@ -48,7 +49,7 @@ def _limited_grid_batch(B: np.ndarray, D: np.ndarray, g: float, F: np.ndarray,
                         ) -> tuple[np.ndarray, np.ndarray]:
     """Limited-skid minimum over a grid of the skid cone (no local refinement) for many
     cases: returns (norm, worst) per case, A/N.  Used for maps; an upper bound on the
-    refined optimum of :func:`stereotaxis.limited_skid`."""
+    refined optimum of :func:`magsus.inverse.limited_skid.limited_skid`."""
     m = int(np.ceil(skid_deg / step_deg))
     e = np.radians(np.arange(-m, m + 1) * step_deg)
     E1, E2 = np.meshgrid(e, e, indexing="ij")
@@ -79,7 +80,7 @@ def _all_modes(B: np.ndarray, D: np.ndarray, F: np.ndarray, system: MSSSystem,
         norm["limited"], worst["limited"] = _limited_grid_batch(
             B, D, g, F, skid_deg, limited_step_deg, system.alpha_min)
     if "unlimited" in modes:
-        u = st.unlimited_skid_batch(B, D, g, F, n_starts=n_starts)
+        u = unlimited_skid_batch(B, D, g, F, n_starts=n_starts)
         c = u["currents"]
         ok = np.all(np.isfinite(c), axis=1)
         norm["unlimited"] = np.where(ok, np.sqrt(u["cost"]), np.inf)
@@ -100,7 +101,7 @@ def direction_map(point_cm: Any, system: MSSSystem | None = None, ntheta: int = 
     (:func:`magsus.inverse.skid.no_skid_batch`), limited skid eqs 10.17-10.24 (the
     no-skid solution for every field direction ``f_hat_d(eps1, eps2)`` of eqs 10.20-10.21 on
     the grid of the cone, the smallest ``i'i`` kept), unlimited skid eqs 10.1-10.4
-    (:func:`magsus.inverse.skid.unlimited_skid_batch`). Force of 1 N along each
+    (:func:`magsus.inverse.unlimited_skid.unlimited_skid_batch`). Force of 1 N along each
     direction; fields and gradients per coil ampere from :func:`dipole_matrices`.
 
     Parameters
@@ -190,7 +191,7 @@ def generic_directions(n: int = 16) -> np.ndarray:
     from scipy.spatial.transform import Rotation
 
     R = Rotation.from_euler("xyz", [0.31, 0.53, 0.71]).as_matrix()
-    return st.sphere_points(n) @ R.T
+    return sphere_points(n) @ R.T
 
 
 def workspace_slice(plane: str = "z", value_cm: float = 0.0, n: int = 11,
