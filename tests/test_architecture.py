@@ -20,7 +20,7 @@ DOC = Path(__file__).resolve().parents[1] / "docs" / "architecture.md"
 
 STAGES = ("geometry", "fields", "actuators", "inverse", "dynamics")
 """The engine packages, in pipeline order."""
-SHARED = ("constants", "errors", "config", "results", "parallel", "plotting")
+SHARED = ("constants", "errors", "config", "formats", "results", "parallel", "plotting")
 """Modules every layer may use."""
 MAX_LINES = 600
 

@@ -145,7 +145,7 @@ def test_rank_deficient_routes_against_least_squares(mss, corners):
             return np.linalg.norm(Gs @ i - d) / np.linalg.norm(d)
 
         assert r.rank < 6
-        if r.ok:
+        if r.status != st.STATUS_NONE:          # ok, singular-realigned or unheld
             d = np.r_[f, -r.alpha * f] * scale
             assert np.linalg.norm(Gs @ r.currents - d) <= 1e-12 * np.linalg.norm(d)
         else:
@@ -171,7 +171,7 @@ def test_zero_field_solution_reports_the_assumed_orientation(mss):
     B, D = mw.dipole_matrices(mss, np.array([0.02, -0.03, 0.01]))
     f = np.array([1.0, 0.0, 0.0])
     r = st.no_skid(B[0], D[0], mss.seed_moment, f)
-    assert r.status == st.STATUS_OK and r.alpha == 0.0 and r.alpha_opt < 0
+    assert r.status == st.STATUS_UNHELD and r.alpha == 0.0 and r.alpha_opt < 0
     assert np.linalg.norm(B[0] @ r.currents) < 1e-12 * np.linalg.norm(B[0]) * \
         np.linalg.norm(r.currents)
     assert np.allclose(r.field_direction, -f, atol=1e-9)

@@ -134,6 +134,8 @@ def test_table_10_3_regular(tabset, k):
     if k == 4:
         assert s.status == st.STATUS_SINGULAR and s.rank == 5
         assert s.sigma_ratio < 1e-12             # exact symmetry singularity
+    elif a == 0.0:                               # 1.3, 1.4: alpha = 0, the seed is unheld
+        assert s.status == st.STATUS_UNHELD and s.alpha == 0.0 and not s.ok
     else:
         assert s.status == st.STATUS_OK
 
@@ -175,7 +177,7 @@ def test_table_10_3_example_1_6(tabset):
     # tolerance below sigma_min/sigma_max the regular route gives alpha_opt ~ the same value
     B, D = mw.dipole_matrices(mw.load_mss(), np.array(ref.TABLE_10_2_POINTS_CM[5]) / 100)
     r = st.no_skid(B[0], D[0], 0.016, ref.TABLE_10_2_DIRECTIONS[5], rank_rtol=1e-9)
-    assert r.status == st.STATUS_OK and r.sigma_ratio < 1e-4
+    assert r.status == st.STATUS_UNHELD and r.sigma_ratio < 1e-4   # alpha = 0: unheld
     assert r.alpha_opt == pytest.approx(s.alpha, abs=1e-3)
     assert r.alpha == 0.0 and np.max(np.abs(r.currents)) > 1e5    # the meaningless number
 
@@ -343,7 +345,8 @@ def test_cli_json_singular_and_modes(capsys):
     rc, out, _ = run_cli(capsys, "--point", "-3.30", "-4.23", "5.04", "--direction", "0.506",
                          "-0.046", "0.860", "--skid", "limited:20", "--json")
     d = json.loads(out)
-    assert d["status"] == "ok" and d["skid_angle_deg"] <= 20
+    assert d["status"] in ("ok", "unheld") and d["skid_angle_deg"] <= 20
+    assert (d["status"] == "unheld") == (d["alpha"] == 0.0)
     rc, out, _ = run_cli(capsys, "--point", "1.5", "7.4", "-4.68", "--direction", "-0.936",
                          "0.338", "-0.094", "--skid", "unlimited", "--json")
     d = json.loads(out)

@@ -196,8 +196,8 @@ def test_no_skid_small_seed_moment_mss_point():
     s1 = s0.model_copy(update={"seed_moment": 1.6e-4})
     r0 = solve(TABLE_10_2_POINTS_CM[2], TABLE_10_2_DIRECTIONS[2], system=s0)
     r1 = solve(TABLE_10_2_POINTS_CM[2], TABLE_10_2_DIRECTIONS[2], system=s1)
-    assert r0.status == "ok"
-    assert r1.status == "ok"
+    assert r0.status == r1.status == "unheld"      # Table 10.3 1.3: alpha = 0 (published 0)
+    assert r0.alpha == r1.alpha == 0.0
     assert np.abs(r1.currents / 100.0 - r0.currents).max() < 1e-9 * np.abs(r0.currents).max()
 
 

@@ -12,6 +12,7 @@ from hypothesis import strategies as hs
 from magsus.errors import ConfigError
 from magsus.inverse import skid as st
 from magsus.inverse.limited_skid import limited_skid
+from magsus.inverse.skid_map import skid_map
 from magsus.inverse.unlimited_skid import (
     unlimited_skid,
     unlimited_skid_batch,
@@ -204,13 +205,21 @@ def test_skid_frame_and_direction(seed, e1, e2):
 @given(seed=seeds, amin=hs.floats(0.05, 5.0))
 def test_limited_skid_constraints(seed, amin):
     """Property: the limited-skid currents give the unit force on the aligned seed (1e-9),
-    the seed's stable orientation is the promised f_hat inside the cone (eq 10.24), and it
-    costs no more than the no-skid solution (the cone contains eps = 0)."""
+    the seed's stable orientation is the promised f_hat inside the cone (the true angle
+    arccos(cos eps1 cos eps2), which is the angle reported), and it costs no more than the
+    no-skid solution (the cone contains eps = 0); with cone="disc" the eq 10.24 disc holds,
+    and the disc (inside the cone) never gives a cheaper solution than the cone."""
     B, D, f = random_BD(seed)
     r = limited_skid(B, D, GAMMA, f, eps_max_deg=15.0, alpha_min=amin, grid_step_deg=1.0)
     assert r.status != st.STATUS_NONE
     e1, e2 = np.radians(r.eps_deg)
-    assert e1 ** 2 + e2 ** 2 <= np.radians(15.0) ** 2 * (1 + 1e-9)
+    true = np.degrees(np.arccos(np.cos(e1) * np.cos(e2)))
+    assert true <= 15.0 + 1e-9 and abs(r.skid_angle_deg - true) < 1e-6
+    rd = limited_skid(B, D, GAMMA, f, eps_max_deg=15.0, alpha_min=amin, grid_step_deg=1.0,
+                      cone="disc")
+    d1, d2 = np.radians(rd.eps_deg)
+    assert d1 ** 2 + d2 ** 2 <= np.radians(15.0) ** 2 * (1 + 1e-9)
+    assert r.cost <= rd.cost * (1 + 1e-6)
     fh = st.skid_direction(f, e1, e2)
     i = r.currents
     assert np.allclose(aligned_force(B, D, i), f, atol=1e-9)
@@ -386,11 +395,11 @@ def test_skid_map_centre_is_no_skid():
     B, D, f = random_BD(13)
     ns = st.no_skid(B, D, GAMMA, f)
     for rot in ("force", "field"):
-        m = st.skid_map(B, D, GAMMA, f, extent_deg=30, n=21, rotate=rot)
+        m = skid_map(B, D, GAMMA, f, extent_deg=30, n=21, rotate=rot)
         assert m.norm.shape == (21, 21) and m.det.shape == (21, 21)
         assert m.norm[10, 10] == pytest.approx(np.sqrt(ns.cost), rel=1e-9)
     with pytest.raises(ConfigError, match="rotate"):
-        st.skid_map(B, D, GAMMA, f, 10, rotate="sideways")
+        skid_map(B, D, GAMMA, f, 10, rotate="sideways")
 
 
 @pytest.mark.parametrize("p, d", [
@@ -398,18 +407,27 @@ def test_skid_map_centre_is_no_skid():
     ((3, 3, 0), (0, 0, 1)), ((0, 4, 0), (1, 0, 0)), ((0, 4, 0), (1, 0, 1))])
 def test_symmetry_zero_alpha_is_exactly_zero(p, d):
     """On mirror planes of the helmet where the only realizable alignment is b = 0 (eq 10.15
-    gives alpha = 0 by symmetry), round-off must not decide the status: alpha is exactly 0,
-    accepted as alpha_min = 0 (the text's choice), and the currents produce the force on the
-    seed held at m = -gamma f (found by probing: a round-off alpha of -9e-16 was reported
-    'no aligned solution' while +3e-16 was accepted)."""
+    gives alpha = 0 by symmetry), round-off must not decide the status: alpha is exactly 0
+    and the currents produce the force on the seed at m = -gamma f, but nothing holds the
+    seed there: the status says "unheld" (it used to say ok / singular-realigned with a
+    skid angle of 0). With a positive alpha_min the seed is held (found by probing: a
+    round-off alpha of -9e-16 was reported 'no aligned solution' while +3e-16 was accepted)."""
     from magsus.systems import stereotaxis as mw
 
     s = mw.solve(p, d)
     f = st.unit_vectors(d)
-    assert s.status == st.STATUS_SINGULAR and s.alpha == 0.0, (s.status, s.alpha)
+    assert s.status == st.STATUS_UNHELD and s.alpha == 0.0 and not s.ok, (s.status, s.alpha)
     B, D = mw.dipole_matrices(mw.load_mss(), np.array(p) / 100)
     assert np.allclose(st.force_rows(D[0], -0.016 * f) @ s.currents, f, atol=1e-9)
-    assert "field at the seed vanishes" in s.reason
+    assert "nothing holds the seed" in s.reason and "alpha_min > 0" in s.reason
+    # asking for a holding field: held where an alignment with b != 0 is realizable, else
+    # an honest no-aligned-solution that names alpha_min (eq 10.15 allows only alpha = 0)
+    held = st.no_skid(B[0], D[0], 0.016, f, alpha_min=0.5)
+    assert held.status != st.STATUS_UNHELD
+    if held.ok:
+        assert held.alpha >= 0.5
+    else:
+        assert held.status == st.STATUS_NONE and "below alpha_min" in held.reason
 
 
 def test_skid_solution_follows_the_result_protocol():

@@ -30,12 +30,19 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="force direction (normalised to 1 N)")
     p.add_argument("--skid", default="none",
                    help="none | limited:ANGLE | unlimited (default: none)")
+    p.add_argument("--cone", choices=("true", "disc"), default="true",
+                   help="limited skid: limit the angle between the seed and the force (true, "
+                   "default) or eps1^2 + eps2^2 as eq 10.24 does (disc)")
+    p.add_argument("--alpha-min", type=float, default=None, metavar="T/N",
+                   help="smallest field at the seed per newton of force, which holds the seed "
+                   "in its orientation (default: the helmet file's alpha_min)")
     p.add_argument("--system", default="mss",
                    help="built-in system name (mss, mss-corners) or TOML file (default: mss)")
     p.add_argument("--table", action="store_true",
                    help="reproduce Tables 10.3-10.5 beside the published values")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, _flags={"alpha_min": "--alpha-min", "cone": "--cone",
+                                     "point": "--point"})
 
 
 def run(args: argparse.Namespace, console) -> int:
@@ -62,7 +69,8 @@ def run(args: argparse.Namespace, console) -> int:
     if args.point is None or args.direction is None:
         raise ConfigError("give --point X Y Z and --direction FX FY FZ (or --table)")
     try:
-        sol = mw.solve(args.point, args.direction, args.skid, system=system)
+        sol = mw.solve(args.point, args.direction, args.skid, system=system,
+                       alpha_min=args.alpha_min, cone=args.cone)
     except ConfigError as exc:  # name the file the user gave rather than the system name
         if exc.source != system.name:
             raise
@@ -83,6 +91,10 @@ def run(args: argparse.Namespace, console) -> int:
                         if sol.ok else None),
         "eps_deg": None if sol.eps_deg is None else list(sol.eps_deg),
         "n_minima": sol.n_minima,
+        "ok": sol.ok,
+        "alpha_min": system.alpha_min if args.alpha_min is None else args.alpha_min,
+        "cone": args.cone if sol.mode == "limited" else None,
+        "warnings": list(sol.warnings),
     }
     if args.json:
         print(to_json(out))
@@ -98,6 +110,8 @@ def run(args: argparse.Namespace, console) -> int:
     console.print(t)
     console.print(f"currents in A per newton; alpha = {_num(sol.alpha, '.4g')} T/N; "
                   f"skid angle = {_num(sol.skid_angle_deg, '.3f')} deg; status: {sol.status}")
+    for w in sol.warnings:
+        console.print(f"[yellow]warning:[/yellow] {w}", highlight=False)
     console.print(f"reason: {sol.reason}", highlight=False)
     if sol.ok:
         lim = np.unique(system.max_current)

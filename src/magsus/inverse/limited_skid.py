@@ -6,10 +6,12 @@ eq 10.18 (eqs 10.20-10.21, :func:`magsus.inverse.skid.skid_direction`).  For eve
 the currents solve the no-skid system of eq 10.23, ``G[p, f_hat] i = [f_d; -alpha f_hat]``
 with ``alpha = max(alpha_opt, alpha_min)`` (the vectorized solver
 :func:`magsus.inverse.skid.no_skid_batch`); :func:`limited_skid` minimises ``i'i`` over the
-cone ``eps1^2 + eps2^2 <= eps_max^2`` (eq 10.24) by a fine grid refined by SLSQP.
+skid limit by a fine grid refined by SLSQP: the true cone ``arccos(cos eps1 cos eps2) <=
+eps_max`` by default, or the disc ``eps1^2 + eps2^2 <= eps_max^2`` of eq 10.24 (inside the
+cone) to reproduce the dissertation.
 
 The shared frame, the result :class:`~magsus.inverse.skid.SkidSolution` and the map of ``i'i``
-over a grid of skid angles (:func:`~magsus.inverse.skid.skid_map`, Figures 10.3-10.4) are in
+over a grid of skid angles (:func:`~magsus.inverse.skid_map.skid_map`, Figures 10.3-10.4) are in
 :mod:`magsus.inverse.skid`.
 """
 
@@ -31,17 +33,55 @@ from magsus.inverse.skid import (
 )
 
 
+CONES = ("true", "disc")
+"""Shapes of the skid limit: "true", the cone ``arccos(cos eps1 cos eps2) <= eps_max`` (the
+angle between the seed and the force, the one reported); "disc", eq 10.24's
+``eps1^2 + eps2^2 <= eps_max^2`` (inside the cone, touching it on the axes), to reproduce the
+dissertation."""
+
+
+def _inside(e1, e2, emax: float, cone: str):
+    if cone == "disc":
+        return e1 ** 2 + e2 ** 2 <= emax ** 2 * (1 + 1e-12)
+    return np.cos(e1) * np.cos(e2) >= np.cos(emax) * (1 - 1e-15)
+
+
+def _onto_cone(x: np.ndarray, emax: float, cone: str) -> np.ndarray:
+    """``x`` pulled back along its ray onto the limit when it lies beyond it."""
+    if _inside(x[0], x[1], emax, cone):
+        return x
+    if cone == "disc":
+        return x * emax / np.hypot(*x)
+    lo, hi = 0.0, 1.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _inside(mid * x[0], mid * x[1], emax, cone) else (lo, mid)
+    return lo * x
+
+
+def _constraint(emax: float, cone: str) -> dict:
+    if cone == "disc":
+        return {"type": "ineq", "fun": lambda x: emax ** 2 - x[0] ** 2 - x[1] ** 2,
+                "jac": lambda x: np.array([-2 * x[0], -2 * x[1]])}
+    c = np.cos(emax)
+    return {"type": "ineq", "fun": lambda x: np.cos(x[0]) * np.cos(x[1]) - c,
+            "jac": lambda x: np.array([-np.sin(x[0]) * np.cos(x[1]),
+                                       -np.cos(x[0]) * np.sin(x[1])])}
+
+
 def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
                  eps_max_deg: float = 20.0, alpha_min: float = 0.0,
                  grid_step_deg: float | None = None, refine: bool = True,
-                 rank_rtol: float = DEFAULT_RANK_RTOL) -> SkidSolution:
+                 rank_rtol: float = DEFAULT_RANK_RTOL, cone: str = "true") -> SkidSolution:
     """Most economical seed orientation within a skid cone (eqs 10.17-10.24).
 
     The seed is held at ``m = -gamma f_hat(eps1, eps2)`` (eq 10.22) and for every orientation
     the currents solve eq 10.23 with ``alpha = max(alpha_opt, alpha_min)``.  The cost ``i'i``
-    is evaluated on a square grid of step ``grid_step_deg`` masked to the cone
-    ``eps1^2 + eps2^2 <= eps_max^2`` (eq 10.24); the best few grid minima are then refined by
-    SLSQP with that constraint and the cheapest result is returned.
+    is evaluated on a square grid of step ``grid_step_deg`` masked to the skid limit (``cone``
+    "true": the angle between the seed and the force, ``arccos(cos eps1 cos eps2)``, at most
+    ``eps_max``; "disc": eq 10.24, ``eps1^2 + eps2^2 <= eps_max^2``); the best few grid minima
+    are then refined by SLSQP with that constraint and the cheapest result is returned. Its
+    ``skid_angle_deg`` is the angle the limit constrains.
 
     Parameters
     ----------
@@ -53,9 +93,13 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
         than 2 degrees).
     refine : bool
         Refine by a local optimizer (SLSQP); otherwise return the best grid point.
+    cone : {"true", "disc"}
+        The shape of the limit (:data:`CONES`).
     """
     B, D = _check_BD(B, D)
     f = unit_vectors(f_d, "force direction")
+    if cone not in CONES:
+        raise ConfigError(f"cone must be 'true' or 'disc', got {cone!r}", param="cone")
     if not (0 < eps_max_deg < 90):
         raise ConfigError(f"skid half-angle must be in (0, 90) degrees, got {eps_max_deg}")
     if grid_step_deg is None:
@@ -67,7 +111,7 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     m = int(np.ceil(eps_max_deg / grid_step_deg))
     g = np.radians(np.arange(-m, m + 1) * grid_step_deg)
     E1, E2 = np.meshgrid(g, g, indexing="ij")
-    inside = E1 ** 2 + E2 ** 2 <= emax ** 2 * (1 + 1e-12)
+    inside = _inside(E1, E2, emax, cone)
     e1, e2 = E1[inside], E2[inside]
     fh = skid_direction(f, e1, e2)
     r = no_skid_batch(B, D, gamma, f, fhat=fh, alpha_min=alpha_min, rank_rtol=rank_rtol)
@@ -99,8 +143,7 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
                 starts.append(x)
             if len(starts) >= 4:
                 break
-        cons = ({"type": "ineq", "fun": lambda x: emax ** 2 - x[0] ** 2 - x[1] ** 2,
-                 "jac": lambda x: np.array([-2 * x[0], -2 * x[1]])},)
+        cons = (_constraint(emax, cone),)
         scale = cost.min()
         for x0 in starts:
             with np.errstate(all="ignore"):
@@ -110,10 +153,7 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
             x = np.asarray(res.x, float)
             if not np.all(np.isfinite(x)):
                 continue
-            r2 = np.hypot(*x)
-            if r2 > emax:                                  # pull back onto the cone
-                x = x * emax / r2
-            cands.append(x)
+            cands.append(_onto_cone(x, emax, cone))
     costs = [obj(x) for x in cands]
     xb = cands[int(np.argmin(costs))]
     rb = solve1(xb)

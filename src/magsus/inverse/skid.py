@@ -47,7 +47,8 @@ from magsus.results import Result, Serializable
 STATUS_OK = "ok"
 STATUS_SINGULAR = "singular-realigned"
 STATUS_NONE = "no-aligned-solution"
-STATUSES = (STATUS_OK, STATUS_SINGULAR, STATUS_NONE)
+STATUS_UNHELD = "unheld"
+STATUSES = (STATUS_OK, STATUS_SINGULAR, STATUS_NONE, STATUS_UNHELD)
 """The status strings of :class:`SkidSolution` and :class:`NoSkidBatch` (which holds them,
 one per case)."""
 
@@ -57,7 +58,22 @@ _STATUS_MEANING = {
                      "minimum-norm currents of eq 10.16 are used",
     STATUS_NONE: "G is rank deficient and no alpha > 0 makes d[alpha] realizable: no properly "
                  "aligned solution exists (currents NaN)",
+    STATUS_UNHELD: "the currents give the force with the seed in the assumed orientation, but "
+                   "the field at the seed is below HOLD_FRACTION of its scale: nothing holds "
+                   "the seed in that orientation (give alpha_min > 0)",
 }
+
+HOLD_FRACTION = 1e-3
+"""A solution holds the seed when its field per newton ``alpha`` (T/N) is at least this
+fraction of the field scale ``sigma_max(B) |i|`` (the largest field the same current vector
+could make at the seed, T/N), or at least a positive ``alpha_min`` the caller asked for; below
+both the status is "unheld". Both sides scale alike with the units of the coils and of the
+seed, so the verdict does not depend on them."""
+
+DEFAULT_ALPHA_MIN = 0.1
+"""alpha_min of a helmet file that gives none, T/N: the seed is held by at least 0.1 T per
+newton of force (the dissertation uses 0, which leaves the seed unheld where alpha_opt <= 0;
+the built-in mss.toml keeps 0 to reproduce its tables)."""
 
 DEFAULT_RANK_RTOL = 1e-4
 """Relative rank tolerance for ``G`` (eq 10.9) after its force rows (N/A) and field rows (T/A)
@@ -188,13 +204,13 @@ class SkidSolution(Result):
         Coil currents per newton of force, A/N (NaN when ``status`` is no-aligned-solution).
     alpha : float
         Field magnitude at the seed per newton, T/N: ``b = -alpha f_hat`` (no/limited skid) or
-        ``alpha = |b|`` (unlimited).  For no-aligned-solution, the (negative or undefined)
-        alpha that eq 10.15 gives.
+        ``alpha = |b|`` (unlimited).  For no-aligned-solution, the (negative) alpha that eq
+        10.15 gives where d[alpha] is realizable, else NaN (null in JSON: not meaningful).
     alpha_opt : float
         The unconstrained optimum of eq 10.13 (or eq 10.15 when G is rank deficient).
     status : str
-        One of :attr:`STATUSES` ("ok", "singular-realigned", "no-aligned-solution"; the
-        module's :data:`STATUSES`); ``ok`` is True unless "no-aligned-solution".
+        One of :attr:`STATUSES` ("ok", "singular-realigned", "no-aligned-solution",
+        "unheld"; the module's :data:`STATUSES`); ``ok`` for "ok" and "singular-realigned".
     reason : str
         A sentence explaining the status (also ``message``).
     skid_angle_deg : float
@@ -215,6 +231,8 @@ class SkidSolution(Result):
         Unlimited skid: number of distinct local minima (up to the sign of the whole vector).
     minima : tuple
         Unlimited skid: the distinct local minima as dicts (cost, alpha, skid angle, currents).
+    warnings : tuple of str
+        Doubts about the input (e.g. a point outside the helmet's region).
     """
 
     STATUSES = _STATUS_MEANING
@@ -235,11 +253,20 @@ class SkidSolution(Result):
     sigma_ratio: float | None = None
     n_minima: int | None = None
     minima: tuple[dict[str, Any], ...] = field(default=())
+    warnings: tuple[str, ...] = ()
 
     @property
     def message(self) -> str:
         """The ``reason`` (the protocol's name for it)."""
         return self.reason
+
+    def summary(self) -> str:
+        """The currents and the verdict, a few lines."""
+        lines = [f"skid {self.mode}: status {self.status}; currents "
+                 f"{np.array2string(self.currents, precision=5)} A/N",
+                 f"alpha {self.alpha:.4g} T/N, skid angle {self.skid_angle_deg:.3f} deg",
+                 self.reason]
+        return "\n".join(lines + [f"warning: {w}" for w in self.warnings])
 
 
 @dataclass(frozen=True)
@@ -361,7 +388,10 @@ def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     a = a * rw
     c = c * rw
 
-    sv = np.linalg.svd(G, compute_uv=False)
+    # the rank decision also equilibrates the columns: scaling one coil's turns (its column of
+    # G) changes no physics, so it must change no verdict
+    cn = np.linalg.norm(G, axis=1, keepdims=True)
+    sv = np.linalg.svd(G / np.where(cn > 0, cn, 1.0), compute_uv=False)
     ratio = sv[:, -1] / sv[:, 0]
     rank = np.sum(sv > rank_rtol * sv[:, :1], axis=1)
     full = rank == 6
@@ -380,10 +410,22 @@ def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
         d = ~full
         cur[d], alpha[d], aopt[d], status[d] = _rank_deficient(
             G[d], a[d], c[d], rank[d], alpha_min, rank_rtol)
+    held = _held(B, cur, alpha, S) | ((alpha_min > 0) & (alpha >= alpha_min))
+    status = np.where((status != 2) & ~held.reshape(-1), 3, status)
     return NoSkidBatch(currents=cur.reshape(S + (n,)), alpha=alpha.reshape(S),
                        alpha_opt=aopt.reshape(S),
                        status=np.array(STATUSES)[status.reshape(S)],
                        rank=rank.reshape(S), sigma_ratio=ratio.reshape(S))
+
+
+def _held(B: np.ndarray, cur: np.ndarray, alpha: np.ndarray, S: tuple) -> np.ndarray:
+    """Whether each solution's field per newton holds the seed (:data:`HOLD_FRACTION`)."""
+    n = cur.shape[-1]
+    Bs = np.broadcast_to(B, S + (3, n)).reshape(-1, 3, n)
+    smax = np.linalg.norm(Bs, ord=2, axis=(1, 2))
+    with np.errstate(invalid="ignore"):
+        scale = smax * np.linalg.norm(cur, axis=1)
+        return ~(alpha < HOLD_FRACTION * scale) | ~np.isfinite(scale)
 
 
 def _min_norm_solve(G: np.ndarray, rhs: np.ndarray) -> np.ndarray:
@@ -459,10 +501,12 @@ def _rank_deficient(G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarra
         resid = np.linalg.norm(pa - al_15[:, None] * pc, axis=1)
     al_15 = np.where(zero, 0.0, al_15)
     fixed = ~uniform & ~only_a
-    good = fixed & (resid <= rtol * na) & ((al_15 > 0) | zero) & (al_15 >= alpha_min)
+    realizable = fixed & (resid <= rtol * na)
+    good = realizable & ((al_15 > 0) | zero) & (al_15 >= alpha_min)
     cur[uniform] = ia[uniform] - al_u[uniform, None] * ic[uniform]
     alpha[uniform], aopt[uniform], status[uniform] = al_u[uniform], ao_u[uniform], 1
-    alpha[fixed], aopt[fixed] = al_15[fixed], al_15[fixed]
+    # alpha means something only where eq 10.15 makes d[alpha] realizable
+    alpha[realizable], aopt[realizable] = al_15[realizable], al_15[realizable]
     cur[good] = ia[good] - al_15[good, None] * ic[good]
     status[good] = 1
     return cur, alpha, aopt, status
@@ -479,12 +523,19 @@ def _reason(status: str, alpha: float, rank: int, mode: str) -> str:
         return (f"G has rank {rank}; d[alpha] lies in its range for every alpha (a symmetry "
                 "singularity) and alpha = max(alpha_opt, alpha_min) = 0 T/N: the field at the "
                 "seed vanishes; the minimum-norm currents of eq 10.16 are used")
+    if status == STATUS_UNHELD:
+        return (f"the field at the seed is {alpha:.3g} T/N, below {HOLD_FRACTION:g} of the "
+                "field the same currents could make there: nothing holds the seed in the "
+                "assumed orientation (alpha = max(alpha_opt, alpha_min) with alpha_min = "
+                "0); give alpha_min > 0 (T/N) to hold it")
     if np.isnan(alpha):
-        return (f"G has rank {rank} and d[alpha] is outside its range for every alpha: "
-                "no properly aligned solution exists at this point and direction")
+        return (f"G has rank {rank} and d[alpha] is outside its range for every alpha (the "
+                "residual test of eq 10.15 fails): no properly aligned solution exists at "
+                "this point and direction")
     return (f"G has rank {rank}; the only alpha that makes d[alpha] realizable (eq 10.15) is "
-            f"{alpha:.4g} T/N, not positive: the only realizable alignment of b with f has the "
-            "wrong orientation, so no properly aligned solution exists")
+            f"{alpha:.4g} T/N, below alpha_min or not positive: the only realizable alignment "
+            "of b with f has the wrong orientation or too weak a field, so no properly "
+            "aligned solution exists")
 
 
 def _solution(mode: str, batch: NoSkidBatch, k: int, B: np.ndarray, f: np.ndarray,
@@ -519,46 +570,3 @@ def no_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     batch = no_skid_batch(B[None], D[None], gamma, f[None], alpha_min=alpha_min,
                           rank_rtol=rank_rtol)
     return _solution("none", batch, 0, np.asarray(B, float), f, f, (0.0, 0.0))
-
-
-# ----------------------------------------------------------------------------------------
-# no-skid solutions over a grid of rotated directions (Figures 10.3, 10.4)
-# ----------------------------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class SkidMap(Serializable):
-    """``i'i`` and the worst coil current over a grid of skid angles (Figures 10.3, 10.4)."""
-
-    eps1_deg: np.ndarray     # (m,)
-    eps2_deg: np.ndarray     # (m,)
-    norm: np.ndarray         # (m, m) 2-norm of currents, A/N (inf where no aligned solution)
-    worst: np.ndarray        # (m, m) max |i_k|, A/N
-    status: np.ndarray       # (m, m) status string (:data:`STATUSES`)
-    sigma_ratio: np.ndarray  # (m, m)
-    det: np.ndarray          # (m, m) det G (eq 10.9, SI rows): its zero set is the singular
-    #                          set (six coils; NaN for more, see :func:`g_det`)
-
-
-def skid_map(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, extent_deg: float,
-             n: int = 81, rotate: str = "field", alpha_min: float = 0.0,
-             rank_rtol: float = DEFAULT_RANK_RTOL) -> SkidMap:
-    """Current norm on a square grid of ``(eps1, eps2)`` in ``[-extent, extent]`` degrees.
-
-    ``rotate="field"``: force fixed, seed orientation rotated (eq 10.23; Figure 10.4).
-    ``rotate="force"``: the no-skid force direction itself rotated (Figure 10.3).
-    """
-    B, D = _check_BD(B, D)
-    f = unit_vectors(f_d, "force direction")
-    e = np.radians(np.linspace(-extent_deg, extent_deg, n))
-    E1, E2 = np.meshgrid(e, e, indexing="ij")
-    fh = skid_direction(f, E1, E2)
-    if rotate == "field":
-        r = no_skid_batch(B, D, gamma, f, fhat=fh, alpha_min=alpha_min, rank_rtol=rank_rtol)
-    elif rotate == "force":
-        r = no_skid_batch(B, D, gamma, fh, alpha_min=alpha_min, rank_rtol=rank_rtol)
-    else:
-        raise ConfigError(f"rotate must be 'field' or 'force', got {rotate!r}")
-    G = g_matrix(np.broadcast_to(B, (n, n) + B.shape), D, _check_gamma(gamma), fh)
-    # (the seed is held along -fh in both cases)
-    return SkidMap(np.degrees(e), np.degrees(e), np.sqrt(r.cost), r.worst, r.status,
-                   r.sigma_ratio, g_det(G))

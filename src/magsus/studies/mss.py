@@ -14,6 +14,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from magsus.inverse.skid_map import skid_map
 from magsus.reference.meeker1996 import TABLE_10_2_DIRECTIONS, TABLE_10_2_POINTS_CM
 
 REPORT_ORDER = 40
@@ -310,7 +311,7 @@ def _fig_10_3(system, figdir: Path):
 
     B, D = mw.dipole_matrices(system, TABLE_10_2_POINTS_CM / 100)
     F = TABLE_10_2_DIRECTIONS
-    m3 = st.skid_map(B[1], D[1], system.seed_moment, F[1], extent_deg=45.0, n=121,
+    m3 = skid_map(B[1], D[1], system.seed_moment, F[1], extent_deg=45.0, n=121,
                      rotate="force")
     return Figure(_skid_figure(
         m3, "No-skid current norm, force direction of example 1.2 rotated by (eps1, eps2)",
@@ -329,7 +330,7 @@ def _fig_10_4(system, data: dict, figdir: Path):
     B, D = mw.dipole_matrices(system, TABLE_10_2_POINTS_CM / 100)
     F = TABLE_10_2_DIRECTIONS
     lim21 = data["tables"]["10.4"][0]
-    m4 = st.skid_map(B[0], D[0], system.seed_moment, F[0], extent_deg=20.0, n=121,
+    m4 = skid_map(B[0], D[0], system.seed_moment, F[0], extent_deg=20.0, n=121,
                      rotate="field")
     return Figure(_skid_figure(
         m4, "Limited skid: current norm vs dipole orientation, example 2.1",

@@ -15,23 +15,32 @@ Points are in metres in the Python API except where a name ends in ``_cm`` (the 
 unit, kept for :func:`solve` and the maps that reproduce its tables and figures).
 """
 
-from magsus.systems.stereotaxis.schema import (
-    ALPHA_MIN_MAX,
-    COIL_ORDER,
-    CoilPair,
-    HelmetCoil,
-    MSSSystem,
-    Pairs,
-    Region,
-    SEED_MOMENT_RANGE,
-    Winding,
-    load_mss,
+from magsus.systems.stereotaxis.analysis import (
+    analyze,
 )
 from magsus.systems.stereotaxis.model import (
     check_point,
     dipole_matrices,
     parse_skid,
     solve,
+)
+from magsus.systems.stereotaxis.schema import (
+    ALPHA_MIN_MAX,
+    COIL_ORDER,
+    SEED_MOMENT_RANGE,
+    CoilPair,
+    HelmetCoil,
+    MSSSystem,
+    Pairs,
+    Region,
+    Winding,
+    load_mss,
+)
+from magsus.systems.stereotaxis.statistics import (
+    ILL_CONDITIONED_RATIO,
+    HelmetStats,
+    helmet_statistics,
+    random_cases,
 )
 from magsus.systems.stereotaxis.tables import (
     PUBLISHED,
@@ -46,15 +55,6 @@ from magsus.systems.stereotaxis.workspace import (
     direction_map,
     generic_directions,
     workspace_slice,
-)
-from magsus.systems.stereotaxis.statistics import (
-    HelmetStats,
-    ILL_CONDITIONED_RATIO,
-    helmet_statistics,
-    random_cases,
-)
-from magsus.systems.stereotaxis.analysis import (
-    analyze,
 )
 
 __all__ = [

@@ -5,6 +5,7 @@ no-skid, limited-skid and unlimited-skid solutions of :mod:`magsus.inverse.skid`
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -69,6 +70,28 @@ def check_point(system: MSSSystem, point_m: np.ndarray) -> None:
                               f"(inner coil faces at +-{half * 100:g} cm)")
 
 
+def point_warnings(system: MSSSystem, point_m: np.ndarray) -> tuple[str, ...]:
+    """Doubts about a point inside the helmet (m): outside the operating region declared in
+    the file, or so close to the centre that it looks like metres given as centimetres."""
+    r = system.region
+    lo = np.array([r.x[0], r.y[0], r.z[0]])
+    hi = np.array([r.x[1], r.y[1], r.z[1]])
+    box = ", ".join(f"{a} {100 * l:g} to {100 * h:g}" for a, l, h in zip("xyz", lo, hi))
+    out = []
+    cm = ", ".join(f"{100 * v:g}" for v in point_m)
+    if np.any(point_m < lo) or np.any(point_m > hi):
+        out.append(f"the point ({cm}) cm is outside the operating region of {system.name} "
+                   f"({box} cm)")
+    size = float(np.max(hi - lo))
+    reach = float(np.max(np.abs(point_m)))
+    if 0 < reach < 0.02 * size:
+        as_m = ", ".join(f"{1e4 * v:g}" for v in point_m)
+        out.append(f"the point ({cm}) cm lies within {100 * reach:.3g} cm of the centre of a "
+                   f"region {100 * size:g} cm across: points are in centimetres here; if you "
+                   f"meant metres, give ({as_m}) cm")
+    return tuple(out)
+
+
 def parse_skid(spec: str) -> tuple[str, float | None]:
     """``"none"``, ``"limited:20"`` (half-angle, degrees) or ``"unlimited"``."""
     s = str(spec).strip().lower()
@@ -93,11 +116,15 @@ def parse_skid(spec: str) -> tuple[str, float | None]:
 
 def solve(point_cm: Any, direction: Any, skid: str = "none",
           system: MSSSystem | None = None, n_starts: int = 200,
-          rank_rtol: float = st.DEFAULT_RANK_RTOL) -> st.SkidSolution:
+          rank_rtol: float = st.DEFAULT_RANK_RTOL, alpha_min: float | None = None,
+          cone: str = "true") -> st.SkidSolution:
     """Currents per newton for one seed position (cm, as in the text) and force direction.
 
-    ``skid`` is "none" (eqs 10.5-10.16), "limited:ANGLE" (eqs 10.17-10.24) or "unlimited"
-    (eqs 10.1-10.4).
+    ``skid`` is "none" (eqs 10.5-10.16), "limited:ANGLE" (eqs 10.17-10.24; ``cone`` "true"
+    limits the angle between seed and force, "disc" the eq 10.24 disc) or "unlimited"
+    (eqs 10.1-10.4). ``alpha_min`` (T/N, default the helmet's) is the smallest field per
+    newton that holds the seed. The result's ``warnings`` name a point outside the helmet's
+    operating region or one that looks like metres given as centimetres.
     """
     system = system or _builtin()
     p = np.asarray(point_cm, dtype=float).reshape(-1)
@@ -107,12 +134,18 @@ def solve(point_cm: Any, direction: Any, skid: str = "none",
     check_point(system, pm)
     f = st.unit_vectors(direction, "force direction")
     mode, ang = parse_skid(skid)
+    amin = system.alpha_min if alpha_min is None else float(alpha_min)
+    if not (np.isfinite(amin) and amin >= 0):
+        raise ConfigError(f"alpha_min must be a non-negative field per newton, T/N (got "
+                          f"{alpha_min})", param="alpha_min")
     B, D = dipole_matrices(system, pm)
     B, D = B[0], D[0]
     g = system.seed_moment
     if mode == "none":
-        return st.no_skid(B, D, g, f, alpha_min=system.alpha_min, rank_rtol=rank_rtol)
-    if mode == "limited":
-        return limited_skid(B, D, g, f, eps_max_deg=ang, alpha_min=system.alpha_min,
-                            rank_rtol=rank_rtol)
-    return unlimited_skid(B, D, g, f, n_starts=n_starts)
+        sol = st.no_skid(B, D, g, f, alpha_min=amin, rank_rtol=rank_rtol)
+    elif mode == "limited":
+        sol = limited_skid(B, D, g, f, eps_max_deg=ang, alpha_min=amin, rank_rtol=rank_rtol,
+                           cone=cone)
+    else:
+        sol = unlimited_skid(B, D, g, f, n_starts=n_starts)
+    return replace(sol, warnings=point_warnings(system, pm))

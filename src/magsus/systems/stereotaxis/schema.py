@@ -14,6 +14,7 @@ from pydantic import field_validator, model_validator
 
 from magsus.config import StrictModel, load_system
 from magsus.errors import ConfigError
+from magsus.inverse.skid import DEFAULT_ALPHA_MIN
 
 COIL_ORDER = ("-X", "+X", "-Y", "+Y", "-Z", "+Z")
 """Column order of Tables 10.3-10.5."""
@@ -203,7 +204,7 @@ class MSSSystem(StrictModel):
     name: str
     description: str = ""
     seed_moment: float
-    alpha_min: float = 0.0
+    alpha_min: float = DEFAULT_ALPHA_MIN
     default_skid_deg: float = 20.0
     region: Region
     pairs: Pairs | None = None

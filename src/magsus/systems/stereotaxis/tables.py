@@ -63,8 +63,9 @@ def tables(system: MSSSystem | None = None, skid_deg: float | None = None,
     g = system.seed_moment
     F = TABLE_10_2_DIRECTIONS
     ns = tuple(st.no_skid(B[k], D[k], g, F[k], alpha_min=system.alpha_min) for k in range(6))
+    # Table 10.4: the skid limit of the dissertation, the disc of eq 10.24
     ls = tuple(limited_skid(B[k], D[k], g, F[k], eps_max_deg=skid_deg,
-                            alpha_min=system.alpha_min) for k in range(6))
+                            alpha_min=system.alpha_min, cone="disc") for k in range(6))
     us = tuple(unlimited_skid(B[k], D[k], g, F[k], n_starts=n_starts) for k in range(6))
     return TableSet(ns, ls, us, skid_deg)
 

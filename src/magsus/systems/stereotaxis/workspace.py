@@ -47,13 +47,13 @@ class DirectionMap(Serializable):
 def _limited_grid_batch(B: np.ndarray, D: np.ndarray, g: float, F: np.ndarray,
                         skid_deg: float, step_deg: float, alpha_min: float
                         ) -> tuple[np.ndarray, np.ndarray]:
-    """Limited-skid minimum over a grid of the skid cone (no local refinement) for many
+    """Limited-skid minimum over a grid of the (true) skid cone (no local refinement) for many
     cases: returns (norm, worst) per case, A/N.  Used for maps; an upper bound on the
     refined optimum of :func:`magsus.inverse.limited_skid.limited_skid`."""
     m = int(np.ceil(skid_deg / step_deg))
     e = np.radians(np.arange(-m, m + 1) * step_deg)
     E1, E2 = np.meshgrid(e, e, indexing="ij")
-    ins = E1 ** 2 + E2 ** 2 <= np.radians(skid_deg) ** 2 * (1 + 1e-12)
+    ins = np.cos(E1) * np.cos(E2) >= np.cos(np.radians(skid_deg)) * (1 - 1e-15)  # true cone
     e1, e2 = E1[ins], E2[ins]
     K = len(F)
     norm = np.empty(K)
