@@ -96,14 +96,14 @@ def main() -> dict:
                    "relative": 100 * best[active] / ref, "published": PUBLISHED[active],
                    "ours": [], "plain": []}
             for seed in SEEDS:
-                def ours_fn(seed=seed):
+                def ours_fn(seed=seed, act=act, active=active):
                     o = F.SearchOptions(seed=seed)
                     st, org, (Ms, Vk, C, K) = F._start_pool(model, act, o, inherited_for(active))
                     pri = {"inherited": 0, "newton-screened": 1, "analytic": 2, "newton": 3}
                     order = sorted(range(len(st)), key=lambda i: pri[org[i]])  # stable
                     return [st[i] for i in order], C, Ms, Vk
 
-                def plain_fn(seed=seed):
+                def plain_fn(seed=seed, act=act):
                     # random seed -> Newton -> polish, generated lazily 4 at a time
                     Ms, Vk, C, K = FE._reduced(model, act)
                     rng = np.random.default_rng(seed)

@@ -23,10 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
+from magsus.inverse import skid as st
 from magsus.reference.meeker1996 import TABLE_10_2_POINTS_CM
 from magsus.systems import stereotaxis as mw
-from magsus.inverse import skid as st
-
 
 CPU = {}
 
@@ -73,7 +72,7 @@ def main() -> dict:
     t_stats = {}
     for sysm in (system, corners):
         t_stats[sysm.name], _ = best_of(
-            lambda: mw.helmet_statistics(sysm, samples=4000, unlimited_samples=400),
+            lambda sysm=sysm: mw.helmet_statistics(sysm, samples=4000, unlimited_samples=400),
             repeat=1, key=f"helmet_statistics_{sysm.name}")
 
     res = {

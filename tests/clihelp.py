@@ -6,11 +6,10 @@ from __future__ import annotations
 import re
 import warnings
 from importlib import resources
-
-from magsus.config import builtin_name
 from pathlib import Path
 
 from magsus.cli import main
+from magsus.config import builtin_name
 
 DATA = resources.files("magsus") / "data"
 

@@ -9,14 +9,18 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from magsus.actuators.circuit import (ReluctanceActuator, asymmetric_six_pole,
-                                      radial_bearing, symmetric_radial_bearing,
-                                      three_dof_actuator)
+from magsus.actuators.circuit import (
+    ReluctanceActuator,
+    asymmetric_six_pole,
+    radial_bearing,
+    symmetric_radial_bearing,
+    three_dof_actuator,
+)
 from magsus.actuators.quadratic import gram_schmidt_rows
-from magsus.reference import meeker1996 as pub
-from magsus.systems.radial_bearing.schema import load_actuator
 from magsus.constants import MU0
 from magsus.errors import ConfigError
+from magsus.reference import meeker1996 as pub
+from magsus.systems.radial_bearing.schema import load_actuator
 
 
 def test_eq_3_21_V_of_asymmetric_six_pole():

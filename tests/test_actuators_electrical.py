@@ -4,9 +4,13 @@ import numpy as np
 import pytest
 
 from magsus.actuators.circuit import asymmetric_six_pole, symmetric_radial_bearing
+from magsus.actuators.electrical import (
+    inductance_matrix,
+    minimum_bias_magnitude,
+    slew_rate_bound,
+    slew_rate_realizable,
+)
 from magsus.constants import MU0
-from magsus.actuators.electrical import (inductance_matrix, minimum_bias_magnitude, slew_rate_bound,
-                               slew_rate_realizable)
 from magsus.errors import ConfigError, InfeasibleError
 
 

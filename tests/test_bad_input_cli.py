@@ -13,8 +13,8 @@ from importlib import resources
 
 import pytest
 
-from clihelp import builtin_text, has as _words, run_bad, variant
-
+from clihelp import builtin_text, run_bad, variant
+from clihelp import has as _words
 from magsus.cli import main
 
 DATA = resources.files("magsus") / "data"

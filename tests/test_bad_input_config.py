@@ -15,12 +15,12 @@ from typing import Any
 
 import pytest
 
-from magsus.systems.radial_bearing.schema import ReluctanceActuatorModel
 from magsus.config import builtin_systems, validate, wrong_kind
 from magsus.errors import ConfigError
-from magsus.systems.stereotaxis import MSSSystem
-from magsus.systems.rotor.schema import RotorSystem
 from magsus.systems.planar_array.schema import LgmssSystem
+from magsus.systems.radial_bearing.schema import ReluctanceActuatorModel
+from magsus.systems.rotor.schema import RotorSystem
+from magsus.systems.stereotaxis import MSSSystem
 
 
 def model_of(name: str):

@@ -18,7 +18,6 @@ import pytest
 
 from clihelp import builtin_text, has, mutated, run_bad, written
 
-
 # ------------------------------------------------------------------ lgmss TOML
 LGMSS = [
     (r"^count = 5", "count = 5.0", "coils.count", "valid integer"),

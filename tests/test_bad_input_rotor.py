@@ -21,13 +21,17 @@ from hypothesis import strategies as st
 
 from clihelp import mutated, run
 from clihelp import run_bad as _run_bad
-
 from magsus import parallel
 from magsus.cli import build_parser
 from magsus.commands import rotor as cmd
 from magsus.errors import ConfigError
-from magsus.systems.rotor.schema import (DIRECTION_SCALE, MAX_HARMONICS, MAX_POLE, load_rotor_system,
-                                 normalised_direction)
+from magsus.systems.rotor.schema import (
+    DIRECTION_SCALE,
+    MAX_HARMONICS,
+    MAX_POLE,
+    load_rotor_system,
+    normalised_direction,
+)
 
 DATA = resources.files("magsus") / "data"
 

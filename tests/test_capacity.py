@@ -8,9 +8,15 @@ from hypothesis import strategies as st
 
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.bias import bias_residual
-from magsus.inverse.capacity import (flux_coefficients, load_capacity,
-                                     load_capacity_vs_direction, normalize_bias,
-                                     optimal_bias_ratio, peak_flux, rule_search)
+from magsus.inverse.capacity import (
+    flux_coefficients,
+    load_capacity,
+    load_capacity_vs_direction,
+    normalize_bias,
+    optimal_bias_ratio,
+    peak_flux,
+    rule_search,
+)
 from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing import sym8_model
 

@@ -139,7 +139,7 @@ def test_rank_deficient_routes_against_least_squares(mss, corners):
         scale = np.r_[np.full(3, 1 / np.linalg.norm(G[:3])), np.full(3, 1 / np.linalg.norm(G[3:]))]
         Gs = G * scale[:, None]
 
-        def resid(alpha):
+        def resid(alpha, f=f, scale=scale, Gs=Gs):
             d = np.r_[f, -alpha * f] * scale
             i = np.linalg.lstsq(Gs, d, rcond=None)[0]
             return np.linalg.norm(Gs @ i - d) / np.linalg.norm(d)

@@ -17,18 +17,18 @@ Accuracy statements tested here (relative to the largest entry of each tensor):
 
 import math
 
+import magpylib as magpy
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-import magpylib as magpy
 from magpylib.func import circle_field
 
 from magsus import fields as F
-from magsus.fields import axial as F_axial
-from magsus.fields import base as F_base
 from magsus.constants import MU0
 from magsus.errors import ConfigError
+from magsus.fields import axial as F_axial
+from magsus.fields import base as F_base
 from magsus.geometry import Coil, planar_array
 
 

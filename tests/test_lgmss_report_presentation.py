@@ -6,9 +6,9 @@ shown as 0, and modes followed along the yaw sweep by continuity (NASA TP-3229, 
 import numpy as np
 import pytest
 
-from magsus.systems import planar_array as su
 from magsus.studies import lgmss
 from magsus.studies.lgmss import coefficients
+from magsus.systems import planar_array as su
 
 PSI = np.radians(np.arange(0.0, 360.0, 5.0))
 

@@ -113,7 +113,7 @@ def test_rotation_of_coil1_reproduces_every_coil(n):
 
 def test_byy_of_coil1_is_axisymmetric_value():
     # B_yy = B_rho/rho = -B_x/R for an axisymmetric coil: the tables agree to ~1 %
-    for n, name in SYSTEMS.items():
+    for _n, name in SYSTEMS.items():
         s, t = _table(name)
         assert t["Byy"][0] == pytest.approx(-t["Bx"][0] / s.coils.location_radius, rel=0.015)
 

@@ -6,10 +6,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from magsus.actuators.circuit import symmetric_radial_bearing
+from magsus.actuators.stator import stator_flux_map
 from magsus.errors import ConfigError
 from magsus.inverse.direct import one_dof_exact, trace_rays
 from magsus.inverse.lookup import build_table, table_error
-from magsus.actuators.stator import stator_flux_map
 
 ACT = symmetric_radial_bearing(8)
 M8 = ACT.M()
@@ -40,7 +40,7 @@ def test_grid_nodes_exact(table):
     th = table.angles[0][[0, 17, 359]]
     d = np.stack([np.cos(th), np.sin(th)], axis=1)
     p = trace_rays(M8, IO, d, table.s)
-    for r, j in enumerate((0, 17, 359)):
+    for r, _j in enumerate((0, 17, 359)):
         got = table(table.s[::10, None] * d[r])
         assert np.abs(got - p.currents[r, ::10]).max() < 1e-9
 

@@ -15,8 +15,10 @@ from magsus.actuators.circuit import radial_bearing
 from magsus.constants import MU0
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.systems.radial_bearing.model import RadialBearing
-from magsus.systems.radial_bearing.operating_point import (bias_linearization_columns,
-                                                           operating_point)
+from magsus.systems.radial_bearing.operating_point import (
+    bias_linearization_columns,
+    operating_point,
+)
 
 ALPHA = 0.392699081698724           # 22.5 deg, ROSS's default alpha
 G0, AG, NW, I0 = 1e-3, 1e-4, 200, 1.0

@@ -38,7 +38,7 @@ def test_extreme_numbers_are_refused_with_key_and_unit(kind, bad, tmp_path):
         pattern = re.compile(rf"(?m)({header})^{key} = [^\n#]*", re.M)
         if not pattern.search(base):
             continue
-        text = pattern.sub(lambda m: f"{m.group(1)}{key} = {bad!r}", base, count=1)
+        text = pattern.sub(lambda m, key=key: f"{m.group(1)}{key} = {bad!r}", base, count=1)
         f = tmp_path / f"{key}.toml"
         f.write_text(text)
         with pytest.raises(ConfigError) as exc:

@@ -5,8 +5,12 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from magsus.actuators.quadratic import (QuadraticActuator, failed_coil_matrix,
-                                        gram_schmidt_rows, series_matrix)
+from magsus.actuators.quadratic import (
+    QuadraticActuator,
+    failed_coil_matrix,
+    gram_schmidt_rows,
+    series_matrix,
+)
 from magsus.errors import ConfigError
 
 

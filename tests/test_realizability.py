@@ -6,9 +6,15 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from magsus.actuators.circuit import symmetric_radial_bearing
-from magsus.inverse.realizability import (assess, bias_vector_test, diagonal_test,
-                                          isotropic_dimension_test, max_isotropic_dimension,
-                                          newton_bias_vector, pencil_test)
+from magsus.inverse.realizability import (
+    assess,
+    bias_vector_test,
+    diagonal_test,
+    isotropic_dimension_test,
+    max_isotropic_dimension,
+    newton_bias_vector,
+    pencil_test,
+)
 
 # section 5.2.1: the pencil M1 + s M2 is singular for every s
 M1_521 = np.array([[0, 1, 0], [1, 0, 0], [0, 0, 0.0]])

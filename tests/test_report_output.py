@@ -17,8 +17,15 @@ import pytest
 
 from magsus.errors import ConfigError
 from magsus.report import output
-from magsus.report.output import (MANIFEST, check_destination, clean_leftovers, install,
-                                  new_build_folder, user_files, write_manifest)
+from magsus.report.output import (
+    MANIFEST,
+    check_destination,
+    clean_leftovers,
+    install,
+    new_build_folder,
+    user_files,
+    write_manifest,
+)
 
 
 def _report(folder: Path, tag: str) -> None:

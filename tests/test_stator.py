@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from magsus.errors import ConfigError
 from magsus.actuators.stator import section_flux_matrix, stator_flux_map
+from magsus.errors import ConfigError
 
 
 def _V(n):

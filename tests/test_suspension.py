@@ -13,9 +13,15 @@ import math
 import numpy as np
 import pytest
 
-from magsus.reference.tp3229 import (BX_NULL_CURRENTS, EIGENVECTOR_UNREADABLE, EQ_52_BXZ,
-                                     EQUILIBRIUM_CURRENTS, MODE_TABLE_CASE, MODES,
-                                     UNCONTROLLED)
+from magsus.reference.tp3229 import (
+    BX_NULL_CURRENTS,
+    EIGENVECTOR_UNREADABLE,
+    EQ_52_BXZ,
+    EQUILIBRIUM_CURRENTS,
+    MODE_TABLE_CASE,
+    MODES,
+    UNCONTROLLED,
+)
 from magsus.systems import planar_array as su
 from magsus.systems.planar_array.schema import load_lgmss
 

@@ -12,7 +12,7 @@
 """
 
 import math
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 import pytest
@@ -26,7 +26,7 @@ from magsus.systems.planar_array.schema import CoilsConfig, CoreConfig, LgmssSys
 BXZ = EQ_52_BXZ          # the printed 0.096 T/m, the default B_xz of the planar-array functions
 
 
-@lru_cache(maxsize=None)
+@cache
 def _coeffs(n: int, fields: str):
     s = load_lgmss(f"lgmss-{n}coil")
     return su.coefficients(s, fields), su.CoreParameters.from_system(s)

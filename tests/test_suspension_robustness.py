@@ -15,7 +15,7 @@ Regression tests of three bugs found by property testing:
 
 import json
 import math
-from functools import lru_cache
+from functools import cache, lru_cache
 from importlib import resources
 
 import numpy as np
@@ -23,22 +23,22 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from magsus.reference.tp3229 import TABLE_A1_CORE
-from magsus.systems import planar_array as su
 from magsus.cli import main
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.reference.tp3229 import TABLE_A1_CORE
+from magsus.systems import planar_array as su
 from magsus.systems.planar_array.schema import LgmssSystem, load_lgmss
 
 G = su.G_TP3229        # 9.81 m/s^2, as TP-3229
 seeds = st.integers(0, 2**31 - 1)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _system(n: int) -> LgmssSystem:
     return load_lgmss(f"lgmss-{n}coil")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _coeffs(n: int, fields: str):
     return su.coefficients(_system(n), fields)
 

@@ -20,8 +20,8 @@ current making each coil's dipole point DOWN (-z), i.e. ``axis = (0, 0, -1)``.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
-from typing import Iterable, Iterator
 
 import numpy as np
 
@@ -116,7 +116,7 @@ class Coil(Serializable):
     @classmethod
     def from_current_density(cls, inner_radius: float, outer_radius: float, height: float,
                              current_density: float, position=(0.0, 0.0, 0.0),
-                             axis=(0.0, 0.0, 1.0)) -> "Coil":
+                             axis=(0.0, 0.0, 1.0)) -> Coil:
         """Coil whose maximum ampere-turns follow from a winding current density.
 
         ``ampere_turns_max = J * (outer_radius - inner_radius) * height`` with J in A/m^2

@@ -35,10 +35,9 @@ from typing import Any
 
 import numpy as np
 
-from magsus.errors import ConfigError
 from magsus.actuators.quadratic import QuadraticActuator, _readonly, symmetrize
+from magsus.errors import ConfigError
 from magsus.results import Serializable
-
 
 # --------------------------------------------------------------------------------------
 # vectorized formulas (the one implementation used by DipoleActuator and the stereotaxis

@@ -8,7 +8,7 @@ and their ranges are in :mod:`magsus.fields`.
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 

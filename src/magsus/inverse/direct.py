@@ -131,7 +131,7 @@ def _newton(M, i_o, Q, x, f, n, tol, max_iter):
     Returns (x, residual_norm, iterations_used, converged_mask)."""
     it_used = np.zeros(x.shape[0], dtype=int)
     res = np.abs(kkt_residual(M, i_o, Q, x[:, :n], x[:, n:], f)).max(axis=1)
-    for it in range(max_iter):
+    for _it in range(max_iter):
         todo = res > tol
         if not todo.any():
             break

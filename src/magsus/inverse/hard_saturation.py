@@ -188,7 +188,8 @@ def _event_active_set(M, Q, Call, act, x, d, n, k, b_sat, ev_tol, max_enum=10):
     return rows, assemble(rows), added, dropped, consistent
 
 
-def trace_hard(M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
+def trace_hard(  # noqa: C901 - one predictor-corrector loop with active-set events
+M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
                h0: float = 0.02, h_max: float = 0.05, h_min: float = 1e-9,
                tol: float = 1e-12, max_events: int = 200) -> HardPath:
     """Direct-optimal currents with hard flux limits, active-set continuation (section 9.4).

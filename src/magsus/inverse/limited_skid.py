@@ -32,7 +32,6 @@ from magsus.inverse.skid import (
     unit_vectors,
 )
 
-
 CONES = ("true", "disc")
 """Shapes of the skid limit: "true", the cone ``arccos(cos eps1 cos eps2) <= eps_max`` (the
 angle between the seed and the force, the one reported); "disc", eq 10.24's

@@ -5,8 +5,8 @@ Studies are discovered in :mod:`magsus.studies`: every module there that defines
 (an int, default 100) in the module orders the sections.
 """
 
-from magsus.report.model import Comparison, Figure, Section, Table, tally
 from magsus.report.build import build_report, discover_studies
+from magsus.report.model import Comparison, Figure, Section, Table, tally
 
 __all__ = ["Comparison", "Figure", "Section", "Table", "build_report", "discover_studies",
            "tally"]

@@ -11,7 +11,6 @@ from collections.abc import Callable
 from pathlib import Path
 from types import ModuleType
 
-
 from magsus import __version__
 from magsus.report.html import render_html
 from magsus.report.model import Section

@@ -9,8 +9,9 @@ with the singular set of the no-skid problem marked.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -305,7 +306,6 @@ def _helmet_figure(stats, path: Path):
 
 def _fig_10_3(system, figdir: Path):
     """Figure 10.3 style: no-skid current norm around the force direction of example 1.2."""
-    from magsus.inverse import skid as st
     from magsus.report import Figure
     from magsus.systems import stereotaxis as mw
 
@@ -323,7 +323,6 @@ def _fig_10_3(system, figdir: Path):
 
 def _fig_10_4(system, data: dict, figdir: Path):
     """Figure 10.4 style: limited-skid current norm over the seed orientation, example 2.1."""
-    from magsus.inverse import skid as st
     from magsus.report import Figure
     from magsus.systems import stereotaxis as mw
 

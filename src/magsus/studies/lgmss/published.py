@@ -4,7 +4,7 @@ built-in arrays they are set beside (cached: every part of the section reads the
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache, lru_cache
 
 import numpy as np
 
@@ -73,7 +73,7 @@ REPAIR_NOTES = (
 )
 
 
-@lru_cache(maxsize=None)
+@cache
 def run_configuration(n: int, fields: str) -> su.SuspensionAnalysis:
     """The full analysis of the n-coil built-in system with the given coefficients."""
     return su.analyze(load_lgmss(CONFIGS[n]), fields)

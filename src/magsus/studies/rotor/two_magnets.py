@@ -251,7 +251,7 @@ def fig6_loci(t: TwoMagnets, figdir):
                        f"{n_off} of {ev2.size} plotted eigenvalues (the fast current "
                        f"pole, down to {ev2.real.min():.0f} 1/s) lie left of the "
                        "window; none lie right of it.",
-                       inset=((h2.frequency if h2 is not None else None)))
+                       inset=(h2.frequency if h2 is not None else None))
 
 
 def limit_cycle(t: TwoMagnets):

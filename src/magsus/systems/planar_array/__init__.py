@@ -22,30 +22,20 @@ fields are in T, T/m, T/m^2. State vector (eq 30): ``[Omega_y, Omega_z, theta_y,
 V_x, V_y, V_z, x, y, z]`` (rad/s, rad, m/s, m).
 """
 
-from magsus.systems.planar_array.schema import (
-    CoilsConfig,
-    CoreConfig,
-    FIELD_NAMES,
-    LgmssSystem,
-    MAX_COILS,
-    MIN_COILS,
-    PublishedConfig,
-    load_lgmss,
+from magsus.systems.planar_array.analysis import (
+    SuspensionAnalysis,
+    analyze,
+    coil_limit_verdict,
 )
-from magsus.systems.planar_array.core import (
-    BXZ_EQUILIBRIUM,
-    CoreParameters,
-    EquilibriumBxz,
-    G_TP3229,
-    PAPER_CORE_RTOL,
-    TABLE_A1_CORE,
-    resolve_bxz,
+from magsus.systems.planar_array.bx_null import (
+    BxNull,
+    bx_null,
 )
 from magsus.systems.planar_array.coefficients import (
-    CoilCoefficients,
     GEOMETRY_RTOL,
     PRINTED_HALF_UNIT,
     TABLE_GEOMETRY_TOL,
+    CoilCoefficients,
     coefficients,
     coil_array,
     complete_tensor,
@@ -55,12 +45,21 @@ from magsus.systems.planar_array.coefficients import (
     rotation_z,
     table_geometry_check,
 )
+from magsus.systems.planar_array.core import (
+    BXZ_EQUILIBRIUM,
+    G_TP3229,
+    PAPER_CORE_RTOL,
+    TABLE_A1_CORE,
+    CoreParameters,
+    EquilibriumBxz,
+    resolve_bxz,
+)
 from magsus.systems.planar_array.equilibrium import (
     CONTROLLED,
-    Equilibrium,
     ILL_CONDITIONED,
-    InfNormSolution,
     LP_RTOL,
+    Equilibrium,
+    InfNormSolution,
     body_frame,
     control_matrix,
     equilibrium,
@@ -85,14 +84,15 @@ from magsus.systems.planar_array.modes import (
     normalize_vector,
     plus_modes,
 )
-from magsus.systems.planar_array.bx_null import (
-    BxNull,
-    bx_null,
-)
-from magsus.systems.planar_array.analysis import (
-    SuspensionAnalysis,
-    analyze,
-    coil_limit_verdict,
+from magsus.systems.planar_array.schema import (
+    FIELD_NAMES,
+    MAX_COILS,
+    MIN_COILS,
+    CoilsConfig,
+    CoreConfig,
+    LgmssSystem,
+    PublishedConfig,
+    load_lgmss,
 )
 from magsus.systems.planar_array.yaw import (
     TrackedYawModes,

@@ -59,7 +59,7 @@ class CoreParameters(Serializable):
     _json_extra = ("moment",)
 
     @classmethod
-    def from_system(cls, system: LgmssSystem) -> "CoreParameters":
+    def from_system(cls, system: LgmssSystem) -> CoreParameters:
         c = system.core
         return cls(c.mass, c.inertia, c.volume, c.magnetization, c.height,
                    getattr(c, "bxz_equilibrium", None))
@@ -80,7 +80,7 @@ class CoreParameters(Serializable):
         ref = a1["mass"] / (a1["volume"] * a1["magnetization"])
         return abs(self.mass / self.moment / ref - 1.0) <= PAPER_CORE_RTOL
 
-    def equilibrium_bxz(self, g: float = G_TP3229) -> "EquilibriumBxz":
+    def equilibrium_bxz(self, g: float = G_TP3229) -> EquilibriumBxz:
         """The B_xz the equilibrium currents must produce (eqs 51-52), and why.
 
         In order: ``bxz_equilibrium`` given in the system file (``core.bxz_equilibrium``);
@@ -130,7 +130,7 @@ class EquilibriumBxz(Serializable):
     weight_fraction: float
 
     @classmethod
-    def make(cls, value: float, origin: str, reason: str, eq52: float) -> "EquilibriumBxz":
+    def make(cls, value: float, origin: str, reason: str, eq52: float) -> EquilibriumBxz:
         value = float(value)
         return cls(value, origin, reason, float(eq52), value / float(eq52))
 

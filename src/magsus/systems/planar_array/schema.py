@@ -87,7 +87,7 @@ class CoreConfig(StrictModel):
         return v
 
     @model_validator(mode="after")
-    def _above(self) -> "CoreConfig":
+    def _above(self) -> CoreConfig:
         if self.height <= 0.5 * self.diameter:
             raise ValueError(f"height = {self.height:g} m puts the core (diameter "
                              f"{self.diameter:g} m, axis horizontal) into the coils: the core "
@@ -178,7 +178,7 @@ class CoilsConfig(StrictModel):
         return v
 
     @model_validator(mode="after")
-    def _apart(self) -> "CoilsConfig":
+    def _apart(self) -> CoilsConfig:
         """Side-by-side windings in one plane must not overlap: neighbouring coil axes at
         least two outer radii apart (the TP-3229 arrays keep 6.5-7.5 % clearance)."""
         th = self.angles_rad()
@@ -279,7 +279,7 @@ class LgmssSystem(StrictModel):
         return to_magpylib(list(coil_array(self)), [c * turns for c in cur], loops=loops)
 
     @model_validator(mode="after")
-    def _name(self) -> "LgmssSystem":
+    def _name(self) -> LgmssSystem:
         if not self.name:
             raise ValueError("name must not be empty")
         return self

@@ -12,28 +12,29 @@ module          what it holds
 ==============  ===============================================================================
 """
 
-from magsus.systems.radial_bearing.schema import (
-    MAX_ANGLE_DEG,
-    MAX_GAP_GRADIENT,
-    MAX_POLES,
-    MIN_POLE_SEPARATION_DEG,
-    PoleModel,
-    ReluctanceActuatorModel,
-    load_actuator,
-)
-from magsus.systems.radial_bearing.model import (
-    BIAS_SCHEMES,
-    RadialBearing,
-    load_bearing,
-    sym8_model,
-)
 from magsus.systems.radial_bearing.analysis import (
-    BearingAnalysis,
     UNIT_SCALE,
     W_RESIDUAL_TOL,
+    BearingAnalysis,
     analyze_bearing,
     check_failed_coils,
     judge_W,
+)
+from magsus.systems.radial_bearing.direct import (
+    POWER_FLUX_COLUMNS,
+    PRINTED_SATURATION_FORCE,
+    DirectAnalysis,
+    bearing_setup,
+    bias_law_currents,
+    direct_analysis,
+    directions_with_poles,
+    limit_label,
+    load_capacity_vs_bias,
+    max_force_hard,
+    peak_flux_at_unit_force,
+    power_and_flux,
+    power_flux_rows,
+    sector_symmetry,
 )
 from magsus.systems.radial_bearing.faults import (
     IRON_WIDTH_RANGE,
@@ -47,21 +48,20 @@ from magsus.systems.radial_bearing.faults import (
     fault_table,
     search_options,
 )
-from magsus.systems.radial_bearing.direct import (
-    DirectAnalysis,
-    POWER_FLUX_COLUMNS,
-    PRINTED_SATURATION_FORCE,
-    bearing_setup,
-    bias_law_currents,
-    direct_analysis,
-    directions_with_poles,
-    limit_label,
-    load_capacity_vs_bias,
-    max_force_hard,
-    peak_flux_at_unit_force,
-    power_and_flux,
-    power_flux_rows,
-    sector_symmetry,
+from magsus.systems.radial_bearing.model import (
+    BIAS_SCHEMES,
+    RadialBearing,
+    load_bearing,
+    sym8_model,
+)
+from magsus.systems.radial_bearing.schema import (
+    MAX_ANGLE_DEG,
+    MAX_GAP_GRADIENT,
+    MAX_POLES,
+    MIN_POLE_SEPARATION_DEG,
+    PoleModel,
+    ReluctanceActuatorModel,
+    load_actuator,
 )
 
 __all__ = [

@@ -45,7 +45,7 @@ class Winding(StrictModel):
         return v
 
     @model_validator(mode="after")
-    def _diameters(self) -> "Winding":
+    def _diameters(self) -> Winding:
         if self.inner_diameter >= self.outer_diameter:
             raise ValueError(f"inner_diameter ({self.inner_diameter} m) must be smaller than "
                              f"outer_diameter ({self.outer_diameter} m)")
@@ -96,7 +96,7 @@ def _windings_intersect(pa: CoilPair, pb: CoilPair, n: int = 25) -> bool:
     return bool(np.any(hi >= lo))
 
 
-def _winding_points(c: "HelmetCoil", nr: int = 6, nz: int = 6, nphi: int = 96
+def _winding_points(c: HelmetCoil, nr: int = 6, nz: int = 6, nphi: int = 96
                     ) -> np.ndarray:
     """Points filling the winding of a helmet coil (its cross-section on an nr x nz grid,
     swept over nphi angles), m, shape (nr nz nphi, 3)."""
@@ -113,7 +113,7 @@ def _winding_points(c: "HelmetCoil", nr: int = 6, nz: int = 6, nphi: int = 96
     return pts
 
 
-def _inside_winding(c: "HelmetCoil", pts: np.ndarray) -> np.ndarray:
+def _inside_winding(c: HelmetCoil, pts: np.ndarray) -> np.ndarray:
     d = pts - np.asarray(c.centre)
     z = d @ np.asarray(c.axis, float)
     rho = np.linalg.norm(d - z[:, None] * np.asarray(c.axis, float)[None], axis=1)
@@ -121,7 +121,7 @@ def _inside_winding(c: "HelmetCoil", pts: np.ndarray) -> np.ndarray:
             & (rho <= 0.5 * c.outer_diameter))
 
 
-def _coils_overlap(a: "HelmetCoil", b: "HelmetCoil") -> bool:
+def _coils_overlap(a: HelmetCoil, b: HelmetCoil) -> bool:
     """Do two helmet windings share space?  Points filling each winding (the cross-section
     on a 6 x 6 grid, 96 angles) are tested against the other winding, so overlaps thinner
     than about a sixth of the winding's build or thickness can pass.  Windings whose bounding
@@ -235,7 +235,7 @@ class MSSSystem(StrictModel):
         return v
 
     @model_validator(mode="after")
-    def _inside(self) -> "MSSSystem":
+    def _inside(self) -> MSSSystem:
         if (self.pairs is None) == (self.coil is None):
             raise ValueError("give the coils either as [pairs] (x, y, z: the six-coil form of "
                              "Table 10.1) or as a list of [[coil]] tables, not "
