@@ -28,21 +28,71 @@ COMMANDS = {
     "bearing-sym4": ["bearing", "--system", "bearing-sym4"],
     "bearing-3dof": ["bearing", "--system", "bearing-3dof"],
     "bearing-faults": ["bearing", "--system", "sym8", "--faults", "--max-failed", "3"],
-    "bearing-direct": ["bearing", "--system", "sym8", "--direct-optimal", "--bias", "0.25",
-                       "--saturation", "hard"],
-    "mss-point": ["mss", "--point", "2.88", "2.09", "-2.89", "--direction", "0.736", "-0.624",
-                  "0.259", "--skid", "limited:20"],
+    "bearing-direct": [
+        "bearing",
+        "--system",
+        "sym8",
+        "--direct-optimal",
+        "--bias",
+        "0.25",
+        "--saturation",
+        "hard",
+    ],
+    "mss-point": [
+        "mss",
+        "--point",
+        "2.88",
+        "2.09",
+        "-2.89",
+        "--direction",
+        "0.736",
+        "-0.624",
+        "0.259",
+        "--skid",
+        "limited:20",
+    ],
     "mss-table": ["mss", "--table"],
-    "mss-corners": ["mss", "--system", "mss-corners", "--point", "5", "5", "0", "--direction",
-                    "0.707", "0.707", "0"],
+    "mss-corners": [
+        "mss",
+        "--system",
+        "mss-corners",
+        "--point",
+        "5",
+        "5",
+        "0",
+        "--direction",
+        "0.707",
+        "0.707",
+        "0",
+    ],
     "rotor-single": ["rotor", "--system", "single-magnet"],
     "rotor-sweep": ["rotor", "--system", "two-magnet", "--sweep", "0:50000"],
     "rotor-published": ["rotor", "--system", "two-magnet", "--gains", "published"],
-    "rotor-four": ["rotor", "--system", "four-magnet", "--speed", "2500", "--simulate", "0.2",
-                   "--basin", "20"],
+    "rotor-four": [
+        "rotor",
+        "--system",
+        "four-magnet",
+        "--speed",
+        "2500",
+        "--simulate",
+        "0.2",
+        "--basin",
+        "20",
+    ],
 }
-IGNORED_KEYS = {"elapsed_s", "seconds", "time_s", "wall_s", "generated", "timings", "file",
-                "path", "out", "duration_s", "runtime_s"}
+IGNORED_KEYS = {
+    "elapsed_s",
+    "seconds",
+    "time_s",
+    "wall_s",
+    "generated",
+    "timings",
+    "file",
+    "path",
+    "out",
+    "duration_s",
+    "runtime_s",
+}
 
 
 def save(folder: pathlib.Path, only: list[str] | None = None) -> None:
@@ -51,15 +101,17 @@ def save(folder: pathlib.Path, only: list[str] | None = None) -> None:
     for name, args in COMMANDS.items():
         if only is not None and name not in only:
             continue
-        out = subprocess.run(["magsus", *args, "--json"], capture_output=True, text=True,
-                             env=env, check=True)
+        out = subprocess.run(
+            ["magsus", *args, "--json"], capture_output=True, text=True, env=env, check=True
+        )
         (folder / f"{name}.json").write_text(out.stdout)
         print(f"saved {name}", flush=True)
     if only is not None and "report" not in only:
         return
     report = folder / "report"
-    subprocess.run(["magsus", "report", "--out", str(report)], env=env, check=True,
-                   capture_output=True)
+    subprocess.run(
+        ["magsus", "report", "--out", str(report)], env=env, check=True, capture_output=True
+    )
     (folder / "report.json").write_text((report / "results.json").read_text())
     print("saved report", flush=True)
 
@@ -86,8 +138,10 @@ def _walk(a, b, where, out, rtol, atol):
             return
         for i, (x, y) in enumerate(zip(a, b)):
             _walk(x, y, f"{where}[{i}]", out, rtol, atol)
-    elif isinstance(a, (int, float)) and isinstance(b, (int, float)) and not (
-        isinstance(a, bool) or isinstance(b, bool)
+    elif (
+        isinstance(a, (int, float))
+        and isinstance(b, (int, float))
+        and not (isinstance(a, bool) or isinstance(b, bool))
     ):
         if math.isnan(a) and math.isnan(b):
             return
@@ -97,8 +151,9 @@ def _walk(a, b, where, out, rtol, atol):
         out.append(f"{where}: {a!r} -> {b!r}"[:300])
 
 
-def compare(old: pathlib.Path, new: pathlib.Path, rtol: float, atol: float,
-            only_common: bool = False) -> int:
+def compare(
+    old: pathlib.Path, new: pathlib.Path, rtol: float, atol: float, only_common: bool = False
+) -> int:
     diffs: list[str] = []
     names = sorted(p.name for p in old.glob("*.json") if (new / p.name).exists() or not only_common)
     numbers = 0
@@ -113,9 +168,11 @@ def compare(old: pathlib.Path, new: pathlib.Path, rtol: float, atol: float,
     for d in diffs:
         print(d)
     kinds = sorted({a.split("/")[-1] for a in added})
-    print(f"{len(names)} snapshots, {numbers} numbers compared, {len(diffs)} differences; "
-          f"{len(added)} keys only in the new snapshot ({', '.join(kinds[:12])}"
-          f"{' ...' if len(kinds) > 12 else ''})")
+    print(
+        f"{len(names)} snapshots, {numbers} numbers compared, {len(diffs)} differences; "
+        f"{len(added)} keys only in the new snapshot ({', '.join(kinds[:12])}"
+        f"{' ...' if len(kinds) > 12 else ''})"
+    )
     return 1 if diffs else 0
 
 
@@ -132,15 +189,19 @@ def main() -> int:
     sub = p.add_subparsers(dest="verb", required=True)
     s = sub.add_parser("save")
     s.add_argument("folder", type=pathlib.Path)
-    s.add_argument("--only", help="comma-separated snapshot names (default: all, and the "
-                   f"report): {', '.join(COMMANDS)}, report")
+    s.add_argument(
+        "--only",
+        help="comma-separated snapshot names (default: all, and the "
+        f"report): {', '.join(COMMANDS)}, report",
+    )
     c = sub.add_parser("compare")
     c.add_argument("old", type=pathlib.Path)
     c.add_argument("new", type=pathlib.Path)
     c.add_argument("--rtol", type=float, default=1e-9)
     c.add_argument("--atol", type=float, default=1e-12)
-    c.add_argument("--common", action="store_true",
-                   help="compare only the snapshots both folders hold")
+    c.add_argument(
+        "--common", action="store_true", help="compare only the snapshots both folders hold"
+    )
     a = p.parse_args()
     if a.verb == "save":
         save(a.folder, a.only.split(",") if a.only else None)

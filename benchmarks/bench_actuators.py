@@ -40,9 +40,14 @@ def bench_sixteen_pole(repeat: int = 200) -> dict:
 
     build(0)
     ts = time_calls(build, repeat)
-    return {"name": "16-pole M_j and dM_j/dx_q (build + both)", "repeat": repeat,
-            "median_ms": 1e3 * statistics.median(ts), "min_ms": 1e3 * min(ts),
-            "target_ms": 5.0, "meets_target": statistics.median(ts) < 5e-3}
+    return {
+        "name": "16-pole M_j and dM_j/dx_q (build + both)",
+        "repeat": repeat,
+        "median_ms": 1e3 * statistics.median(ts),
+        "min_ms": 1e3 * min(ts),
+        "target_ms": 5.0,
+        "meets_target": statistics.median(ts) < 5e-3,
+    }
 
 
 def bench_newton_W(repeat: int = 100) -> dict:
@@ -58,17 +63,24 @@ def bench_newton_W(repeat: int = 100) -> dict:
     run(0)
     conv.clear()
     ts = time_calls(run, repeat)
-    return {"name": "asymmetric 6-pole W by min-norm Newton, random start",
-            "repeat": repeat, "median_ms": 1e3 * statistics.median(ts),
-            "p90_ms": 1e3 * float(np.percentile(ts, 90)),
-            "converged_fraction": float(np.mean(conv)), "target_ms": 50.0,
-            "meets_target": statistics.median(ts) < 50e-3}
+    return {
+        "name": "asymmetric 6-pole W by min-norm Newton, random start",
+        "repeat": repeat,
+        "median_ms": 1e3 * statistics.median(ts),
+        "p90_ms": 1e3 * float(np.percentile(ts, 90)),
+        "converged_fraction": float(np.mean(conv)),
+        "target_ms": 50.0,
+        "meets_target": statistics.median(ts) < 50e-3,
+    }
 
 
 def main() -> dict:
-    out = {"benchmark": "bench_actuators", "python": platform.python_version(),
-           "machine": platform.machine(),
-           "results": [bench_sixteen_pole(), bench_newton_W()]}
+    out = {
+        "benchmark": "bench_actuators",
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "results": [bench_sixteen_pole(), bench_newton_W()],
+    }
     path = Path(__file__).parent / "results" / "bench_actuators.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(out, indent=2))

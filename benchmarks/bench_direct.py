@@ -48,7 +48,7 @@ def main() -> dict:
     N = 1_000_000
     F = gen.normal(size=(N, 2))
     F *= (gen.uniform(0, 1, N) ** 0.5 / np.linalg.norm(F, axis=1))[:, None]
-    table(F[:1000])                                   # warm up
+    table(F[:1000])  # warm up
     batch = []
     for _ in range(5):
         t = time.perf_counter()
@@ -71,7 +71,7 @@ def main() -> dict:
         try:
             direct_slsqp(M, io, f, starts=1, ftol=1e-12)
         except InfeasibleError:
-            n_fail += 1                  # SLSQP did not reach 1e-9 feasibility from i_o
+            n_fail += 1  # SLSQP did not reach 1e-9 feasibility from i_o
     t_slsqp = (time.perf_counter() - t) / n_opt
 
     t = time.perf_counter()
@@ -93,8 +93,7 @@ def main() -> dict:
         "speedup_single_vs_slsqp": t_slsqp / t_single,
         "speedup_batch_vs_slsqp": t_slsqp * rate,
         "speedup_single_vs_continuation": t_cont / t_single,
-        "meets_targets": bool(rate >= 1e6 and t_single < 20e-6
-                              and err["relative_to_bias"] < 0.01),
+        "meets_targets": bool(rate >= 1e6 and t_single < 20e-6 and err["relative_to_bias"] < 0.01),
     }
     res = Path(__file__).resolve().parent / "results"
     res.mkdir(exist_ok=True)

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import os
 
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # tiny matrices, several processes
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny matrices, several processes
 
 import itertools  # noqa: E402
 import json  # noqa: E402
@@ -57,7 +57,7 @@ def time_to_target(model, active, target, starts_fn, cap):
     for k, W0 in enumerate(itertools.islice(starts, cap), 1):
         _, b = F._polish_one(Ms, Vk, C, W0, 80)
         if np.isfinite(b):
-            best = max(best, 1.0 / b ** 2)
+            best = max(best, 1.0 / b**2)
         if best >= target:
             break
     return time.perf_counter() - t0, k, best
@@ -85,17 +85,23 @@ def main() -> dict:
                     out.append((s.f_max, op.apply_W(s.W)))
                     break
         out.sort(key=lambda t: -t[0])
-        return [W for _, W in out[:opts.max_inherited]]
+        return [W for _, W in out[: opts.max_inherited]]
 
     per_case = []
     with single_threaded_blas():
         for active in pub.APP_A_1_CASES:
             act = F.parse_active(active)
             target = best[active] - 1e-4
-            row = {"active": active, "f_max": best[active],
-                   "relative": 100 * best[active] / ref, "published": PUBLISHED[active],
-                   "ours": [], "plain": []}
+            row = {
+                "active": active,
+                "f_max": best[active],
+                "relative": 100 * best[active] / ref,
+                "published": PUBLISHED[active],
+                "ours": [],
+                "plain": [],
+            }
             for seed in SEEDS:
+
                 def ours_fn(seed=seed, act=act, active=active):
                     o = F.SearchOptions(seed=seed)
                     st, org, (Ms, Vk, C, K) = F._start_pool(model, act, o, inherited_for(active))
@@ -113,9 +119,10 @@ def main() -> dict:
                             W0 = FE._project(rng.uniform(-1, 1, (4, K.shape[1], 3)), C)
                             Wn, ok = FE._newton_batch(W0, Ms, C=C)
                             yield from Wn[ok]
+
                     return gen(), C, Ms, Vk
 
-                row["ours"].append(time_to_target(model, act, target, ours_fn, 10 ** 6))
+                row["ours"].append(time_to_target(model, act, target, ours_fn, 10**6))
                 row["plain"].append(time_to_target(model, act, target, plain_fn, PLAIN_CAP))
             per_case.append(row)
 
@@ -131,32 +138,39 @@ def main() -> dict:
         "maps": len(cat.maps),
         "unique": len(cat.unique),
         "reference_f_max": ref,
-        "cases": [{"active": r["active"], "f_max": r["f_max"],
-                   "relative_load_capacity": r["relative"], "published": r["published"],
-                   "beats_by_points": r["relative"] - r["published"],
-                   "n_local_optima": cat.solution(r["active"]).n_local_optima,
-                   "ours_seconds": [t for t, _, _ in r["ours"]],
-                   "ours_polished": [k for _, k, _ in r["ours"]],
-                   "plain_seconds": [t for t, _, _ in r["plain"]],
-                   "plain_polished": [k for _, k, _ in r["plain"]],
-                   "plain_reached": [bool(b >= r["f_max"] - 1e-4) for _, _, b in r["plain"]]}
-                  for r in per_case],
+        "cases": [
+            {
+                "active": r["active"],
+                "f_max": r["f_max"],
+                "relative_load_capacity": r["relative"],
+                "published": r["published"],
+                "beats_by_points": r["relative"] - r["published"],
+                "n_local_optima": cat.solution(r["active"]).n_local_optima,
+                "ours_seconds": [t for t, _, _ in r["ours"]],
+                "ours_polished": [k for _, k, _ in r["ours"]],
+                "plain_seconds": [t for t, _, _ in r["plain"]],
+                "plain_polished": [k for _, k, _ in r["plain"]],
+                "plain_reached": [bool(b >= r["f_max"] - 1e-4) for _, _, b in r["plain"]],
+            }
+            for r in per_case
+        ],
         "time_to_target_ours_seconds": t_ours,
         "time_to_target_plain_seconds": t_plain,
         "speedup_over_plain_multistart": t_plain / t_ours if t_ours > 0 else None,
         "polished_to_target_ours": sum(k for r in per_case for _, k, _ in r["ours"]),
         "polished_to_target_plain": sum(k for r in per_case for _, k, _ in r["plain"]),
         "median_polished_ours": float(np.median([k for r in per_case for _, k, _ in r["ours"]])),
-        "median_polished_plain": float(np.median([k for r in per_case
-                                                  for _, k, _ in r["plain"]])),
+        "median_polished_plain": float(np.median([k for r in per_case for _, k, _ in r["plain"]])),
         "plain_runs_missing_target": plain_missed,
         "ours_runs_missing_target": ours_missed,
         "seeds": list(SEEDS),
         "plain_cap": PLAIN_CAP,
         "dissertation_seconds_per_case": 4.5 * 60,
-        "note": ("time to target: starts polished one by one until f_max >= best - 1e-4; "
-                 "plain runs that never reach it within plain_cap starts count their full "
-                 "time (the speed-up is then a lower bound)"),
+        "note": (
+            "time to target: starts polished one by one until f_max >= best - 1e-4; "
+            "plain runs that never reach it within plain_cap starts count their full "
+            "time (the speed-up is then a lower bound)"
+        ),
     }
     return out
 
@@ -168,14 +182,22 @@ def exhaustive(polish: int, seed: int = 7) -> dict:
     with single_threaded_blas():
         for active in pub.APP_A_1_CASES:
             t0 = time.perf_counter()
-            o = F.SearchOptions(seed=seed, newton_starts=3 * polish, polish=polish,
-                                analytic_starts=polish // 2, polish_analytic=polish // 4)
+            o = F.SearchOptions(
+                seed=seed,
+                newton_starts=3 * polish,
+                polish=polish,
+                analytic_starts=polish // 2,
+                polish_analytic=polish // 4,
+            )
             st, org, (Ms, Vk, C, K) = F._start_pool(model, F.parse_active(active), o)
             res = [F._polish_one(Ms, Vk, C, W, 150) for W in st]
-            f = [1 / b ** 2 for _, b in res if np.isfinite(b)]
-            out[active] = {"best": max(f), "polished": len(st),
-                           "distinct_optima": len({round(x, 4) for x in f}),
-                           "seconds": time.perf_counter() - t0}
+            f = [1 / b**2 for _, b in res if np.isfinite(b)]
+            out[active] = {
+                "best": max(f),
+                "polished": len(st),
+                "distinct_optima": len({round(x, 4) for x in f}),
+                "seconds": time.perf_counter() - t0,
+            }
     return out
 
 
@@ -185,9 +207,11 @@ if __name__ == "__main__":
         n = int(sys.argv[sys.argv.index("--exhaustive") + 1])
         ex = exhaustive(n)
         res["exhaustive"] = ex
-        res["exhaustive_improves_on"] = [a for a, v in ex.items()
-                                         if v["best"] > next(c["f_max"] for c in res["cases"]
-                                                             if c["active"] == a) + 1e-6]
+        res["exhaustive_improves_on"] = [
+            a
+            for a, v in ex.items()
+            if v["best"] > next(c["f_max"] for c in res["cases"] if c["active"] == a) + 1e-6
+        ]
     path = Path(__file__).resolve().parent / "results" / "faults.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(res, indent=2))

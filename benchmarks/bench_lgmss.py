@@ -43,20 +43,39 @@ def main() -> dict:
 
     ts = _time(lambda: su.yaw_sweep(coeffs, core, yaw, modes=False), 10)
     ys = su.yaw_sweep(coeffs, core, yaw, modes=False)
-    results.append({"name": "yaw sweep, 8 coils, 3600 angles (currents, eq 57)",
-                    "repeat": 10, "median_s": statistics.median(ts), "min_s": min(ts),
-                    "target_s": 1.0, "meets_target": statistics.median(ts) < 1.0,
-                    "max_abs_current_sum": float(np.max(np.abs(ys.current_sum)))})
+    results.append(
+        {
+            "name": "yaw sweep, 8 coils, 3600 angles (currents, eq 57)",
+            "repeat": 10,
+            "median_s": statistics.median(ts),
+            "min_s": min(ts),
+            "target_s": 1.0,
+            "meets_target": statistics.median(ts) < 1.0,
+            "max_abs_current_sum": float(np.max(np.abs(ys.current_sum))),
+        }
+    )
 
     ts = _time(lambda: su.yaw_sweep(coeffs, core, yaw, modes=True), 3)
-    results.append({"name": "yaw sweep, 8 coils, 3600 angles, currents + eigenvalues of A",
-                    "repeat": 3, "median_s": statistics.median(ts), "min_s": min(ts),
-                    "target_s": 1.0, "meets_target": statistics.median(ts) < 1.0})
+    results.append(
+        {
+            "name": "yaw sweep, 8 coils, 3600 angles, currents + eigenvalues of A",
+            "repeat": 3,
+            "median_s": statistics.median(ts),
+            "min_s": min(ts),
+            "target_s": 1.0,
+            "meets_target": statistics.median(ts) < 1.0,
+        }
+    )
 
     ts = _time(lambda: su.analyze(system, "published"), 10)
-    results.append({"name": "zero-yaw analysis, 8 coils (equilibrium, LP, modes, ranks, "
-                            "B_x null)", "repeat": 10, "median_s": statistics.median(ts),
-                    "min_s": min(ts)})
+    results.append(
+        {
+            "name": "zero-yaw analysis, 8 coils (equilibrium, LP, modes, ranks, B_x null)",
+            "repeat": 10,
+            "median_s": statistics.median(ts),
+            "min_s": min(ts),
+        }
+    )
 
     # a plain Python loop over the angles, for scale
     def loop():
@@ -64,11 +83,20 @@ def main() -> dict:
             su.solve_currents(su.control_matrix(coeffs, float(p)), su.required_fields())
 
     ts = _time(loop, 3)
-    results.append({"name": "same sweep as a Python loop over 360 angles (for scale)",
-                    "repeat": 3, "median_s": statistics.median(ts),
-                    "extrapolated_3600_s": 10 * statistics.median(ts)})
-    return {"benchmark": "lgmss", "machine": platform.platform(),
-            "python": platform.python_version(), "results": results}
+    results.append(
+        {
+            "name": "same sweep as a Python loop over 360 angles (for scale)",
+            "repeat": 3,
+            "median_s": statistics.median(ts),
+            "extrapolated_3600_s": 10 * statistics.median(ts),
+        }
+    )
+    return {
+        "benchmark": "lgmss",
+        "machine": platform.platform(),
+        "python": platform.python_version(),
+        "results": results,
+    }
 
 
 if __name__ == "__main__":

@@ -54,45 +54,62 @@ def main() -> dict:
     P = rng.uniform(lo, hi, (n, 3))
     F = rng.standard_normal((n, 3))
 
-    t_field, (B, D) = best_of(lambda: mw.dipole_matrices(system, P), repeat=1, key='field')
-    t_pairs, r = best_of(lambda: st.no_skid_batch(B, D, g, F), key='pairs')
-    t_e2e, _ = best_of(lambda: st.no_skid_batch(*mw.dipole_matrices(system, P), g, F),
-                       key='end_to_end')
+    t_field, (B, D) = best_of(lambda: mw.dipole_matrices(system, P), repeat=1, key="field")
+    t_pairs, r = best_of(lambda: st.no_skid_batch(B, D, g, F), key="pairs")
+    t_e2e, _ = best_of(
+        lambda: st.no_skid_batch(*mw.dipole_matrices(system, P), g, F), key="end_to_end"
+    )
     n_sing = int(np.sum(r.rank < 6))
 
     B1, D1 = mw.dipole_matrices(system, TABLE_10_2_POINTS_CM[1] / 100)
     F2 = rng.standard_normal((100_000, 3))
-    t_dirs, r2 = best_of(lambda: st.no_skid_batch(B1[0], D1[0], g, F2), key='dirs')
+    t_dirs, r2 = best_of(lambda: st.no_skid_batch(B1[0], D1[0], g, F2), key="dirs")
 
-    t_tables, _ = best_of(lambda: mw.tables(system), repeat=3, key='tables')
+    t_tables, _ = best_of(lambda: mw.tables(system), repeat=3, key="tables")
 
     corners = mw.load_mss("mss-corners")
     B8, D8 = mw.dipole_matrices(corners, P)
-    t_pairs8, r8 = best_of(lambda: st.no_skid_batch(B8, D8, g, F), key='pairs_8_coils')
+    t_pairs8, r8 = best_of(lambda: st.no_skid_batch(B8, D8, g, F), key="pairs_8_coils")
     t_stats = {}
     for sysm in (system, corners):
         t_stats[sysm.name], _ = best_of(
             lambda sysm=sysm: mw.helmet_statistics(sysm, samples=4000, unlimited_samples=400),
-            repeat=1, key=f"helmet_statistics_{sysm.name}")
+            repeat=1,
+            key=f"helmet_statistics_{sysm.name}",
+        )
 
     res = {
-        "machine": platform.platform(), "python": platform.python_version(),
-        "load_average_1min": os.getloadavg()[0], "cpus": os.cpu_count(),
+        "machine": platform.platform(),
+        "python": platform.python_version(),
+        "load_average_1min": os.getloadavg()[0],
+        "cpus": os.cpu_count(),
         "cpu_seconds": CPU,
         "no_skid_10000_pairs": {
-            "inverse_s": t_pairs, "field_engine_s": t_field,
-            "total_s": t_pairs + t_field, "end_to_end_s": t_e2e, "target_s": 5.0,
+            "inverse_s": t_pairs,
+            "field_engine_s": t_field,
+            "total_s": t_pairs + t_field,
+            "end_to_end_s": t_e2e,
+            "target_s": 5.0,
             "meets_target_inverse": t_pairs < 5.0,
             "meets_target_with_field_engine": t_e2e < 5.0,
-            "rank_deficient": n_sing},
+            "rank_deficient": n_sing,
+        },
         "no_skid_100000_directions_one_point": {
-            "seconds": t_dirs, "target_s": 1.0, "meets_target": t_dirs < 1.0,
-            "rank_deficient": int(np.sum(r2.rank < 6))},
-        "tables_10_3_to_10_5": {"seconds": t_tables, "target_s": 2.0,
-                                "meets_target": t_tables < 2.0},
+            "seconds": t_dirs,
+            "target_s": 1.0,
+            "meets_target": t_dirs < 1.0,
+            "rank_deficient": int(np.sum(r2.rank < 6)),
+        },
+        "tables_10_3_to_10_5": {
+            "seconds": t_tables,
+            "target_s": 2.0,
+            "meets_target": t_tables < 2.0,
+        },
         "no_skid_10000_pairs_8_coils": {
-            "inverse_s": t_pairs8, "ratio_to_6_coils": t_pairs8 / t_pairs,
-            "rank_deficient": int(np.sum(r8.rank < 6))},
+            "inverse_s": t_pairs8,
+            "ratio_to_6_coils": t_pairs8 / t_pairs,
+            "rank_deficient": int(np.sum(r8.rank < 6)),
+        },
         "helmet_statistics_4000_plus_400_s": t_stats,
     }
     out = Path(__file__).resolve().parent / "results" / "mss.json"

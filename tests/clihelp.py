@@ -26,8 +26,9 @@ def written(tmp_path: Path, text: str, filename: str = "careless.toml") -> str:
     return str(p)
 
 
-def variant(tmp_path: Path, name: str, old: str, new: str,
-            filename: str = "bad-system.toml") -> str:
+def variant(
+    tmp_path: Path, name: str, old: str, new: str, filename: str = "bad-system.toml"
+) -> str:
     """A copy of built-in system ``name`` with the text ``old`` replaced by ``new``; ``old``
     must occur, so that a changed built-in file fails loudly here."""
     text = builtin_text(name)
@@ -35,8 +36,7 @@ def variant(tmp_path: Path, name: str, old: str, new: str,
     return written(tmp_path, text.replace(old, new, 1), filename)
 
 
-def mutated(tmp_path: Path, name: str, old: str, new: str,
-            filename: str = "careless.toml") -> str:
+def mutated(tmp_path: Path, name: str, old: str, new: str, filename: str = "careless.toml") -> str:
     """As :func:`variant` with ``old`` a regular expression (multiline, first match)."""
     out, n = re.subn(old, new, builtin_text(name), count=1, flags=re.M)
     assert n == 1, (name, old)

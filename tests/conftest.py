@@ -13,6 +13,10 @@ from hypothesis import HealthCheck, settings
 # Under CI (CI=true) the examples are derandomized, so a run is reproducible; locally every
 # run explores new random examples (and hypothesis keeps failures in .hypothesis/).
 settings.register_profile(
-    "magsus", deadline=None, max_examples=40, derandomize=bool(os.environ.get("CI")),
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.differing_executors])
+    "magsus",
+    deadline=None,
+    max_examples=40,
+    derandomize=bool(os.environ.get("CI")),
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.differing_executors],
+)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "magsus"))

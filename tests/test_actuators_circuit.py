@@ -72,8 +72,9 @@ def test_eq_3_29_and_3_33_35_three_dof():
     M = d.M()
     np.testing.assert_allclose(M[0], -pub.EQ_3_33 / 12, atol=1e-12)
     np.testing.assert_allclose(M[1], -pub.EQ_3_34 / 12, atol=1e-12)
-    np.testing.assert_allclose(M[2][pub.EQ_3_35_ROW_INDEX], -pub.EQ_3_35_PRINTED_ROWS / 12,
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        M[2][pub.EQ_3_35_ROW_INDEX], -pub.EQ_3_35_PRINTED_ROWS / 12, atol=1e-12
+    )
     np.testing.assert_allclose(M[2][3], -np.array([0, 1, -1, 0, 1, -1]) / 12, atol=1e-12)
 
 
@@ -124,17 +125,20 @@ def test_appendix_A_position_derivatives():
 def _angles(n):
     """n pole angles: equally spaced, each moved by up to 30 % of the spacing, rotated."""
     sp = 360.0 / n
-    return st.tuples(st.floats(0, 360), st.lists(st.floats(-0.3, 0.3), min_size=n,
-                                                 max_size=n)).map(
-        lambda t: [t[0] + sp * (j + d) for j, d in enumerate(t[1])])
+    return st.tuples(st.floats(0, 360), st.lists(st.floats(-0.3, 0.3), min_size=n, max_size=n)).map(
+        lambda t: [t[0] + sp * (j + d) for j, d in enumerate(t[1])]
+    )
 
 
-layouts = st.integers(3, 9).flatmap(lambda n: st.tuples(
-    _angles(n),
-    st.lists(st.floats(0.3, 3.0), min_size=n, max_size=n),
-    st.lists(st.floats(0.5, 4.0), min_size=n, max_size=n),
-    st.lists(st.floats(0.5, 2.0), min_size=n, max_size=n),
-    st.integers(0, 1000)))
+layouts = st.integers(3, 9).flatmap(
+    lambda n: st.tuples(
+        _angles(n),
+        st.lists(st.floats(0.3, 3.0), min_size=n, max_size=n),
+        st.lists(st.floats(0.5, 4.0), min_size=n, max_size=n),
+        st.lists(st.floats(0.5, 2.0), min_size=n, max_size=n),
+        st.integers(0, 1000),
+    )
+)
 
 
 @given(layouts)
@@ -167,7 +171,7 @@ def test_flux_conservation_and_force_by_energy(layout):
 
     def energy(x):
         bb = b.V(x) @ i
-        return np.sum(b.gaps(x) * b.area * bb**2 / 2.0)   # eq. 3.11 with mu0 = 1
+        return np.sum(b.gaps(x) * b.area * bb**2 / 2.0)  # eq. 3.11 with mu0 = 1
 
     # eq. 3.13 holds at constant flux linkage; with the circuit re-solved at constant current
     # the co-energy gives +dE/dx. f_j = i'M_j i:
@@ -187,17 +191,23 @@ def test_load_builtins_and_toml_errors(tmp_path):
     a, _ = load_actuator("bearing-asym6")
     np.testing.assert_allclose(a.M(), asymmetric_six_pole().M(), rtol=1e-12)
     bad = tmp_path / "b.toml"
-    bad.write_text('units = "SI"\ngap = 1e-3\nturns = 10\narea = 1e-4\n'
-                   '[[poles]]\nangle_deg = 0\n[[poles]]\nangle_deg = 180\n')
+    bad.write_text(
+        'units = "SI"\ngap = 1e-3\nturns = 10\narea = 1e-4\n'
+        "[[poles]]\nangle_deg = 0\n[[poles]]\nangle_deg = 180\n"
+    )
     with pytest.raises(ConfigError, match=r"2 poles cannot produce all forces.*k \+ 1 = 3"):
         load_actuator(str(bad))
-    bad.write_text('units = "SI"\ngap = 1e-3\nturns = 10\narea = 1e-4\n'
-                   + "".join(f"[[poles]]\nangle_deg = {a}\n" for a in (0, 120))
-                   + "[[poles]]\nangle_deg = 240\narea = 0\n")
+    bad.write_text(
+        'units = "SI"\ngap = 1e-3\nturns = 10\narea = 1e-4\n'
+        + "".join(f"[[poles]]\nangle_deg = {a}\n" for a in (0, 120))
+        + "[[poles]]\nangle_deg = 240\narea = 0\n"
+    )
     with pytest.raises(ConfigError, match=r"poles\[2\]\.area.*area must be positive"):
         load_actuator(str(bad))
-    bad.write_text('units = "SI"\ngap = 0.0\nturns = 10\narea = 1e-4\n'
-                   + "".join(f"[[poles]]\nangle_deg = {a}\n" for a in (0, 120, 240)))
+    bad.write_text(
+        'units = "SI"\ngap = 0.0\nturns = 10\narea = 1e-4\n'
+        + "".join(f"[[poles]]\nangle_deg = {a}\n" for a in (0, 120, 240))
+    )
     with pytest.raises(ConfigError, match="gap.*air gap must be positive"):
         load_actuator(str(bad))
     with pytest.raises(ConfigError, match="k \\+ 1"):

@@ -48,11 +48,14 @@ def test_unrealizable_failure_map_names_condition(capsys):
     assert "cannot produce all forces" in err and "Theorem 5.1 fails" in err
 
 
-@pytest.mark.parametrize("argv, msg", [
-    (["--failed", "1,x"], "comma-separated"),
-    (["--failed", "9"], "1..8"),
-    (["--system", "nonesuch"], "no such built-in system"),
-])
+@pytest.mark.parametrize(
+    "argv, msg",
+    [
+        (["--failed", "1,x"], "comma-separated"),
+        (["--failed", "9"], "1..8"),
+        (["--system", "nonesuch"], "no such built-in system"),
+    ],
+)
 def test_bad_input_messages(capsys, argv, msg):
     assert main(["bearing", *argv]) == 2
     assert msg in capsys.readouterr().err
@@ -60,8 +63,10 @@ def test_bad_input_messages(capsys, argv, msg):
 
 def test_bad_toml_file(tmp_path, capsys):
     f = tmp_path / "b.toml"
-    f.write_text('units = "SI"\narea = 1e-4\nturns = 100\ngap = 0\n'
-                 + "".join(f"[[poles]]\nangle_deg = {a}\n" for a in (0, 120, 240)))
+    f.write_text(
+        'units = "SI"\narea = 1e-4\nturns = 100\ngap = 0\n'
+        + "".join(f"[[poles]]\nangle_deg = {a}\n" for a in (0, 120, 240))
+    )
     assert main(["bearing", "--system", str(f)]) == 2
     err = capsys.readouterr().err
     assert "gap" in err and "positive" in err
@@ -83,5 +88,5 @@ def test_extra_modes_plug_in(monkeypatch, capsys):
     monkeypatch.setattr(bearing, "MODES", [(add, handler)])
     assert main(["bearing", "--system", "sym4", "--fake-mode"]) == 0
     assert "fake mode ran sym4" in capsys.readouterr().out
-    d = run_json(capsys, "--system", "sym4")          # default mode still runs
+    d = run_json(capsys, "--system", "sym4")  # default mode still runs
     assert d["system"] == "sym4"

@@ -16,8 +16,20 @@ def field_model(seed, n):
     G = rng.standard_normal((n, 3, 3))
     G = G + np.swapaxes(G, 1, 2)
     H = rng.standard_normal((n, 3, 3, 3))
-    H = sum(np.transpose(H, p) for p in [(0, 1, 2, 3), (0, 2, 1, 3), (0, 3, 2, 1),
-                                         (0, 1, 3, 2), (0, 2, 3, 1), (0, 3, 1, 2)]) / 6
+    H = (
+        sum(
+            np.transpose(H, p)
+            for p in [
+                (0, 1, 2, 3),
+                (0, 2, 1, 3),
+                (0, 3, 2, 1),
+                (0, 1, 3, 2),
+                (0, 2, 3, 1),
+                (0, 3, 1, 2),
+            ]
+        )
+        / 6
+    )
 
     def tensors(x):
         B = b0 + np.einsum("cij,j->ci", G, x) + 0.5 * np.einsum("cijk,j,k->ci", H, x, x)
@@ -37,8 +49,10 @@ def test_forces_torques_and_quadratic_form(seed, n):
     m = rng.standard_normal(3)
     # eq. 4.1: f = grad(m . b), by central differences of the field model
     h = 1e-6
-    fd = [(m @ (tensors(h * e)[0].T @ i) - m @ (tensors(-h * e)[0].T @ i)) / (2 * h)
-          for e in np.eye(3)]
+    fd = [
+        (m @ (tensors(h * e)[0].T @ i) - m @ (tensors(-h * e)[0].T @ i)) / (2 * h)
+        for e in np.eye(3)
+    ]
     np.testing.assert_allclose(act.force_on(m, i), fd, rtol=1e-7, atol=1e-9)
     # eq. 4.2: no torque on an aligned seed
     ma = act.aligned_moment(i)
@@ -47,20 +61,23 @@ def test_forces_torques_and_quadratic_form(seed, n):
     # eqs. 4.12-4.16: the aligned force equals iota'M_j iota with i = iota|B iota|/gamma
     iota = rng.standard_normal(n)
     i_phys = act.physical_current(iota)
-    np.testing.assert_allclose(act.aligned_force(i_phys), act.quadratic().force(iota),
-                               rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(
+        act.aligned_force(i_phys), act.quadratic().force(iota), rtol=1e-9, atol=1e-12
+    )
     np.testing.assert_allclose(act.transformed_current(i_phys), iota, rtol=1e-12)
     # eq. 6.29 form: G[q] iota = [B iota; f] for q = B iota
     q = act.field(iota)
-    np.testing.assert_allclose(act.G_of_q(q) @ iota,
-                               np.concatenate([q, act.quadratic().force(iota)]),
-                               rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(
+        act.G_of_q(q) @ iota,
+        np.concatenate([q, act.quadratic().force(iota)]),
+        rtol=1e-10,
+        atol=1e-12,
+    )
 
 
 def test_position_derivative_of_M():
     tensors = field_model(3, 4)
-    act0 = DipoleActuator.from_tensors(*tensors(np.zeros(3))[:2],
-                                       hess=tensors(np.zeros(3))[2])
+    act0 = DipoleActuator.from_tensors(*tensors(np.zeros(3))[:2], hess=tensors(np.zeros(3))[2])
     dM = act0.dM()
     h = 1e-6
     for q in range(3):
@@ -84,9 +101,11 @@ def test_field_engine_adaptor():
     """With magsus.fields: the force on an aligned seed matches grad(m . b) of the engine."""
     fields = pytest.importorskip("magsus.fields")
     geometry = pytest.importorskip("magsus.geometry")
-    coils = [geometry.Coil(0.05, 0.1, 0.05, position=(0.3, 0, 0), axis=(1, 0, 0)),
-             geometry.Coil(0.05, 0.1, 0.05, position=(0, 0.3, 0.05), axis=(0, 1, 0)),
-             geometry.Coil(0.05, 0.1, 0.05, position=(0, 0, -0.3), axis=(0, 0, 1))]
+    coils = [
+        geometry.Coil(0.05, 0.1, 0.05, position=(0.3, 0, 0), axis=(1, 0, 0)),
+        geometry.Coil(0.05, 0.1, 0.05, position=(0, 0.3, 0.05), axis=(0, 1, 0)),
+        geometry.Coil(0.05, 0.1, 0.05, position=(0, 0, -0.3), axis=(0, 0, 1)),
+    ]
     p = np.array([0.01, -0.02, 0.015])
     act = DipoleActuator.from_field_engine(coils, p, moment=0.016)
     i = np.array([1000.0, -500.0, 800.0])
@@ -126,8 +145,7 @@ def test_vectorized_functions_match_actuator(seed, n, K):
         np.testing.assert_allclose(F[k], a.aligned_force(i[k]), rtol=1e-12, atol=1e-14)
         np.testing.assert_allclose(f_m[k], a.force_on(m[k], i[k]), rtol=1e-12, atol=1e-14)
         np.testing.assert_allclose(ph[k], a.physical_current(i[k]), rtol=1e-12)
-        np.testing.assert_allclose(dip.force_rows(D, m)[k] @ i[k], f_m[k], rtol=1e-12,
-                                   atol=1e-14)
+        np.testing.assert_allclose(dip.force_rows(D, m)[k] @ i[k], f_m[k], rtol=1e-12, atol=1e-14)
 
 
 def test_zero_field_orientation_is_an_error():

@@ -51,10 +51,10 @@ def test_minimum_bias_magnitude_eq_9_11():
     b = symmetric_radial_bearing(8)
     M = b.M()
     L = b.inductance()
-    u = np.array([1, -1, 1, -1, 1, -1, 1, -1.0]) / np.sqrt(8)        # NSNS bias (ch. 9)
+    u = np.array([1, -1, 1, -1, 1, -1, 1, -1.0]) / np.sqrt(8)  # NSNS bias (ch. 9)
     res = minimum_bias_magnitude(M, u, L, v_o=10.0, dfdt_max=3.0)
     assert res.c_as_printed == pytest.approx(2 * res.c)
-    H = 2 * res.c * np.einsum("a,jab->jb", u, M)                       # df/di at c u
+    H = 2 * res.c * np.einsum("a,jab->jb", u, M)  # df/di at c u
     worst = np.linalg.svd(np.linalg.pinv(H), compute_uv=False)[0] * 3.0
     assert worst == pytest.approx(slew_rate_bound(L, 10.0), rel=1e-10)
     with pytest.raises(InfeasibleError, match="rank deficient"):

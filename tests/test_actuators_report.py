@@ -21,8 +21,9 @@ def test_report_section_builds(tmp_path, monkeypatch):
     bad = [c["quantity"] for c in comps if c["ok"] is False]
     assert bad == []
     repaired = [c for c in comps if "(repaired)" in c["quantity"]]
-    assert len(repaired) == 2 and all("print error" in c["note"] or "in print" in c["note"]
-                                      for c in repaired)
+    assert len(repaired) == 2 and all(
+        "print error" in c["note"] or "in print" in c["note"] for c in repaired
+    )
     assert (tmp_path / "rep" / "figures" / "actuators_pencil.png").exists()
 
 

@@ -27,9 +27,9 @@ def hopf_field(sigma, a=None):
         z = np.tensordot(ti, x, axes=(1, 0))
         u, v, s = z
         r2 = u * u + v * v
-        dz = np.stack([p * u - 2 * v + sigma * u * r2, 2 * u + p * v + sigma * v * r2,
-                       -3 * s])
+        dz = np.stack([p * u - 2 * v + sigma * u * r2, 2 * u + p * v + sigma * v * r2, -3 * s])
         return np.tensordot(tm, dz, axes=(1, 0))
+
     return f
 
 
@@ -43,18 +43,27 @@ def test_jacobian_fd_vectorised_matches_loop(x0, x1, p):
 
 
 def test_continuation_through_fold():
-    br = c.continue_equilibria(fold_field, np.array([1.0, 0.0]), 1.0, 2.0, p_min=-1.0,
-                               direction=-1, ds=0.1, ds_max=0.2, p_tol=1e-8)
+    br = c.continue_equilibria(
+        fold_field,
+        np.array([1.0, 0.0]),
+        1.0,
+        2.0,
+        p_min=-1.0,
+        direction=-1,
+        ds=0.1,
+        ds_max=0.2,
+        p_tol=1e-8,
+    )
     folds = [b for b in br.bifurcations if b.kind == "fold"]
     assert len(folds) == 1
     assert folds[0].p == pytest.approx(0.0, abs=1e-6)
-    assert br.x[-1, 0] < 0          # came back on the other branch
+    assert br.x[-1, 0] < 0  # came back on the other branch
     assert np.all(np.abs(br.p - br.x[:, 0] ** 2) < 1e-8)
 
 
-ROT = np.array([[np.cos(0.7), -np.sin(0.7), 0.0], [np.sin(0.7), np.cos(0.7), 0.0],
-                [0.0, 0.0, 1.0]]) @ np.array([[1.0, 0.0, 0.0], [0.0, 0.6, -0.8],
-                                              [0.0, 0.8, 0.6]])
+ROT = np.array(
+    [[np.cos(0.7), -np.sin(0.7), 0.0], [np.sin(0.7), np.cos(0.7), 0.0], [0.0, 0.0, 1.0]]
+) @ np.array([[1.0, 0.0, 0.0], [0.0, 0.6, -0.8], [0.0, 0.8, 0.6]])
 
 
 @pytest.mark.parametrize("sigma, kind", [(-1.0, "supercritical"), (0.5, "subcritical")])
@@ -104,8 +113,14 @@ def _disc_field(x, p):
 
 
 def _decide(ic):
-    return sim.simulate(_disc_field, np.array(ic), 50.0, target=np.zeros(2),
-                        inside=lambda x: 3 - np.hypot(*x), method="BDF").outcome
+    return sim.simulate(
+        _disc_field,
+        np.array(ic),
+        50.0,
+        target=np.zeros(2),
+        inside=lambda x: 3 - np.hypot(*x),
+        method="BDF",
+    ).outcome
 
 
 def test_basin_grid_unit_disc():
@@ -124,16 +139,26 @@ def test_newton_branch_and_transient_follow_the_result_protocol():
     n = c.solve_equilibrium(fold_field, [2.0, 1.0], 1.0)
     assert n.ok and n.status == "converged" and n.status in n.STATUSES
     assert n.message.startswith("Newton converged") and n.to_dict()["ok"] is True
-    n = c.solve_equilibrium(fold_field, [2.0, 1.0], -1.0)        # p < 0: no equilibrium
+    n = c.solve_equilibrium(fold_field, [2.0, 1.0], -1.0)  # p < 0: no equilibrium
     assert not n.ok and n.status == "not-converged" and not n.converged
     assert n.message.startswith("Newton did not converge in 40 iterations")
-    br = c.continue_equilibria(fold_field, np.array([1.0, 0.0]), 1.0, 2.0, p_min=-1.0,
-                               direction=-1, ds=0.1, ds_max=0.2)
+    br = c.continue_equilibria(
+        fold_field, np.array([1.0, 0.0]), 1.0, 2.0, p_min=-1.0, direction=-1, ds=0.1, ds_max=0.2
+    )
     assert br.ok and br.stop_reason == "parameter bound" and br.status == "parameter-bound"
     assert br.status in br.STATUSES and "parameter range" in br.message
     assert br.to_dict()["stop_reason"] == "parameter bound" and br.to_dict()["ok"] is True
-    br = c.continue_equilibria(fold_field, np.array([1.0, 0.0]), 1.0, 2.0, p_min=-1.0,
-                               direction=-1, ds=0.1, ds_max=0.2, max_steps=3)
+    br = c.continue_equilibria(
+        fold_field,
+        np.array([1.0, 0.0]),
+        1.0,
+        2.0,
+        p_min=-1.0,
+        direction=-1,
+        ds=0.1,
+        ds_max=0.2,
+        max_steps=3,
+    )
     assert not br.ok and br.status == "max-steps" and "step limit" in br.message
     f = lambda x, p: -np.asarray(x)  # noqa: E731
     tr = sim.simulate(f, np.array([1.0, 1.0]), 50.0, target=np.zeros(2), converge_tol=1e-3)

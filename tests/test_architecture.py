@@ -98,20 +98,22 @@ def test_the_rule_checker_sees_a_violation(tmp_path):
     an import in pipeline order is not."""
     fake = tmp_path / "magsus"
     (fake / "inverse").mkdir(parents=True)
-    (fake / "inverse" / "x.py").write_text("from magsus.systems.rotor import analyze\n"
-                                           "from magsus.actuators import circuit\n")
+    (fake / "inverse" / "x.py").write_text(
+        "from magsus.systems.rotor import analyze\nfrom magsus.actuators import circuit\n"
+    )
     (fake / "fields").mkdir()
     (fake / "fields" / "y.py").write_text("import magsus.inverse.bias\n")
     (fake / "studies").mkdir()
     (fake / "studies" / "z.py").write_text("from magsus.commands.mss import run\n")
     found = violations(fake)
     assert len(found) == 3, found
-    assert any("inverse.x imports magsus.systems.rotor: a stage imports systems" in v
-               for v in found)
-    assert any("fields.y imports magsus.inverse.bias: a stage imports a later stage" in v
-               for v in found)
-    assert any("studies.z imports magsus.commands.mss: studies import commands" in v
-               for v in found)
+    assert any(
+        "inverse.x imports magsus.systems.rotor: a stage imports systems" in v for v in found
+    )
+    assert any(
+        "fields.y imports magsus.inverse.bias: a stage imports a later stage" in v for v in found
+    )
+    assert any("studies.z imports magsus.commands.mss: studies import commands" in v for v in found)
 
 
 def test_every_package_and_module_is_in_the_architecture_page():
@@ -137,5 +139,7 @@ def test_no_file_over_600_lines_without_a_reason(path):
     if lines <= MAX_LINES:
         return
     doc = ast.get_docstring(ast.parse(path.read_text(encoding="utf-8"))) or ""
-    assert "Length:" in doc, (f"{path.name} has {lines} lines (> {MAX_LINES}); split it, or "
-                              "say in its docstring why it is one file ('Length: ...')")
+    assert "Length:" in doc, (
+        f"{path.name} has {lines} lines (> {MAX_LINES}); split it, or "
+        "say in its docstring why it is one file ('Length: ...')"
+    )

@@ -36,8 +36,9 @@ def test_fault_workers_above_cpu_count_refused_before_any_process(capsys):
     """--fault-workers 10000 used to start ~1900 processes and hang."""
     from magsus.parallel import default_workers
 
-    err = run_bad(capsys, ["bearing", "--faults", "--fault-workers", "10000",
-                           "--max-failed", "0", "--json"])
+    err = run_bad(
+        capsys, ["bearing", "--faults", "--fault-workers", "10000", "--max-failed", "0", "--json"]
+    )
     has(err, "--fault-workers 10000", f"has {default_workers()} CPU", "at most")
 
 
@@ -94,11 +95,19 @@ def test_500_pole_bearing_refused_at_load(tmp_path, capsys):
 
 def test_faults_pole_count_and_catalogue_size_capped(tmp_path, capsys):
     f = written(tmp_path, HEAD + radial([9.0 * k for k in range(40)]))
-    has(run_bad(capsys, ["bearing", "--system", f, "--faults", "--json"]),
-        "careless.toml", "at most 32 poles", "has 40")
+    has(
+        run_bad(capsys, ["bearing", "--system", f, "--faults", "--json"]),
+        "careless.toml",
+        "at most 32 poles",
+        "has 40",
+    )
     f = written(tmp_path, HEAD + radial([15.0 * k for k in range(24)]))
-    has(run_bad(capsys, ["bearing", "--system", f, "--faults", "--max-failed", "3", "--json"]),
-        "--max-failed 3", "2325 failure maps", "at most 1000")
+    has(
+        run_bad(capsys, ["bearing", "--system", f, "--faults", "--max-failed", "3", "--json"]),
+        "--max-failed 3",
+        "2325 failure maps",
+        "at most 1000",
+    )
 
 
 # ---------------------------------------------------------------- 4. misleading messages
@@ -106,23 +115,40 @@ FORCE = [
     # every gap_gradient row zero: the gaps do not depend on the rotor
     (HEAD + gradients([[0, 0]] * 4), ("gap_gradient is zero", "no current produces a force")),
     # gaps of one series loop change by opposite amounts: the forces cancel
-    (HEAD + 'directions = ["x"]\n' + gradients([[1], [-1]]),
-     ("are all zero", "cancel", "series flux loop")),
+    (
+        HEAD + 'directions = ["x"]\n' + gradients([[1], [-1]]),
+        ("are all zero", "cancel", "series flux loop"),
+    ),
     # values each within its unit's physical range whose force scale still underflows
-    (HEAD.replace("gap = 1.0", "gap = 1e3").replace("area = 1.0", "area = 1e-14")
-     + radial([0, 90, 180, 270]), ("underflow", "gap 1000", "outside any physical range")),
-    (HEAD.replace("area = 1.0", "area = 1e-14").replace("gap = 1.0", "gap = 100.0")
-     + radial([0, 90, 180, 270]), ("underflow", "area 1e-14")),
-    ('name = "x"\nunits = "SI"\narea = 1e-14\nturns = 1\ngap = 10.0\n'
-     + radial([0, 90, 180, 270]), ("underflow", "N/A^2", "area 1e-14", "SI units")),
+    (
+        HEAD.replace("gap = 1.0", "gap = 1e3").replace("area = 1.0", "area = 1e-14")
+        + radial([0, 90, 180, 270]),
+        ("underflow", "gap 1000", "outside any physical range"),
+    ),
+    (
+        HEAD.replace("area = 1.0", "area = 1e-14").replace("gap = 1.0", "gap = 100.0")
+        + radial([0, 90, 180, 270]),
+        ("underflow", "area 1e-14"),
+    ),
+    (
+        'name = "x"\nunits = "SI"\narea = 1e-14\nturns = 1\ngap = 10.0\n'
+        + radial([0, 90, 180, 270]),
+        ("underflow", "N/A^2", "area 1e-14", "SI units"),
+    ),
     # and beyond the ranges the value itself is named at load time
-    (HEAD.replace("gap = 1.0", "gap = 1e300") + radial([0, 90, 180, 270]),
-     ("key 'gap'", "1e+300 m is outside any physical range")),
-    (HEAD.replace("turns = 1.0", "turns = 1e20") + radial([0, 90, 180, 270]),
-     ("overflow", "turns 1e+20")),
-    (HEAD + gradients([[1e300, 0], [0, 1e300], [-1e300, 0], [0, -1e300]]),
-     ("key 'poles[0].gap_gradient'", "1e+300", "outside any physical range")),
-    (HEAD + 'directions = []\n' + gradients([[]] * 3), ("key 'directions'", "is empty")),
+    (
+        HEAD.replace("gap = 1.0", "gap = 1e300") + radial([0, 90, 180, 270]),
+        ("key 'gap'", "1e+300 m is outside any physical range"),
+    ),
+    (
+        HEAD.replace("turns = 1.0", "turns = 1e20") + radial([0, 90, 180, 270]),
+        ("overflow", "turns 1e+20"),
+    ),
+    (
+        HEAD + gradients([[1e300, 0], [0, 1e300], [-1e300, 0], [0, -1e300]]),
+        ("key 'poles[0].gap_gradient'", "1e+300", "outside any physical range"),
+    ),
+    (HEAD + "directions = []\n" + gradients([[]] * 3), ("key 'directions'", "is empty")),
     (HEAD + gradients([[]] * 3), ("key 'poles[0].gap_gradient'", "is empty")),
 ]
 
@@ -142,9 +168,16 @@ def test_judge_W_discards_a_W_that_misses_eq_6_11():
     from magsus.systems.radial_bearing import W_RESIDUAL_TOL, judge_W
 
     M = (1e299 * np.eye(3)[None].repeat(2, 0)).tolist()
-    d = {"M": M, "M_unit": "1 (non-dimensional)", "W": [[1.0, 0, 0]] * 3,
-         "W_residual": 1.933e286, "W_method": "newton", "W_analytic": None,
-         "W_analytic_residual": None, "notes": []}
+    d = {
+        "M": M,
+        "M_unit": "1 (non-dimensional)",
+        "W": [[1.0, 0, 0]] * 3,
+        "W_residual": 1.933e286,
+        "W_method": "newton",
+        "W_analytic": None,
+        "W_analytic_residual": None,
+        "notes": [],
+    }
     out = judge_W(d)
     assert out["W"] is None and out["W_residual"] is None and out["W_method"] is None
     assert any("discarded" in n and "1.93e+286" in n for n in out["notes"])
@@ -160,8 +193,7 @@ def test_judge_W_discards_a_W_that_misses_eq_6_11():
 def test_printed_W_always_satisfies_eq_6_11(tmp_path, capsys):
     """Far from unit scale (a = 1e-14) the Newton search of eqs. 6.19-6.24 (absolute
     tolerances) fails; whatever it finds, a W that is printed meets eq. 6.11 to 1e-6."""
-    f = written(tmp_path, HEAD.replace("area = 1.0", "area = 1e-14")
-                + radial([0, 90, 180, 270]))
+    f = written(tmp_path, HEAD.replace("area = 1.0", "area = 1e-14") + radial([0, 90, 180, 270]))
     assert main(["bearing", "--system", f, "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     for key, res in (("W", "W_residual"), ("W_analytic", "W_analytic_residual")):
@@ -171,12 +203,14 @@ def test_printed_W_always_satisfies_eq_6_11(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("mode", [["--faults", "--max-failed", "0"], ["--direct-optimal"]])
-@pytest.mark.parametrize("old, new, key, shown", [
-    ("gap = 1.0", "gap = 1e-6", "key 'gap'", "gap = 1e-06"),
-    ("turns = 1.0", "turns = 3.0", "key 'turns'", "turns = 3"),
-])
-def test_nondimensional_modes_refuse_other_scales(tmp_path, capsys, mode, old, new, key,
-                                                  shown):
+@pytest.mark.parametrize(
+    "old, new, key, shown",
+    [
+        ("gap = 1.0", "gap = 1e-6", "key 'gap'", "gap = 1e-06"),
+        ("turns = 1.0", "turns = 3.0", "key 'turns'", "turns = 3"),
+    ],
+)
+def test_nondimensional_modes_refuse_other_scales(tmp_path, capsys, mode, old, new, key, shown):
     """gap = 1e-6 made --faults report the intact bearing "not linearizable" with an invented
     reference f_max = 1.0, and --direct-optimal "not symmetric enough": both modes work in the
     units of App. A only (currents g_o b_sat/(mu0 N), flux b_sat)."""
@@ -186,15 +220,28 @@ def test_nondimensional_modes_refuse_other_scales(tmp_path, capsys, mode, old, n
 
 
 def test_faults_refuses_SI_files_and_unnormalized_areas(tmp_path, capsys):
-    has(run_bad(capsys, ["bearing", "--system", "asym6", "--faults", "--max-failed", "0",
-                         "--json"]), "asym6", "SI units", 'units = "nondimensional"')
-    f = written(tmp_path, HEAD + radial(SYM8[:7]) + f"[[poles]]\nangle_deg = {SYM8[7]}\n"
-                "area = 2.0\n")
-    has(run_bad(capsys, ["bearing", "--system", f, "--faults", "--max-failed", "0", "--json"]),
-        "key 'poles[7].area'", "largest pole area is 2")
+    has(
+        run_bad(
+            capsys, ["bearing", "--system", "asym6", "--faults", "--max-failed", "0", "--json"]
+        ),
+        "asym6",
+        "SI units",
+        'units = "nondimensional"',
+    )
+    f = written(
+        tmp_path, HEAD + radial(SYM8[:7]) + f"[[poles]]\nangle_deg = {SYM8[7]}\narea = 2.0\n"
+    )
+    has(
+        run_bad(capsys, ["bearing", "--system", f, "--faults", "--max-failed", "0", "--json"]),
+        "key 'poles[7].area'",
+        "largest pole area is 2",
+    )
     f = written(tmp_path, HEAD.replace("area = 1.0", "area = 0.5") + radial(SYM8))
-    has(run_bad(capsys, ["bearing", "--system", f, "--direct-optimal", "--json"]),
-        "key 'area'", "area = 0.5")
+    has(
+        run_bad(capsys, ["bearing", "--system", f, "--direct-optimal", "--json"]),
+        "key 'area'",
+        "area = 0.5",
+    )
 
 
 def test_reference_f_max_is_never_invented():
@@ -221,30 +268,48 @@ def test_fault_table_without_reference_is_an_error(monkeypatch, capsys):
     import magsus.systems.radial_bearing.faults as RF
 
     def no_reference(model, k, opts, **kw):
-        return F.FaultCatalogue((), (), ({"active": "1" * model.n,
-                                          "reason": "Theorem 5.2 fails: test"},),
-                                None, 0.0, opts)
+        return F.FaultCatalogue(
+            (),
+            (),
+            ({"active": "1" * model.n, "reason": "Theorem 5.2 fails: test"},),
+            None,
+            0.0,
+            opts,
+        )
 
     monkeypatch.setattr(RF, "solve_catalogue", no_reference)
-    err = run_bad(capsys, ["bearing", "--faults", "--max-failed", "0", "--fault-workers", "1",
-                           "--json"])
+    err = run_bad(
+        capsys, ["bearing", "--faults", "--max-failed", "0", "--fault-workers", "1", "--json"]
+    )
     has(err, "intact bearing", "Theorem 5.2 fails: test", "no reference load capacity")
 
 
 # ---------------------------------------------------------------- 5. silent acceptance
 NONSENSE = [
-    (HEAD + 'directions = ["x", "x"]\n' + radial([0, 90, 180, 270]),
-     ("key 'directions'", "'x' is named more than once")),
-    (HEAD + 'directions = ["x", "x"]\n' + gradients([[1, 0], [0, 1], [-1, 0], [0, -1]]),
-     ("key 'directions'", "'x' is named more than once")),
-    (HEAD + 'directions = ["", " "]\n' + radial([0, 90, 180, 270]),
-     ("key 'directions'", "direction 1 has an empty name")),
-    (HEAD + 'directions = ["x", " "]\n' + gradients([[1, 0], [0, 1], [-1, 0], [0, -1]]),
-     ("key 'directions'", "direction 2 has an empty name")),
-    (HEAD + 'directions = ["y", "x"]\n' + radial([0, 90, 180, 270]),
-     ("directions = ['y', 'x']", '["x", "y"] in this order', "eq. 3.16")),
-    (HEAD + radial([0, 90, 180, 1e300]),
-     ("key 'poles[3].angle_deg'", "between -360 and 360", "1e+300")),
+    (
+        HEAD + 'directions = ["x", "x"]\n' + radial([0, 90, 180, 270]),
+        ("key 'directions'", "'x' is named more than once"),
+    ),
+    (
+        HEAD + 'directions = ["x", "x"]\n' + gradients([[1, 0], [0, 1], [-1, 0], [0, -1]]),
+        ("key 'directions'", "'x' is named more than once"),
+    ),
+    (
+        HEAD + 'directions = ["", " "]\n' + radial([0, 90, 180, 270]),
+        ("key 'directions'", "direction 1 has an empty name"),
+    ),
+    (
+        HEAD + 'directions = ["x", " "]\n' + gradients([[1, 0], [0, 1], [-1, 0], [0, -1]]),
+        ("key 'directions'", "direction 2 has an empty name"),
+    ),
+    (
+        HEAD + 'directions = ["y", "x"]\n' + radial([0, 90, 180, 270]),
+        ("directions = ['y', 'x']", '["x", "y"] in this order', "eq. 3.16"),
+    ),
+    (
+        HEAD + radial([0, 90, 180, 1e300]),
+        ("key 'poles[3].angle_deg'", "between -360 and 360", "1e+300"),
+    ),
     (HEAD + radial([0, 90, 180, -361]), ("key 'poles[3].angle_deg'", "-361")),
     (HEAD + radial([0, 1e-8, 90, 180, 270]), ("poles 1 and 2 are at the same angle",)),
     (HEAD + radial([0, 90, 180, 359.9999999999]), ("poles 1 and 4 are at the same angle",)),
@@ -257,17 +322,20 @@ def test_nonsense_labels_and_angles_refused(tmp_path, capsys, text, words):
     has(err, "careless.toml", *words)
 
 
-@pytest.mark.parametrize("argv, words", [
-    (["--iron-width", "0.5"], "--iron-width only applies with --faults"),
-    (["--max-failed", "3"], "--max-failed only applies with --faults"),
-    (["--bias", "0.25"], "--bias only applies with --direct-optimal"),
-    (["--directions", "72"], "--directions only applies with --direct-optimal"),
-    (["--faults", "--back-iron", "1.0"], "--back-iron only applies with --direct-optimal"),
-    (["--failed", ""], "--failed '' names no coil"),
-    (["--failed", " , "], "names no coil"),
-    (["--faults", "--failed", ""], "--failed '' names no coil"),
-    (["--direct-optimal", "--failed", ""], "--failed '' names no coil"),
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--iron-width", "0.5"], "--iron-width only applies with --faults"),
+        (["--max-failed", "3"], "--max-failed only applies with --faults"),
+        (["--bias", "0.25"], "--bias only applies with --direct-optimal"),
+        (["--directions", "72"], "--directions only applies with --direct-optimal"),
+        (["--faults", "--back-iron", "1.0"], "--back-iron only applies with --direct-optimal"),
+        (["--failed", ""], "--failed '' names no coil"),
+        (["--failed", " , "], "names no coil"),
+        (["--faults", "--failed", ""], "--failed '' names no coil"),
+        (["--direct-optimal", "--failed", ""], "--failed '' names no coil"),
+    ],
+)
 def test_options_given_with_their_default_are_not_ignored(capsys, argv, words):
     """An option given with its default value without its mode (or an empty --failed) was
     silently ignored, while --ring-free alone was refused."""
@@ -300,8 +368,15 @@ def test_direction_labels_accepted_iff_distinct_and_named(labels):
 
     k = len(labels)
     rows = np.vstack([np.eye(k), -np.eye(k)]).tolist()
-    data = {"name": "p", "units": "nondimensional", "area": 1.0, "turns": 1.0, "gap": 1.0,
-            "directions": labels, "poles": [{"gap_gradient": r} for r in rows]}
+    data = {
+        "name": "p",
+        "units": "nondimensional",
+        "area": 1.0,
+        "turns": 1.0,
+        "gap": 1.0,
+        "directions": labels,
+        "poles": [{"gap_gradient": r} for r in rows],
+    }
     stripped = [s.strip() for s in labels]
     ok = all(stripped) and len(set(stripped)) == k
     try:
@@ -313,8 +388,7 @@ def test_direction_labels_accepted_iff_distinct_and_named(labels):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.floats(-360, 360, allow_nan=False), min_size=3, max_size=10),
-       st.integers(-1, 1))
+@given(st.lists(st.floats(-360, 360, allow_nan=False), min_size=3, max_size=10), st.integers(-1, 1))
 def test_pole_angles_accepted_iff_separated(angles, turns):
     """Radial-bearing poles are accepted exactly when no two are within 1e-6 deg of each other
     on the circle; a copy of a pole shifted by a whole turn is always refused."""
@@ -326,8 +400,14 @@ def test_pole_angles_accepted_iff_separated(angles, turns):
     )
 
     def check(ang):
-        data = {"name": "p", "units": "nondimensional", "area": 1.0, "turns": 1.0, "gap": 1.0,
-                "poles": [{"angle_deg": a} for a in ang]}
+        data = {
+            "name": "p",
+            "units": "nondimensional",
+            "area": 1.0,
+            "turns": 1.0,
+            "gap": 1.0,
+            "poles": [{"angle_deg": a} for a in ang],
+        }
         try:
             ReluctanceActuatorModel.model_validate(data)
             return True

@@ -92,8 +92,8 @@ def test_every_number_rejects_bad_values(name, bad):
         assert exc.value.source == "sys.toml", msg
         # a bad list element is named by its key, or by the list's key and its position
         assert exc.value.key == key or (
-            key.startswith(exc.value.key + "[")
-            and f"element {key[len(exc.value.key):]} " in msg), (key, msg)
+            key.startswith(exc.value.key + "[") and f"element {key[len(exc.value.key) :]} " in msg
+        ), (key, msg)
         if isinstance(bad, float):
             assert "finite" in msg or "valid integer" in msg, msg
         elif isinstance(bad, str):

@@ -124,10 +124,11 @@ def test_jacobian_of_constraints():
     M = A + np.swapaxes(A, 1, 2)
     w = rng.standard_normal(4 * 5)
     J = constraint_jacobian(w, M)
-    assert J.shape == (3 * 10, 20)      # k(k^2 + 3k + 2)/2 = 30 constraints for k = 3
+    assert J.shape == (3 * 10, 20)  # k(k^2 + 3k + 2)/2 = 30 constraints for k = 3
     h = 1e-6
-    fd = np.column_stack([(constraints(w + h * e, M) - constraints(w - h * e, M)) / (2 * h)
-                          for e in np.eye(20)])
+    fd = np.column_stack(
+        [(constraints(w + h * e, M) - constraints(w - h * e, M)) / (2 * h) for e in np.eye(20)]
+    )
     np.testing.assert_allclose(J, fd, atol=1e-6)
 
 
@@ -156,16 +157,21 @@ def test_no_W_raises_infeasible():
 def _angles(n):
     """n pole angles: equally spaced, each moved by up to 30 % of the spacing, rotated."""
     sp = 360.0 / n
-    return st.tuples(st.floats(0, 360), st.lists(st.floats(-0.3, 0.3), min_size=n,
-                                                 max_size=n)).map(
-        lambda t: [t[0] + sp * (j + d) for j, d in enumerate(t[1])])
+    return st.tuples(st.floats(0, 360), st.lists(st.floats(-0.3, 0.3), min_size=n, max_size=n)).map(
+        lambda t: [t[0] + sp * (j + d) for j, d in enumerate(t[1])]
+    )
 
 
-@given(st.integers(5, 8).flatmap(lambda n: st.tuples(
-    _angles(n),
-    st.lists(st.floats(0.5, 2.0), min_size=n, max_size=n),
-    st.lists(st.floats(0.5, 3.0), min_size=n, max_size=n),
-    st.integers(0, 1000))))
+@given(
+    st.integers(5, 8).flatmap(
+        lambda n: st.tuples(
+            _angles(n),
+            st.lists(st.floats(0.5, 2.0), min_size=n, max_size=n),
+            st.lists(st.floats(0.5, 3.0), min_size=n, max_size=n),
+            st.integers(0, 1000),
+        )
+    )
+)
 def test_random_layouts_W_and_forces(layout):
     """Random pole layouts: a returned W solves W'M_jW = M_hat_j, and the current law
     reproduces random forces to 1e-9 relative."""
@@ -176,7 +182,7 @@ def test_random_layouts_W_and_forces(layout):
     try:
         r = find_W(red.M, starts=10, rng=seed, use_fallback=False)
     except InfeasibleError:
-        return                      # not every layout can be linearized (Theorem 6.1)
+        return  # not every layout can be linearized (Theorem 6.1)
     W = K @ r.W
     assert bias_residual(W, act.M) < 1e-9
     F = np.random.default_rng(seed).standard_normal((20, 2))
@@ -254,7 +260,7 @@ def test_analytic_W_any_units(scale):
     ref = analytic_W(M, P)
     r = analytic_W(scale * M, P, q=ref.extra["q"] / np.sqrt(scale))
     assert r.converged and r.residual < 1e-9
-    assert analytic_W(scale * M, P).residual < 1e-2       # default q: no false refusal
+    assert analytic_W(scale * M, P).residual < 1e-2  # default q: no false refusal
 
 
 def test_analytic_W_P_with_dependent_columns_and_bad_P():
@@ -272,7 +278,7 @@ def test_analytic_W_P_with_dependent_columns_and_bad_P():
 def test_find_W_with_a_start_tries_random_starts_after_it():
     """A W0 that does not converge is the first start only (it used to be every start)."""
     M = symmetric_radial_bearing(8).M()
-    bad = np.zeros((8, 3))                  # W = 0: the Newton step is undefined there
+    bad = np.zeros((8, 3))  # W = 0: the Newton step is undefined there
     r = find_W(M, starts=5, W0=bad, use_fallback=False)
     assert r.converged and r.residual < 1e-12 and "start 1 of" not in r.message
 

@@ -30,7 +30,7 @@ def test_sample_run_case11_f_max(model):
     """App. A.2.5: the printed W of case 11 gives f_max = 0.290706 (tolerance 1e-4; the W is
     printed to 6 decimals, which alone moves f_max by ~1e-5)."""
     W = pub.APP_A_2_5_W
-    assert bias_residual(W, model.M) < 2e-6          # a solution to the printed precision
+    assert bias_residual(W, model.M) < 2e-6  # a solution to the printed precision
     lc = load_capacity(model.stator, W)
     assert lc.f_max == pytest.approx(pub.APP_A_2_5_F_MAX, abs=1e-4)
 
@@ -78,16 +78,16 @@ def test_exact_zeta_beats_rule_and_grid(model, W):
     assert b <= br + 1e-12 and b <= bg.min() + 1e-12
     # Rule's 40 reductions of the bracket by 0.85 leave it ~0.15 % wide: b within 1e-4
     assert br == pytest.approx(b, rel=1e-4)
-    assert bg.min() == pytest.approx(b, rel=5e-6)   # grid step 1.4e-4 zeta at a kink
+    assert bg.min() == pytest.approx(b, rel=5e-6)  # grid step 1.4e-4 zeta at a kink
 
 
 def test_rule_search_reproduces_printed_digits(model):
     """With findw.c's own zeta search the printed W of case 11 gives the printed
     f_max = 0.290706 to 5e-6 (the exact optimum over zeta is 0.290717: Rule stops short)."""
     _, br = rule_search(model.stator, pub.APP_A_2_5_W)
-    assert 1 / br ** 2 == pytest.approx(pub.APP_A_2_5_F_MAX, abs=5e-6)
+    assert 1 / br**2 == pytest.approx(pub.APP_A_2_5_F_MAX, abs=5e-6)
     lc = load_capacity(model.stator, pub.APP_A_2_5_W)
-    assert lc.f_max >= 1 / br ** 2
+    assert lc.f_max >= 1 / br**2
 
 
 @pytest.mark.parametrize("W", [pub.APP_A_2_5_W, pub.APP_B_2_W])
@@ -117,11 +117,12 @@ def test_scale_freedom_leaves_f_max(s):
     m = sym8_model()
     K = np.eye(8)[:, [1, 3, 4, 6, 7]]
     Mr = np.einsum("am,jab,bp->jmp", K, m.M, K)
-    W = K @ solve_newton(Mr, W0=pub.APP_A_2_5_W[[1, 3, 4, 6, 7]]).W   # exact solution
+    W = K @ solve_newton(Mr, W0=pub.APP_A_2_5_W[[1, 3, 4, 6, 7]]).W  # exact solution
     Ws = normalize_bias(W, s)
     assert bias_residual(W, m.M) < 1e-11 and bias_residual(Ws, m.M) < 1e-10
     assert load_capacity(m.stator, Ws).f_max == pytest.approx(
-        load_capacity(m.stator, W).f_max, rel=1e-10)
+        load_capacity(m.stator, W).f_max, rel=1e-10
+    )
 
 
 @given(st.integers(0, 2**31 - 1))

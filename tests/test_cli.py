@@ -29,6 +29,7 @@ def test_module_entry_point_runs():
     import magsus
 
     env = dict(os.environ, PYTHONPATH=str(Path(magsus.__file__).parents[1]))
-    r = subprocess.run([sys.executable, "-m", "magsus", "--version"], capture_output=True,
-                       text=True, env=env)
+    r = subprocess.run(
+        [sys.executable, "-m", "magsus", "--version"], capture_output=True, text=True, env=env
+    )
     assert r.returncode == 0 and "magsus" in r.stdout

@@ -31,9 +31,15 @@ def _load(name):
 
 def _array(doc):
     c = doc["coils"]
-    return planar_array(c["count"], c["outer_radius"], c["inner_radius"], c["height"],
-                        c["location_radius"], c["current_density_max"],
-                        top_face_z=-doc["core"]["height"])
+    return planar_array(
+        c["count"],
+        c["outer_radius"],
+        c["inner_radius"],
+        c["height"],
+        c["location_radius"],
+        c["current_density_max"],
+        top_face_z=-doc["core"]["height"],
+    )
 
 
 def _published(doc):
@@ -63,7 +69,7 @@ def test_every_published_coefficient_is_reproduced(system):
                 ok = np.sign(o) == np.sign(p) and abs(o - p) <= 0.05 * abs(p)
             else:
                 ok = abs(o - p) <= 1.5e-3
-                if abs(p) >= 1e-3:                         # printed nonzero: sign too
+                if abs(p) >= 1e-3:  # printed nonzero: sign too
                     ok = ok and np.sign(o) == np.sign(p)
             if not ok:
                 failures.append(f"{key} coil {i}: published {p:+.4f}, computed {o:+.5f}")
@@ -73,8 +79,9 @@ def test_every_published_coefficient_is_reproduced(system):
 def test_values_lie_slightly_above_opera(system):
     """Exact geometry gives magnitudes 0-5 % above OPERA's (median 1-2 %)."""
     name, pub, ours = system
-    ratios = np.array([o / p for key in FIELD_NAMES for p, o in zip(pub[key], ours[key])
-                       if abs(p) >= 0.005])
+    ratios = np.array(
+        [o / p for key in FIELD_NAMES for p, o in zip(pub[key], ours[key]) if abs(p) >= 0.005]
+    )
     assert 1.005 < np.median(ratios) < 1.025, name
     assert ratios.min() > 0.95 and ratios.max() < 1.05, name
 
@@ -85,12 +92,19 @@ def test_top_face_convention_is_the_one_that_fits():
     doc = _load("lgmss-5coil")
     pub = _published(doc)
     c = doc["coils"]
-    alt = planar_array(c["count"], c["outer_radius"], c["inner_radius"], c["height"],
-                       c["location_radius"], c["current_density_max"],
-                       top_face_z=-doc["core"]["height"] + 0.5 * c["height"])
+    alt = planar_array(
+        c["count"],
+        c["outer_radius"],
+        c["inner_radius"],
+        c["height"],
+        c["location_radius"],
+        c["current_density_max"],
+        top_face_z=-doc["core"]["height"] + 0.5 * c["height"],
+    )
     k = coil_coefficients(alt)
-    dev = np.array([abs(k[key][0] / pub[key][0] - 1) for key in FIELD_NAMES
-                    if abs(pub[key][0]) >= 0.005])
+    dev = np.array(
+        [abs(k[key][0] / pub[key][0] - 1) for key in FIELD_NAMES if abs(pub[key][0]) >= 0.005]
+    )
     assert np.mean(dev > 0.2) > 0.5 and dev.max() > 1.0
 
 
@@ -98,5 +112,6 @@ def test_uniform_coefficients_repeat_for_every_coil(system):
     """Bz and Bzz are the same for all coils (printed once with a down-arrow)."""
     _, _, ours = system
     for key in ("Bz", "Bzz"):
-        np.testing.assert_allclose(ours[key], ours[key][0], rtol=1e-9,
-                                   atol=1e-12 * np.abs(ours[key]).max())
+        np.testing.assert_allclose(
+            ours[key], ours[key][0], rtol=1e-9, atol=1e-12 * np.abs(ours[key]).max()
+        )

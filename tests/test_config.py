@@ -28,12 +28,15 @@ def test_valid(tmp_path):
     assert t.radius == 0.5 and t.count == 3
 
 
-@pytest.mark.parametrize("text, key, words", [
-    ("radius = -1.0\ncount = 3\n", "radius", "must be positive"),
-    ("radius = 1.0\n", "count", "missing"),
-    ("radius = 'big'\ncount = 3\n", "radius", "number"),
-    ("radius = 1.0\ncount = 3\ncolour = 2\n", "colour", "unknown key"),
-])
+@pytest.mark.parametrize(
+    "text, key, words",
+    [
+        ("radius = -1.0\ncount = 3\n", "radius", "must be positive"),
+        ("radius = 1.0\n", "count", "missing"),
+        ("radius = 'big'\ncount = 3\n", "radius", "number"),
+        ("radius = 1.0\ncount = 3\ncolour = 2\n", "colour", "unknown key"),
+    ],
+)
 def test_errors_name_file_and_key(tmp_path, text, key, words):
     p = tmp_path / "bad.toml"
     p.write_text(text)

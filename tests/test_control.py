@@ -20,7 +20,7 @@ def test_place_puts_the_poles_where_asked(seed, n, m):
     poles = -np.arange(1, n + 1, dtype=float)
     k = ctl.place(a, b, poles)
     assert k.shape == (m, n)
-    ev = ctl.closed_loop_poles(a, b, k)          # A - B K
+    ev = ctl.closed_loop_poles(a, b, k)  # A - B K
     assert ctl.pole_distance(ev, poles) < 1e-6 * max(1.0, np.abs(a).max() * n)
 
 
@@ -29,7 +29,7 @@ def test_place_complex_pairs_single_input():
     a = np.array([[0.0, 1.0], [0.0, 0.0]])
     b = np.array([0.0, 1.0])
     k = ctl.place(a, b, [-2 + 3j, -2 - 3j])
-    np.testing.assert_allclose(k, [[13.0, 4.0]], rtol=1e-12)   # s^2 + 4 s + 13
+    np.testing.assert_allclose(k, [[13.0, 4.0]], rtol=1e-12)  # s^2 + 4 s + 13
 
 
 def test_uncontrollable_pair_is_reported_not_placed():

@@ -55,14 +55,15 @@ def test_limited_skid_not_worse_than_a_fine_cone_grid(name):
     g = s.seed_moment
     for k in range(2):
         sol = limited_skid(B[k], D[k], g, F[k], eps_max_deg=10.0, alpha_min=0.5)
-        grid = st.no_skid_batch(B[k], D[k], g, F[k], fhat=_polar_cone(F[k], 10.0),
-                                alpha_min=0.5).cost.min()
+        grid = st.no_skid_batch(
+            B[k], D[k], g, F[k], fhat=_polar_cone(F[k], 10.0), alpha_min=0.5
+        ).cost.min()
         assert sol.cost <= grid * (1 + 1e-9)
         assert sol.cost >= grid * (1 - 1e-3)
         assert sol.skid_angle_deg <= 10.0 + 1e-9
         fh = st.skid_direction(F[k], *np.radians(sol.eps_deg))
         assert np.linalg.norm(st.force_rows(D[k], -g * fh) @ sol.currents - F[k]) < 1e-9
-        b = B[k] @ sol.currents                   # alpha >= 0.5: the seed is held along b
+        b = B[k] @ sol.currents  # alpha >= 0.5: the seed is held along b
         assert np.allclose(b, -sol.alpha * fh, atol=1e-9 * np.linalg.norm(b))
         assert np.linalg.norm(st.seed_force(B[k], D[k], g, sol.currents) - F[k]) < 1e-9
 
@@ -81,8 +82,9 @@ def test_unlimited_newton_equals_sphere_search_on_the_eight_coil_helmet(corners)
         assert u.cost / u.alpha == pytest.approx(s["C"], rel=1e-8)
         for i in (u.currents, s["currents"]):
             assert np.linalg.norm(st.seed_force(B[k], D[k], g, i) - F[k]) < 1e-9
-        d = min(np.linalg.norm(u.currents - s["currents"]),
-                np.linalg.norm(u.currents + s["currents"]))
+        d = min(
+            np.linalg.norm(u.currents - s["currents"]), np.linalg.norm(u.currents + s["currents"])
+        )
         assert d <= 1e-5 * np.linalg.norm(u.currents)
 
 
@@ -99,26 +101,35 @@ def test_no_skid_is_minimum_norm_for_more_than_six_coils(seed):
     dirs /= np.linalg.norm(dirs, axis=1, keepdims=True)
     coils = [Coil(0.08, 0.11, 0.04, tuple(0.3 * d), tuple(-d), 1.0) for d in dirs]
     ft = field_tensors(coils, rng.uniform(-0.05, 0.05, 3), order=1)
-    B = ft.B[:, 0, :].T                               # (3, n) T/A
-    D = np.transpose(ft.grad[:, 0], (2, 1, 0))        # D[j, k, c] = dB_k/dx_j
+    B = ft.B[:, 0, :].T  # (3, n) T/A
+    D = np.transpose(ft.grad[:, 0], (2, 1, 0))  # D[j, k, c] = dB_k/dx_j
     g, amin = 0.016, float(rng.choice([0.0, 0.5, 5.0]))
     f = rng.normal(size=3)
     f /= np.linalg.norm(f)
     r = st.no_skid(B, D, g, f, alpha_min=amin)
-    if r.status != st.STATUS_OK:                      # generic helmets: essentially never
+    if r.status != st.STATUS_OK:  # generic helmets: essentially never
         return
     A = np.block([[st.force_rows(D, -g * f), np.zeros((3, 1))], [B, f[:, None]]])
     rhs = np.r_[f, np.zeros(3)]
-    sc = np.linalg.norm(r.currents)                   # work in order-one unknowns
+    sc = np.linalg.norm(r.currents)  # work in order-one unknowns
     row = np.r_[np.ones(3), np.full(3, np.abs(B).max() * sc)]
     col = np.r_[np.full(n, sc), 1.0]
-    cons = [{"type": "eq", "fun": lambda x: (A @ (col * x) - rhs) / row,
-             "jac": lambda x: A * col / row[:, None]},
-            {"type": "ineq", "fun": lambda x: x[n] - amin,
-             "jac": lambda x: np.r_[np.zeros(n), 1.0]}]
-    res = minimize(lambda x: x[:n] @ x[:n], np.r_[rng.normal(size=n), max(amin, 1.0)],
-                   jac=lambda x: np.r_[2 * x[:n], 0.0], constraints=cons, method="SLSQP",
-                   options={"ftol": 1e-15, "maxiter": 1000})
+    cons = [
+        {
+            "type": "eq",
+            "fun": lambda x: (A @ (col * x) - rhs) / row,
+            "jac": lambda x: A * col / row[:, None],
+        },
+        {"type": "ineq", "fun": lambda x: x[n] - amin, "jac": lambda x: np.r_[np.zeros(n), 1.0]},
+    ]
+    res = minimize(
+        lambda x: x[:n] @ x[:n],
+        np.r_[rng.normal(size=n), max(amin, 1.0)],
+        jac=lambda x: np.r_[2 * x[:n], 0.0],
+        constraints=cons,
+        method="SLSQP",
+        options={"ftol": 1e-15, "maxiter": 1000},
+    )
     assert res.success
     assert r.cost == pytest.approx(res.fun * sc**2, rel=1e-8)
     assert r.alpha == pytest.approx(res.x[n], rel=1e-6, abs=1e-6)
@@ -128,9 +139,14 @@ def test_rank_deficient_routes_against_least_squares(mss, corners):
     """Eqs 10.15-10.16 at symmetry points: where a solution is reported, G i = d[alpha]
     holds exactly (1e-12 rel); where none is, no alpha in [0, 200] T/N makes d[alpha]
     realizable (least-squares residual > 1e-6 rel on a 2001-point alpha grid)."""
-    cases = [(corners, (0, 0, 0), (1, 0, 0)), (mss, (0, 0, 0), (1, 0, 0)),
-             (mss, (0, 0, 0), (0.604, -0.509, 0.613)), (mss, (0, 0, -0.05), (1, 0, 0)),
-             (mss, (0.04, 0, 0), (0.577, 0.577, 0.577)), (mss, (0.03, 0.03, 0), (1, 0, 0))]
+    cases = [
+        (corners, (0, 0, 0), (1, 0, 0)),
+        (mss, (0, 0, 0), (1, 0, 0)),
+        (mss, (0, 0, 0), (0.604, -0.509, 0.613)),
+        (mss, (0, 0, -0.05), (1, 0, 0)),
+        (mss, (0.04, 0, 0), (0.577, 0.577, 0.577)),
+        (mss, (0.03, 0.03, 0), (1, 0, 0)),
+    ]
     for s, p, f in cases:
         B, D = mw.dipole_matrices(s, np.array(p, float))
         f = st.unit_vectors(f)
@@ -145,7 +161,7 @@ def test_rank_deficient_routes_against_least_squares(mss, corners):
             return np.linalg.norm(Gs @ i - d) / np.linalg.norm(d)
 
         assert r.rank < 6
-        if r.status != st.STATUS_NONE:          # ok, singular-realigned or unheld
+        if r.status != st.STATUS_NONE:  # ok, singular-realigned or unheld
             d = np.r_[f, -r.alpha * f] * scale
             assert np.linalg.norm(Gs @ r.currents - d) <= 1e-12 * np.linalg.norm(d)
         else:
@@ -172,8 +188,9 @@ def test_zero_field_solution_reports_the_assumed_orientation(mss):
     f = np.array([1.0, 0.0, 0.0])
     r = st.no_skid(B[0], D[0], mss.seed_moment, f)
     assert r.status == st.STATUS_UNHELD and r.alpha == 0.0 and r.alpha_opt < 0
-    assert np.linalg.norm(B[0] @ r.currents) < 1e-12 * np.linalg.norm(B[0]) * \
-        np.linalg.norm(r.currents)
+    assert np.linalg.norm(B[0] @ r.currents) < 1e-12 * np.linalg.norm(B[0]) * np.linalg.norm(
+        r.currents
+    )
     assert np.allclose(r.field_direction, -f, atol=1e-9)
 
 
@@ -187,8 +204,10 @@ def _loop_field(coil, pts, nsub=8, nq=6):
     def rule(lo, hi):
         x, w = np.polynomial.legendre.leggauss(nq)
         e = np.linspace(lo, hi, nsub + 1)
-        return (np.concatenate([0.5 * (a + b) + 0.5 * (b - a) * x for a, b in zip(e, e[1:])]),
-                np.concatenate([0.5 * (b - a) * w for a, b in zip(e, e[1:])]))
+        return (
+            np.concatenate([0.5 * (a + b) + 0.5 * (b - a) * x for a, b in zip(e, e[1:])]),
+            np.concatenate([0.5 * (b - a) * w for a, b in zip(e, e[1:])]),
+        )
 
     ri, ro, h = coil.inner_radius, coil.outer_radius, coil.height
     rr, wr = rule(ri, ro)
@@ -203,8 +222,9 @@ def _loop_field(coil, pts, nsub=8, nq=6):
     u1, u2, u3 = d @ e1, d @ e2, d @ ax
     rho = np.hypot(u1, u2)
     m, L = len(d), R0.size
-    H = current_circle_Hfield(np.tile(R0, m), np.repeat(rho, L), np.repeat(u3, L) - np.tile(Z0, m),
-                              np.tile(W, m)).reshape(3, m, L)
+    H = current_circle_Hfield(
+        np.tile(R0, m), np.repeat(rho, L), np.repeat(u3, L) - np.tile(Z0, m), np.tile(W, m)
+    ).reshape(3, m, L)
     Hr, Hz = H[0].sum(axis=1), H[2].sum(axis=1)
     with np.errstate(invalid="ignore", divide="ignore"):
         c, s = np.where(rho > 0, u1 / rho, 0.0), np.where(rho > 0, u2 / rho, 0.0)
@@ -227,15 +247,30 @@ def test_auto_engine_matches_independent_loop_sum_near_and_far():
     def at(rho, z, phi=0.3):
         return np.asarray(coil.position) + z * ax + rho * (np.cos(phi) * e1 + np.sin(phi) * e2)
 
-    P = np.array([at(0, 0.12), at(0.12, 0.01), at(0.1545, 0.0), at(0.2115, 0.0),
-                  at(0.18, 0.0246), at(0.212, 0.026), at(0.3, 0.2), at(2.0, 1.5)])
+    P = np.array(
+        [
+            at(0, 0.12),
+            at(0.12, 0.01),
+            at(0.1545, 0.0),
+            at(0.2115, 0.0),
+            at(0.18, 0.0246),
+            at(0.212, 0.026),
+            at(0.3, 0.2),
+            at(2.0, 1.5),
+        ]
+    )
     ft = field_tensors(coil, P, method="auto")
     Bref = _loop_field(coil, P)
     eb = np.linalg.norm(ft.B[0] - Bref, axis=1) / np.linalg.norm(Bref, axis=1)
     assert eb.max() < 1e-9
     h = 2e-5
-    G = np.stack([(_loop_field(coil, P + h * e) - _loop_field(coil, P - h * e)) / (2 * h)
-                  for e in np.eye(3)], axis=-1)
+    G = np.stack(
+        [
+            (_loop_field(coil, P + h * e) - _loop_field(coil, P - h * e)) / (2 * h)
+            for e in np.eye(3)
+        ],
+        axis=-1,
+    )
     eg = np.linalg.norm(ft.grad[0] - G, axis=(1, 2)) / np.linalg.norm(G, axis=(1, 2))
     assert eg.max() < 1e-5
 
@@ -251,19 +286,30 @@ def test_methods_agree_across_the_switching_shell_and_hessian_is_the_gradient_sl
     rb = np.hypot(coil.outer_radius, coil.height / 2)
     d = rng.normal(size=(16, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
-    P = np.vstack([c + d * (1.5 * rb * (1 + rng.uniform(-0.02, 0.02, 16)))[:, None],
-                   c + rng.uniform(-0.12, 0.12, (16, 3)) * [1, 1, 0.5]])
+    P = np.vstack(
+        [
+            c + d * (1.5 * rb * (1 + rng.uniform(-0.02, 0.02, 16)))[:, None],
+            c + rng.uniform(-0.12, 0.12, (16, 3)) * [1, 1, 0.5],
+        ]
+    )
     a = field_tensors(coil, P, method="auto")
     b = field_tensors(coil, P, method="quadrature")
-    assert np.max(np.linalg.norm(a.B[0] - b.B[0], axis=1)
-                  / np.linalg.norm(b.B[0], axis=1)) < 1e-12
+    assert np.max(np.linalg.norm(a.B[0] - b.B[0], axis=1) / np.linalg.norm(b.B[0], axis=1)) < 1e-12
     assert np.abs(a.grad - b.grad).max() < 1e-12 * np.linalg.norm(b.grad[0], axis=(1, 2)).max()
     hn = np.linalg.norm(b.hess[0].reshape(len(P), -1), axis=1)
     assert np.abs(a.hess - b.hess).max() < 1e-10 * hn.max()
     h = 1e-5
-    H = np.stack([(field_tensors(coil, P + h * e, order=1).grad[0]
-                   - field_tensors(coil, P - h * e, order=1).grad[0]) / (2 * h)
-                  for e in np.eye(3)], axis=-1)
+    H = np.stack(
+        [
+            (
+                field_tensors(coil, P + h * e, order=1).grad[0]
+                - field_tensors(coil, P - h * e, order=1).grad[0]
+            )
+            / (2 * h)
+            for e in np.eye(3)
+        ],
+        axis=-1,
+    )
     hd = np.linalg.norm((H - a.hess[0]).reshape(len(P), -1), axis=1)
     assert np.max(hd / hn) < 1e-6
 
@@ -300,9 +346,10 @@ def test_load_capacity_equals_brute_force_over_direction_and_bias_ratio(seed):
     def peak(lz):
         return np.max(np.abs(np.exp(lz) * a + ctd / np.exp(lz)))
 
-    res = minimize_scalar(peak, bounds=(np.log(1e-3), np.log(1e3)), method="bounded",
-                          options={"xatol": 1e-10})
-    brute = 1.0 / res.fun ** 2
+    res = minimize_scalar(
+        peak, bounds=(np.log(1e-3), np.log(1e3)), method="bounded", options={"xatol": 1e-10}
+    )
+    brute = 1.0 / res.fun**2
     lc = load_capacity(mdl.stator, W)
     assert lc.f_max <= brute * (1 + 1e-12)
     assert lc.f_max == pytest.approx(brute, rel=1e-5)
@@ -327,10 +374,13 @@ def test_lookup_forces_within_the_stated_current_error():
     i = tab(f)
     F = np.einsum("na,jab,nb->nj", i, M, i)
     di = np.sqrt(8) * tab.error["max_abs_error"]
-    bound = np.linalg.norm(M, 2, axis=(1, 2))[None, :] * di * \
-        (2 * np.linalg.norm(i, axis=1)[:, None] + di)
+    bound = (
+        np.linalg.norm(M, 2, axis=(1, 2))[None, :]
+        * di
+        * (2 * np.linalg.norm(i, axis=1)[:, None] + di)
+    )
     assert np.all(np.abs(F - f) <= bound)
-    assert np.abs(F - f).max() > 0                 # an interpolation, not exact
+    assert np.abs(F - f).max() > 0  # an interpolation, not exact
 
 
 # ------------------------------------------------------------------------ rotor / continuation
@@ -342,8 +392,11 @@ def _model(name):
 
     system = load_rotor_system(name)
     plant = Bearing.from_system(system)
-    des = dy.design_controller(plant, ds.poles_from_pairs(system.control.poles),
-                               direction_y=system.control.input_direction_y)
+    des = dy.design_controller(
+        plant,
+        ds.poles_from_pairs(system.control.poles),
+        direction_y=system.control.input_direction_y,
+    )
     return plant.with_gains(des.gains)
 
 
@@ -378,8 +431,9 @@ def test_branches_bifurcations_and_eigenvalue_counts(name):
         assert np.count_nonzero(np.diff(n_unst)) == len(br.bifurcations)
 
 
-@pytest.mark.parametrize("name, rpms", [("four-magnet", (2000.0, 3500.0)),
-                                        ("two-magnet", (30000.0, 44000.0))])
+@pytest.mark.parametrize(
+    "name, rpms", [("four-magnet", (2000.0, 3500.0)), ("two-magnet", (30000.0, 44000.0))]
+)
 def test_equilibria_at_speed_are_the_continued_branches(name, rpms):
     """Two independent routes to the equilibria at a speed: the multi-start root search of
     :func:`equilibria` and the branches continued from the equilibria at rest (each branch
@@ -394,8 +448,7 @@ def test_equilibria_at_speed_are_the_continued_branches(name, rpms):
         found = []
         for br in brs:
             for k in np.flatnonzero((br.p[:-1] - rpm) * (br.p[1:] - rpm) <= 0):
-                r = cont.solve_equilibrium(lambda x, p: model.rhs(x, p), br.x[k], rpm,
-                                           scale=sc)
+                r = cont.solve_equilibrium(lambda x, p: model.rhs(x, p), br.x[k], rpm, scale=sc)
                 assert r.converged
                 if all(np.max(np.abs((r.x - q) / sc)) > 1e-6 for q in found):
                     found.append(r.x)
@@ -407,9 +460,16 @@ def test_equilibria_at_speed_are_the_continued_branches(name, rpms):
 
 def _two_oscillators(spectator_re):
     def f(x, p):
-        a = np.array([[spectator_re, -3.0, 0, 0], [3.0, spectator_re, 0, 0],
-                      [0, 0, p - 1.0, -2.0], [0, 0, 2.0, p - 1.0]])
+        a = np.array(
+            [
+                [spectator_re, -3.0, 0, 0],
+                [3.0, spectator_re, 0, 0],
+                [0, 0, p - 1.0, -2.0],
+                [0, 0, 2.0, p - 1.0],
+            ]
+        )
         return a @ x - x**3
+
     return f
 
 
@@ -417,8 +477,9 @@ def test_hopf_found_with_a_stable_spectator_pair():
     """Control for the test below: x3, x4 oscillator with Re = p - 1 crosses at p = 1
     (supercritical, l1 = -3/4 in the Guckenheimer-Holmes normalisation the code returns,
     w = 2 rad/s); the spectator pair is stable (Re = -1)."""
-    br = cont.continue_equilibria(_two_oscillators(-1.0), np.zeros(4), 0.0, 2.0, ds=0.05,
-                                  ds_max=0.1)
+    br = cont.continue_equilibria(
+        _two_oscillators(-1.0), np.zeros(4), 0.0, 2.0, ds=0.05, ds_max=0.1
+    )
     (h,) = br.bifurcations
     assert h.kind == "hopf" and h.p == pytest.approx(1.0, abs=1e-3)
     assert h.frequency == pytest.approx(2.0, rel=1e-6)
@@ -429,8 +490,7 @@ def test_hopf_found_with_an_unstable_spectator_pair():
     """Regression: with the spectator pair unstable (Re = +1) the crossing at p = 1 is a Hopf
     point of the branch all the same (the test function was the largest real part over the
     pairs, which stayed positive)."""
-    br = cont.continue_equilibria(_two_oscillators(1.0), np.zeros(4), 0.0, 2.0, ds=0.05,
-                                  ds_max=0.1)
+    br = cont.continue_equilibria(_two_oscillators(1.0), np.zeros(4), 0.0, 2.0, ds=0.05, ds_max=0.1)
     assert [b.kind for b in br.bifurcations] == ["hopf"]
     assert br.bifurcations[0].p == pytest.approx(1.0, abs=1e-3)
 

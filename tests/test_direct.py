@@ -55,8 +55,8 @@ def test_one_dof_converges_to_eq_1_9():
             assert np.abs(i1 - target).max() <= c + 1e-12
             assert np.abs(i1 - target)[f >= 0.25].max() < 2e-3
             assert np.all((i1[f <= -0.25] > 0) & (i1[f <= -0.25] < 0.6 * c))
-            assert abs(i1[100] - c) < 1e-14                     # f = 0: the bias
-    assert all(a > b for a, b in zip(errs, errs[1:]))           # decreasing with c
+            assert abs(i1[100] - c) < 1e-14  # f = 0: the bias
+    assert all(a > b for a, b in zip(errs, errs[1:]))  # decreasing with c
 
 
 # ------------------------------------------------------------- 8-pole bearing, sec 9.2
@@ -68,8 +68,10 @@ def test_kkt_satisfied_everywhere(path8):
     R = kkt_residual(M8, IO, np.eye(8), path8.currents, path8.multipliers, f)
     assert np.abs(R).max() < 1e-8
     assert np.nanmax(path8.residual) < 1e-8
-    assert reduced_curvature(M8, np.eye(8), path8.currents[:, ::5],
-                             path8.multipliers[:, ::5]).min() > 0
+    assert (
+        reduced_curvature(M8, np.eye(8), path8.currents[:, ::5], path8.multipliers[:, ::5]).min()
+        > 0
+    )
 
 
 @pytest.mark.filterwarnings("ignore:delta_grad == 0.0")
@@ -84,22 +86,35 @@ def test_no_optimizer_finds_lower_cost():
     compared = 0
     for f, i, lam in zip(F, I, L):
         cost = np.sum((i - IO) ** 2)
-        con = NonlinearConstraint(lambda x: np.einsum("a,jab,b->j", x, M8, x), f, f,
-                                  jac=lambda x: 2 * np.einsum("jab,b->ja", M8, x))
+        con = NonlinearConstraint(
+            lambda x: np.einsum("a,jab,b->j", x, M8, x),
+            f,
+            f,
+            jac=lambda x: 2 * np.einsum("jab,b->ja", M8, x),
+        )
         for st_ in range(4):
             x0 = IO if st_ == 0 else IO + gen.normal(0, 0.5, 8)
             for meth in ("SLSQP", "trust-constr"):
-                opts = {"ftol": 1e-12, "maxiter": 500} if meth == "SLSQP" else \
-                    {"gtol": 1e-10, "xtol": 1e-12, "maxiter": 2000}
-                r = minimize(lambda x: np.sum((x - IO) ** 2), x0, method=meth,
-                             jac=lambda x: 2 * (x - IO), constraints=[con], options=opts)
+                opts = (
+                    {"ftol": 1e-12, "maxiter": 500}
+                    if meth == "SLSQP"
+                    else {"gtol": 1e-10, "xtol": 1e-12, "maxiter": 2000}
+                )
+                r = minimize(
+                    lambda x: np.sum((x - IO) ** 2),
+                    x0,
+                    method=meth,
+                    jac=lambda x: 2 * (x - IO),
+                    constraints=[con],
+                    options=opts,
+                )
                 viol = np.abs(np.einsum("a,jab,b->j", r.x, M8, r.x) - f).max()
                 if viol < 1e-6:
                     # a constraint violation viol can lower the cost by about |lambda| viol
                     slack = 1e-9 + 10 * viol * max(1.0, np.abs(lam).max())
                     assert r.fun >= cost - slack, (f, meth, r.fun, cost)
                     compared += 1
-    assert compared >= 40          # at least two feasible independent runs per force
+    assert compared >= 40  # at least two feasible independent runs per force
 
 
 def test_forces_reproduced(path8):
@@ -151,17 +166,32 @@ def test_bias_magnitude_consistent_with_electrical():
     act = symmetric_radial_bearing(8)
     L = act.inductance()
     bm = minimum_bias_magnitude(M8, NSNS, L, 10.0, 3.0)
-    assert abs(bm.c - 3.0 * np.linalg.svd(L, compute_uv=False)[0]
-               * slew_gain(M8, NSNS / np.sqrt(8)) / 10.0) < 1e-12
+    assert (
+        abs(
+            bm.c
+            - 3.0 * np.linalg.svd(L, compute_uv=False)[0] * slew_gain(M8, NSNS / np.sqrt(8)) / 10.0
+        )
+        < 1e-12
+    )
 
 
 # ------------------------------------------------------------------ failure reporting
 def test_singular_kkt_reported():
     """A random 3-coil actuator whose optimal branch ends (KKT matrix of eq. 7.6 singular)."""
-    M = np.array([[[1.744791, 2.33517, 0.911603], [2.33517, 0.35612, 1.427645],
-                   [0.911603, 1.427645, 0.64862]],
-                  [[0.346228, -2.914404, 1.732742], [-2.914404, 0.351465, 2.128134],
-                   [1.732742, 2.128134, 1.967205]]])
+    M = np.array(
+        [
+            [
+                [1.744791, 2.33517, 0.911603],
+                [2.33517, 0.35612, 1.427645],
+                [0.911603, 1.427645, 0.64862],
+            ],
+            [
+                [0.346228, -2.914404, 1.732742],
+                [-2.914404, 0.351465, 2.128134],
+                [1.732742, 2.128134, 1.967205],
+            ],
+        ]
+    )
     io = np.array([0.2539141910155627, 0.17648655235337135, -0.9509890012189064])
     p = trace_rays(M, io, [[1.0, 0.0], [0.0, 1.0]], np.linspace(0, 2, 21))
     assert p.status == ("singular", "ok")
@@ -201,7 +231,7 @@ def test_random_actuator_points_are_kkt_minima(seed):
     io, res, _ = newton_bias_vector(M, gen.normal(size=4))
     H = np.einsum("a,jab->jb", io, M)
     if res > 1e-12 or np.linalg.svd(H, compute_uv=False)[-1] < 1e-2:
-        return                                   # no usable bias vector for this draw
+        return  # no usable bias vector for this draw
     p = trace_rays(M, io, ray_directions(6), np.linspace(0, 1, 11))
     for r in range(6):
         good = np.isfinite(p.currents[r, :, 0])
@@ -209,12 +239,15 @@ def test_random_actuator_points_are_kkt_minima(seed):
             assert good.all()
         else:
             assert "singular" in p.message[r] or "Newton" in p.message[r]
-        R = kkt_residual(M, io, np.eye(4), p.currents[r, good], p.multipliers[r, good],
-                         p.forces[r, good])
+        R = kkt_residual(
+            M, io, np.eye(4), p.currents[r, good], p.multipliers[r, good], p.forces[r, good]
+        )
         assert np.abs(R).max() < 1e-8
         if p.status[r] == "ok":
-            assert reduced_curvature(M, np.eye(4), p.currents[r, good],
-                                     p.multipliers[r, good]).min() > 0
+            assert (
+                reduced_curvature(M, np.eye(4), p.currents[r, good], p.multipliers[r, good]).min()
+                > 0
+            )
 
 
 def test_weighted_cost_matches_slsqp():

@@ -39,7 +39,7 @@ def test_bias_linearization_peak_flux_at_unit_force_is_one(table_rows):
     # sec 9.2 / eq. 8.21: f_max = 1 exactly, so the worst peak |b| at |f| = 1 is b_sat = 1
     f, b_bias = table_rows[-1][0], table_rows[-1][7]
     assert f == 1.0
-    assert abs(b_bias - 1.0) < 1e-9            # the review asked for 1e-6; holds to rounding
+    assert abs(b_bias - 1.0) < 1e-9  # the review asked for 1e-6; holds to rounding
 
 
 def test_direct_law_peak_flux_equals_the_notes_b_max(setup, table_rows):
@@ -47,8 +47,8 @@ def test_direct_law_peak_flux_equals_the_notes_b_max(setup, table_rows):
     # worst direction (a pole), so both are the same number (not 1.182 of a 10-deg grid)
     b_note = study.peak_flux_at_unit_force(setup, 720)
     assert table_rows[-1][5] == pytest.approx(b_note, abs=1e-9)
-    assert b_note == pytest.approx(1.18402, abs=5e-6)        # value quoted in docs/direct.md
-    assert (1.0 / b_note) ** 2 == pytest.approx(0.713, abs=5e-4)   # sec 9.2 printed value
+    assert b_note == pytest.approx(1.18402, abs=5e-6)  # value quoted in docs/direct.md
+    assert (1.0 / b_note) ** 2 == pytest.approx(0.713, abs=5e-4)  # sec 9.2 printed value
 
 
 def test_rows_mark_laws_not_computed(table_rows):
@@ -68,17 +68,16 @@ def test_power_at_zero_force_ratio(table_rows):
 
 def test_directions_with_poles(setup):
     # sym8: poles at 22.5 + 45 k deg, mid-poles at 45 k deg -> multiples of 16
-    assert [study.directions_with_poles(setup, n) for n in (16, 36, 72, 144)] == \
-        [16, 48, 80, 144]
+    assert [study.directions_with_poles(setup, n) for n in (16, 36, 72, 144)] == [16, 48, 80, 144]
 
 
 def test_cli_analysis_samples_the_poles(setup):
     # `magsus bearing --direct-optimal` (default 72 directions): the worst peak flux at
     # |f| = 1 is b_max (not the 1.182 of a grid that misses the poles), bias law exactly 1
-    res = study.direct_analysis("sym8", 0.25, "none", n_dir=72, s_max=1.0, n_samples=3,
-                                table_check=5)
+    res = study.direct_analysis(
+        "sym8", 0.25, "none", n_dir=72, s_max=1.0, n_samples=3, table_check=5
+    )
     b = res.peak_flux
     assert b["n_directions"] == 80
-    assert b["direct"]["max"][-1] == pytest.approx(study.peak_flux_at_unit_force(setup),
-                                                   abs=1e-9)
+    assert b["direct"]["max"][-1] == pytest.approx(study.peak_flux_at_unit_force(setup), abs=1e-9)
     assert abs(b["bias_linearization"]["max"][-1] - 1.0) < 1e-9

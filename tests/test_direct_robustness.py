@@ -32,10 +32,20 @@ FULL = stator_flux_map(ACT.V(), 1.0, 1.0)
 
 # the random 3-coil actuator of tests/test_direct.py whose optimal branch along +x ends at
 # |f| = 0.5023 (KKT matrix of eq. 7.6 singular); the +y ray reaches |f| = 2
-M3 = np.array([[[1.744791, 2.33517, 0.911603], [2.33517, 0.35612, 1.427645],
-                [0.911603, 1.427645, 0.64862]],
-               [[0.346228, -2.914404, 1.732742], [-2.914404, 0.351465, 2.128134],
-                [1.732742, 2.128134, 1.967205]]])
+M3 = np.array(
+    [
+        [
+            [1.744791, 2.33517, 0.911603],
+            [2.33517, 0.35612, 1.427645],
+            [0.911603, 1.427645, 0.64862],
+        ],
+        [
+            [0.346228, -2.914404, 1.732742],
+            [-2.914404, 0.351465, 2.128134],
+            [1.732742, 2.128134, 1.967205],
+        ],
+    ]
+)
 IO3 = np.array([0.2539141910155627, 0.17648655235337135, -0.9509890012189064])
 
 exponents = st.floats(-6.0, 6.0)
@@ -48,12 +58,12 @@ def _force(th, r):
 # ------------------------------------------------------------------ bug 1: units and scale
 @settings(max_examples=25, deadline=None)
 @given(th=st.floats(0, 2 * np.pi), r=st.floats(0.02, 0.6), a=exponents)
-@example(th=0.588, r=0.36, a=5.0)          # the reported Q = 1e5 I ("Newton ... fails")
+@example(th=0.588, r=0.36, a=5.0)  # the reported Q = 1e5 I ("Newton ... fails")
 def test_weight_scale_invariance(th, r, a):
     """Q -> q Q (q = 10^a, 1e-6..1e6): same currents (1e-9 relative), lambda -> q lambda."""
     f = _force(th, r)
     i_ref, l_ref = solve_direct(M8, IO8, f)
-    q = 10.0 ** a
+    q = 10.0**a
     i, lam = solve_direct(M8, IO8, f, Q=q * np.eye(8))
     assert np.abs(i - i_ref).max() < 1e-9 * np.abs(i_ref).max()
     assert np.abs(lam / q - l_ref).max() < 1e-9 * max(1.0, np.abs(l_ref).max())
@@ -61,12 +71,12 @@ def test_weight_scale_invariance(th, r, a):
 
 @settings(max_examples=25, deadline=None)
 @given(th=st.floats(0, 2 * np.pi), r=st.floats(0.02, 0.6), a=exponents)
-@example(th=0.588, r=0.36, a=-5.0)         # the reported M -> 1e-5 M ("KKT ... singular")
+@example(th=0.588, r=0.36, a=-5.0)  # the reported M -> 1e-5 M ("KKT ... singular")
 def test_force_unit_invariance(th, r, a):
     """M -> m M, f -> m f (m = 10^a): same currents (1e-9 relative), lambda -> lambda / m."""
     f = _force(th, r)
     i_ref, l_ref = solve_direct(M8, IO8, f)
-    m = 10.0 ** a
+    m = 10.0**a
     i, lam = solve_direct(m * M8, IO8, m * f)
     assert np.abs(i - i_ref).max() < 1e-9 * np.abs(i_ref).max()
     assert np.abs(lam * m - l_ref).max() < 1e-9 * max(1.0, np.abs(l_ref).max())
@@ -74,13 +84,13 @@ def test_force_unit_invariance(th, r, a):
 
 @settings(max_examples=25, deadline=None)
 @given(th=st.floats(0, 2 * np.pi), r=st.floats(0.02, 0.6), a=exponents)
-@example(th=0.588, r=0.36, a=-4.5229)      # the reported i_o -> 3e-5 i_o
+@example(th=0.588, r=0.36, a=-4.5229)  # the reported i_o -> 3e-5 i_o
 def test_bias_similarity_eq_7_17(th, r, a):
     """i_o -> c i_o, f -> c^2 f (c = 10^a): i -> c i (eq. 7.17, 1e-9 relative), lambda
     unchanged (eq. 7.5 is homogeneous)."""
     f = _force(th, r)
     i_ref, l_ref = solve_direct(M8, IO8, f)
-    c = 10.0 ** a
+    c = 10.0**a
     i, lam = solve_direct(M8, c * IO8, c * c * f)
     assert np.abs(i / c - i_ref).max() < 1e-9 * np.abs(i_ref).max()
     assert np.abs(lam - l_ref).max() < 1e-9 * max(1.0, np.abs(l_ref).max())
@@ -92,11 +102,12 @@ def test_combined_scales_reach_the_same_path(a, b, c):
     """All three scales at once on a 6-ray path: every ray reaches |f| = 1 (times the force
     unit), the currents agree with the unscaled path to 1e-9 relative, and the reported
     residual of eq. 7.5 is small in the caller's units (1e-9 relative to the force)."""
-    D = np.array([[np.cos(t), np.sin(t)] for t in np.linspace(0, 2 * np.pi, 6,
-                                                               endpoint=False) + 0.1])
+    D = np.array(
+        [[np.cos(t), np.sin(t)] for t in np.linspace(0, 2 * np.pi, 6, endpoint=False) + 0.1]
+    )
     s = np.linspace(0, 1, 6)
     ref = trace_rays(M8, IO8, D, s)
-    qs, ms, cs = 10.0 ** a, 10.0 ** b, 10.0 ** c
+    qs, ms, cs = 10.0**a, 10.0**b, 10.0**c
     p = trace_rays(ms * M8, cs * IO8, D, ms * cs**2 * s, Q=qs * np.eye(8))
     assert p.ok and ref.ok
     assert np.abs(p.currents / cs - ref.currents).max() < 1e-9 * np.abs(ref.currents).max()
@@ -104,7 +115,7 @@ def test_combined_scales_reach_the_same_path(a, b, c):
     R = kkt_residual(ms * M8, cs * IO8, qs * np.eye(8), p.currents, p.multipliers, f)
     force_res = np.abs(R[..., 8:]).max()
     assert force_res < 1e-9 * ms * cs**2
-    assert np.all(p.currents[:, 0] == cs * IO8)          # exactly the bias at f = 0
+    assert np.all(p.currents[:, 0] == cs * IO8)  # exactly the bias at f = 0
 
 
 def test_reported_xfail_cases():
@@ -123,8 +134,7 @@ def test_reported_xfail_cases():
 def test_singular_branch_end_scales_with_the_force_unit(scale):
     """The end of the optimal branch of the 3-coil actuator (|f| = 0.502304, KKT matrix of
     eq. 7.6 singular) is found at the same place in any force unit and reported in it."""
-    p = trace_rays(scale * M3, IO3, [[1.0, 0.0], [0.0, 1.0]],
-                   scale * np.linspace(0, 2, 21))
+    p = trace_rays(scale * M3, IO3, [[1.0, 0.0], [0.0, 1.0]], scale * np.linspace(0, 2, 21))
     assert p.status == ("singular", "ok")
     assert f"{0.502304 * scale:.6g}" in p.message[0]
 
@@ -135,7 +145,7 @@ def test_singular_branch_end_scales_with_the_force_unit(scale):
 def test_zero_force_checks_the_bias(a, b):
     """i_o' M_j i_o != 0 is rejected even when every force is zero, at any scale of M and
     i_o; a valid bias at the same scales is accepted and returned exactly for f = 0."""
-    m, c = 10.0 ** a, 10.0 ** b
+    m, c = 10.0**a, 10.0**b
     bad = np.zeros(8)
     bad[0] = 0.3 * c
     with pytest.raises(InfeasibleError, match="force"):
@@ -174,11 +184,12 @@ def test_hard_path_passes_symmetric_double_events(bias):
         assert all(m >= -1e-12 for mu in hp.limit_multipliers for m in mu)
         assert all(e[1] == "add" for e in hp.events)
         rows = [e[2] for e in hp.events]
-        assert len(rows) == len(set(rows))                # each limit picked up once
-        if np.isclose(np.degrees(np.arctan2(d[1], d[0])) % 45.0, 0.0, atol=1e-9) or \
-                np.isclose(np.degrees(np.arctan2(d[1], d[0])) % 45.0, 45.0, atol=1e-9):
-            locs = [e[0] for e in hp.events]            # between two poles: the limits
-            assert len(locs) == 2 * len(set(locs))      # come in pairs at the same |f|
+        assert len(rows) == len(set(rows))  # each limit picked up once
+        if np.isclose(np.degrees(np.arctan2(d[1], d[0])) % 45.0, 0.0, atol=1e-9) or np.isclose(
+            np.degrees(np.arctan2(d[1], d[0])) % 45.0, 45.0, atol=1e-9
+        ):
+            locs = [e[0] for e in hp.events]  # between two poles: the limits
+            assert len(locs) == 2 * len(set(locs))  # come in pairs at the same |f|
 
 
 def test_double_event_end_point_matches_slsqp():
@@ -202,12 +213,22 @@ def test_double_event_end_point_matches_slsqp():
 def test_max_force_hard_refuses_a_failed_path(monkeypatch):
     """A 'failed' hard-limit path (cycling active sets) is not a maximum load: max_force_hard
     raises InfeasibleError with the path's message instead of reporting s_reached."""
+
     def failed(M, i_o, C, direction, s_out, *a, **kw):
-        return HardPath(direction=np.asarray(direction, float), s=np.array([0.0]),
-                        currents=np.zeros((1, 8)), multipliers=np.zeros((1, 2)),
-                        active=((),), limit_multipliers=((),), residual=np.zeros(1),
-                        peak_flux=np.zeros(1), events=(), status="failed",
-                        message="more than 200 active-set changes at s = 0.5", s_reached=0.5)
+        return HardPath(
+            direction=np.asarray(direction, float),
+            s=np.array([0.0]),
+            currents=np.zeros((1, 8)),
+            multipliers=np.zeros((1, 2)),
+            active=((),),
+            limit_multipliers=((),),
+            residual=np.zeros(1),
+            peak_flux=np.zeros(1),
+            events=(),
+            status="failed",
+            message="more than 200 active-set changes at s = 0.5",
+            s_reached=0.5,
+        )
 
     setup = study.bearing_setup("sym8", 0.25, 1.0)
     monkeypatch.setattr(study, "trace_hard", failed)
@@ -245,17 +266,25 @@ def test_onset_kept_when_ray_saturates_before_stopping():
 
 @settings(max_examples=5, deadline=None)
 @given(a=st.floats(-4.0, 4.0), b=st.floats(-4.0, 4.0), e=st.floats(-4.0, 4.0))
-@example(a=0.0, b=4.0, e=0.0)       # flux ~1e-8: an absolute stopping test failed here
+@example(a=0.0, b=4.0, e=0.0)  # flux ~1e-8: an absolute stopping test failed here
 def test_onset_scale_invariance(a, b, e):
     """Onset of saturation (sec 9.2) in other units: M -> m M scales the onset force by m;
     i_o -> c i_o with V_s -> V_s / c (the same flux) scales it by c^2 (eq. 7.17); a flux
     unit (V_s -> k V_s, b_sat -> k b_sat) changes nothing; 1e-9 relative.  (The search range
     s_max, ds is given in the same force unit.)"""
-    m, c, kb = 10.0 ** a, 10.0 ** b, 10.0 ** e
-    u = m * c * c                                        # force unit
+    m, c, kb = 10.0**a, 10.0**b, 10.0**e
+    u = m * c * c  # force unit
     ref = saturation_onset(M8, IO8 / 2, FULL.Vs, n_dir=8, refine=False)
-    sc = saturation_onset(m * M8, c * IO8 / 2, kb * FULL.Vs / c, n_dir=8, refine=False,
-                          b_sat=kb, s_max=2.0 * u, ds=0.02 * u)
+    sc = saturation_onset(
+        m * M8,
+        c * IO8 / 2,
+        kb * FULL.Vs / c,
+        n_dir=8,
+        refine=False,
+        b_sat=kb,
+        s_max=2.0 * u,
+        ds=0.02 * u,
+    )
     assert np.allclose(sc.force, u * ref.force, rtol=1e-9, atol=0)
 
 
@@ -271,14 +300,28 @@ def test_half_back_iron_hard_limits_reach_the_true_maximum():
     st = bearing_setup("sym8", 0.25, 0.5)
     mf = max_force_hard(st, 16)
     f = np.asarray(mf["force"])
-    np.testing.assert_allclose(f[0::2], f[0], rtol=1e-6)      # 0, 45, 90, ... deg
-    np.testing.assert_allclose(f[1::2], f[1], rtol=1e-6)      # 22.5, 67.5, ... deg
+    np.testing.assert_allclose(f[0::2], f[0], rtol=1e-6)  # 0, 45, 90, ... deg
+    np.testing.assert_allclose(f[1::2], f[1], rtol=1e-6)  # 22.5, 67.5, ... deg
     for k in (0, 1):
         a = np.radians(mf["angles_deg"][k])
         smax, _ = max_load_slsqp(st.M, st.limits, [np.cos(a), np.sin(a)], starts=12)
         assert f[k] == pytest.approx(smax, rel=1e-6)
-    assert main(["bearing", "--system", "sym8", "--direct-optimal", "--back-iron", "0.5",
-                 "--directions", "8", "--json"]) == 0
+    assert (
+        main(
+            [
+                "bearing",
+                "--system",
+                "sym8",
+                "--direct-optimal",
+                "--back-iron",
+                "0.5",
+                "--directions",
+                "8",
+                "--json",
+            ]
+        )
+        == 0
+    )
 
 
 def test_max_load_slsqp_refuses_a_zero_direction():

@@ -40,7 +40,7 @@ def test_capacity_vs_bias_scaling_law(setup):
 def test_max_force_hard_matches_slsqp(setup):
     """End of the hard-limit path = maximum load with |b| <= 1 (independent SLSQP)."""
     mf = max_force_hard(setup, n_dir=16)
-    for j in (0, 1):                          # 0 deg and 22.5 deg
+    for j in (0, 1):  # 0 deg and 22.5 deg
         th = np.deg2rad(mf["angles_deg"][j])
         smax, x = max_load_slsqp(setup.M, setup.limits, [np.cos(th), np.sin(th)], starts=6)
         assert abs(smax - mf["force"][j]) < 1e-4

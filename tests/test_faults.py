@@ -48,7 +48,7 @@ def test_symmetry_group_is_dihedral_of_order_16(model):
     labels = [op.label for op in model.symmetry]
     assert len(labels) == 16
     assert sum(lab.startswith("rotation") for lab in labels) == 8
-    for op in model.symmetry:       # forces transform with T: P'M_lP = sum_m T_lm M_m
+    for op in model.symmetry:  # forces transform with T: P'M_lP = sum_m T_lm M_m
         P, T = op.matrix, np.array(op.T)
         assert np.allclose(P.T @ model.M[0] @ P, T[0, 0] * model.M[0] + T[0, 1] * model.M[1])
 
@@ -84,8 +84,9 @@ def test_unique_case_meets_published_capacity(catalogue, k):
     assert sol.f_max >= need
     assert sol.residual < 1e-9
     # the reported f_max is the evaluation of the returned W
-    assert load_capacity(catalogue_model(catalogue), sol.W).f_max == pytest.approx(sol.f_max,
-                                                                                   rel=1e-12)
+    assert load_capacity(catalogue_model(catalogue), sol.W).f_max == pytest.approx(
+        sol.f_max, rel=1e-12
+    )
 
 
 def catalogue_model(_):
@@ -118,7 +119,7 @@ def test_more_coils_never_lower_capacity(catalogue, model):
     for a, f in fmax.items():
         for j, c in enumerate(a):
             if c == "1":
-                b = a[:j] + "0" + a[j + 1:]
+                b = a[:j] + "0" + a[j + 1 :]
                 if b in fmax:
                     assert f >= fmax[b] - 1e-9
 
@@ -126,8 +127,9 @@ def test_more_coils_never_lower_capacity(catalogue, model):
 def test_local_optima_are_many(catalogue):
     """The problem has many local optima (the dissertation's single run finds one)."""
     assert all(s.n_local_optima >= 2 for s in catalogue.unique)
-    assert all(s.local_optima[0] == pytest.approx(round(s.f_max, 4), abs=1e-4)
-               for s in catalogue.unique)
+    assert all(
+        s.local_optima[0] == pytest.approx(round(s.f_max, 4), abs=1e-4) for s in catalogue.unique
+    )
 
 
 # ----------------------------------------------------------- unlinearizable maps
@@ -148,9 +150,11 @@ def test_four_failure_maps_search_agrees_with_theorem_6_1(model):
     ok = {}
     for u in uniq:
         try:
-            s = optimize_W(model, u.active, SearchOptions(newton_starts=200, polish=6,
-                                                          analytic_starts=50,
-                                                          polish_analytic=2))
+            s = optimize_W(
+                model,
+                u.active,
+                SearchOptions(newton_starts=200, polish=6, analytic_starts=50, polish_analytic=2),
+            )
             ok[u.string] = s.residual < 1e-9
         except InfeasibleError as exc:
             assert "Theorem 6.1" in str(exc)
@@ -173,8 +177,8 @@ def test_position_correction_is_first_order(model, catalogue):
             x[q] = h
             M = model.circuit.M(x)
             errs.append((bias_residual(sol.W, M), bias_residual(sol.W + h * pc.dW[q], M)))
-        assert errs[1][0] == pytest.approx(errs[0][0] / 10, rel=0.05)     # O(h)
-        assert errs[1][1] == pytest.approx(errs[0][1] / 100, rel=0.1)     # O(h^2)
+        assert errs[1][0] == pytest.approx(errs[0][0] / 10, rel=0.05)  # O(h)
+        assert errs[1][1] == pytest.approx(errs[0][1] / 100, rel=0.1)  # O(h^2)
     i = pc.current(np.array([[0.2, -0.1], [0.0, 0.3]]), np.array([[0.01, 0.0], [0.0, 0.0]]))
     assert i.shape == (2, 8)
     assert np.allclose(i[1], sol.W @ np.array([1.0, 0.0, 0.3]))
@@ -185,9 +189,9 @@ def test_ring_design_equations():
     """eqs. B.15, B.20-B.22: the chosen N_p, a_p give l_p = 1/n and a ring at saturation at
     i_max."""
     d = ring_design(7.7, 2.0, 8)
-    assert d.area_ratio * d.turns_ratio ** 2 / d.gap_ratio == pytest.approx(1 / 8)   # B.15
-    assert d.gap_ratio == pytest.approx(d.turns_ratio * 7.7)                         # B.20
-    assert float(d.ring_flux(7.7)) == pytest.approx(1.0)                              # B.19
+    assert d.area_ratio * d.turns_ratio**2 / d.gap_ratio == pytest.approx(1 / 8)  # B.15
+    assert d.gap_ratio == pytest.approx(d.turns_ratio * 7.7)  # B.20
+    assert float(d.ring_flux(7.7)) == pytest.approx(1.0)  # B.19
     with pytest.raises(ConfigError):
         ring_design(0.0, 1.0, 8)
 
@@ -202,7 +206,8 @@ def test_ring_current_of_published_W(model):
     """App. B W: no bias in the ring, only control flux; case-11 sample W: 3.68 (< 4.4, the
     published worst case without the one-coil map)."""
     assert ring_current(model.stator, pub.APP_B_2_W) == pytest.approx(
-        np.sqrt(0.554178) * np.hypot(0.12192, 0.294344) / (1 / np.sqrt(0.554178)), rel=2e-3)
+        np.sqrt(0.554178) * np.hypot(0.12192, 0.294344) / (1 / np.sqrt(0.554178)), rel=2e-3
+    )
     assert ring_current(model.stator, pub.APP_A_2_5_W) < pub.APP_B_2_RING_I_MAX_WITHOUT_ONE_COIL
 
 
@@ -225,8 +230,7 @@ def test_catalogue_ring_current(catalogue, model):
 def test_ring_free_case2_beats_appendix_b(model):
     """App. B.2: a W for coil 1 failed with no ring flux at all (1'W = 0 in every column)
     and f_max above the printed 0.554178."""
-    s = optimize_W(model, "01111111", SearchOptions(ring_free=True, newton_starts=400,
-                                                    polish=30))
+    s = optimize_W(model, "01111111", SearchOptions(ring_free=True, newton_starts=400, polish=30))
     assert np.allclose(s.W.sum(axis=0), 0.0, atol=1e-9)
     assert s.residual < 1e-9
     assert s.f_max > pub.APP_B_2_F_MAX
@@ -235,8 +239,18 @@ def test_ring_free_case2_beats_appendix_b(model):
 
 # ------------------------------------------------------------------------ CLI
 def _ns(**kw):
-    base = dict(system="sym8", failed="", seed=0, json=True, faults=True, max_failed=1,
-                ring_free=False, iron_width=0.5, fault_starts=20, fault_workers=1)
+    base = dict(
+        system="sym8",
+        failed="",
+        seed=0,
+        json=True,
+        faults=True,
+        max_failed=1,
+        ring_free=False,
+        iron_width=0.5,
+        fault_starts=20,
+        fault_workers=1,
+    )
     base.update(kw)
     return argparse.Namespace(**base)
 
@@ -287,14 +301,31 @@ def test_cli_wired_into_bearing_command(capsys):
     """The bearing command picks up BEARING_MODE: `magsus bearing --faults ... --json`."""
     from magsus.cli import build_parser, main
 
-    a = build_parser().parse_args(["bearing", "--system", "sym8", "--faults",
-                                   "--max-failed", "2", "--json"])
+    a = build_parser().parse_args(
+        ["bearing", "--system", "sym8", "--faults", "--max-failed", "2", "--json"]
+    )
     assert a.faults and a.max_failed == 2 and a.json and a.failed == ""
-    assert main(["bearing", "--system", "sym8", "--faults", "--max-failed", "0",
-                 "--fault-starts", "5", "--fault-workers", "1", "--json"]) == 0
+    assert (
+        main(
+            [
+                "bearing",
+                "--system",
+                "sym8",
+                "--faults",
+                "--max-failed",
+                "0",
+                "--fault-starts",
+                "5",
+                "--fault-workers",
+                "1",
+                "--json",
+            ]
+        )
+        == 0
+    )
     d = json.loads(capsys.readouterr().out)
     assert d["fault_cases"][0]["active"] == "11111111"
-    assert main(["bearing", "--faults", "--max-failed", "12"]) == 2      # clear error
+    assert main(["bearing", "--faults", "--max-failed", "12"]) == 2  # clear error
 
 
 # ------------------------------------------------------------ other bearings
@@ -307,9 +338,12 @@ def test_other_pole_counts(n, k, n_maps, n_unique):
 
     mdl = RadialBearing(symmetric_radial_bearing(n), back_iron_width=0.5, journal_width=0.5)
     assert len(mdl.symmetry) == 2 * n
-    cat = solve_catalogue(mdl, k, SearchOptions(newton_starts=150, polish=12,
-                                                analytic_starts=40, polish_analytic=4),
-                          workers=1)
+    cat = solve_catalogue(
+        mdl,
+        k,
+        SearchOptions(newton_starts=150, polish=12, analytic_starts=40, polish_analytic=4),
+        workers=1,
+    )
     assert len(cat.maps) == n_maps and len(cat.unique) == n_unique
     for m in cat.maps:
         assert m["residual"] < 1e-9 and m["force_error"] < 1e-9 and m["failed_rows_zero"]
@@ -324,8 +358,11 @@ def test_asymmetric_bearing_has_only_identity():
 
     mdl = RadialBearing(asymmetric_six_pole(), back_iron_width=0.5, journal_width=0.5)
     assert len(mdl.symmetry) == 1
-    s = optimize_W(mdl, "111111", SearchOptions(newton_starts=100, polish=6,
-                                                analytic_starts=0, polish_analytic=0))
+    s = optimize_W(
+        mdl,
+        "111111",
+        SearchOptions(newton_starts=100, polish=6, analytic_starts=0, polish_analytic=0),
+    )
     assert s.residual < 1e-9 and s.f_max > 0
 
 
@@ -352,7 +389,8 @@ def test_symmetry_maps_solutions_to_solutions(op_index, seed):
     assert bias_residual(W2, mdl.M) < 1e-9
     assert np.all(W2[~img] == 0)
     assert load_capacity(mdl.stator, W2).f_max == pytest.approx(
-        load_capacity(mdl.stator, W).f_max, rel=1e-9)
+        load_capacity(mdl.stator, W).f_max, rel=1e-9
+    )
 
 
 def test_bad_search_options():
@@ -370,8 +408,9 @@ def test_report_section(catalogue, tmp_path):
 
     assert study.REPORT_ORDER == 30 and study.REPORT_TITLE.startswith("Fault tolerance")
     sec = study.build_section(tmp_path, catalogue=catalogue)
-    assert all(c.ok is not False for c in sec.comparisons), \
-        [c.quantity for c in sec.comparisons if c.ok is False]
+    assert all(c.ok is not False for c in sec.comparisons), [
+        c.quantity for c in sec.comparisons if c.ok is False
+    ]
     assert sum(c.ok is True for c in sec.comparisons) >= 15
     for f in sec.figures:
         assert (tmp_path / f.filename).stat().st_size > 10_000

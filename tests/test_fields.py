@@ -41,8 +41,14 @@ def _unit(v):
     return v / np.linalg.norm(v)
 
 
-COIL = Coil(0.173, 0.386, 0.493, position=(0.1, -0.2, 0.3), axis=_unit((0.3, -0.2, 1.0)),
-            ampere_turns_max=1.6e6)
+COIL = Coil(
+    0.173,
+    0.386,
+    0.493,
+    position=(0.1, -0.2, 0.3),
+    axis=_unit((0.3, -0.2, 1.0)),
+    ampere_turns_max=1.6e6,
+)
 
 
 def _random_directions(n, seed):
@@ -56,7 +62,7 @@ def test_on_axis_field_matches_closed_form(method):
     """B_z on the axis = mu0 J/2 [(s+L/2) ln(...) - (s-L/2) ln(...)] (thick solenoid)."""
     s = np.array([-3.0, -1.2, -0.7, 0.6, 0.9, 1.5, 4.0])
     if method != "exterior":
-        s = np.concatenate((s, [-0.2, 0.0, 0.05, 0.12, 0.3]))   # also inside the bore
+        s = np.concatenate((s, [-0.2, 0.0, 0.05, 0.12, 0.3]))  # also inside the bore
     ax = np.asarray(COIL.axis)
     pts = np.asarray(COIL.position) + s[:, None] * ax
     ft = F.field_tensors(COIL, pts, method=method)
@@ -65,7 +71,8 @@ def test_on_axis_field_matches_closed_form(method):
     np.testing.assert_allclose(along, exact, rtol=1e-11, atol=0)
     # no transverse component on the axis
     assert np.max(np.linalg.norm(ft.B[0] - along[:, None] * ax, axis=1)) < 1e-12 * np.max(
-        np.abs(exact))
+        np.abs(exact)
+    )
 
 
 def test_on_axis_gradient_matches_closed_form_derivative():
@@ -104,15 +111,17 @@ def test_interior_series_agrees_with_magpylib_quadrature_in_the_bore():
     assert b.harmonic.all()
     assert _rel(a.B, b.B) < 1e-12
     assert _rel(a.grad, b.grad) < 1e-9
-    assert _rel(a.hess, b.hess) < 1e-8       # FD of the nearly uniform bore field: ~1e-9
+    assert _rel(a.hess, b.hess) < 1e-8  # FD of the nearly uniform bore field: ~1e-9
     H = b.hess[0]
     assert np.max(np.abs(np.einsum("pijj->pi", H))) < 1e-13 * np.max(np.abs(H))
 
 
 def test_direct_error_estimate_bounds_actual_error():
     """The Richardson estimate (difference of the last two extrapolants) is an upper bound."""
-    pts = np.asarray(COIL.position) + _random_directions(40, 2) * np.linspace(
-        1.6, 4.0, 40)[:, None] * COIL.bounding_radius
+    pts = (
+        np.asarray(COIL.position)
+        + _random_directions(40, 2) * np.linspace(1.6, 4.0, 40)[:, None] * COIL.bounding_radius
+    )
     a = F.field_tensors(COIL, pts, method="quadrature")
     b = F.field_tensors(COIL, pts, method="exterior")
     gerr = np.max(np.abs(a.grad - b.grad), axis=(2, 3))
@@ -135,11 +144,11 @@ def _loop_reference(coil, pts, n=64):
     a = 0.5 * (ri + ro) + 0.5 * (ro - ri) * x
     z = 0.5 * hgt * x
     A, Z = np.meshgrid(a, z, indexing="ij")
-    W = np.outer(0.5 * (ro - ri) * w, 0.5 * hgt * w) / ((ro - ri) * hgt)   # per ampere-turn
+    W = np.outer(0.5 * (ro - ri) * w, 0.5 * hgt * w) / ((ro - ri) * hgt)  # per ampere-turn
     R = F_base.coil_frame(coil)
     loc = (np.asarray(pts) - np.asarray(coil.position)) @ R
     out = np.zeros((len(loc), 3))
-    for (aa, zz, ww) in zip(A.ravel(), Z.ravel(), W.ravel()):
+    for aa, zz, ww in zip(A.ravel(), Z.ravel(), W.ravel()):
         out += circle_field("B", loc, 2 * aa, ww, positions=(0, 0, zz))
     # magpylib's circle_field uses its own mu_0 (CODATA 2022, 1.3e-10 relative below
     # 4 pi 1e-7); magsus uses the classical MU0 = 4 pi 1e-7 of the seeds
@@ -148,8 +157,16 @@ def _loop_reference(coil, pts, n=64):
 
 def test_sheet_quadrature_matches_brute_force_loops():
     c = Coil(0.173, 0.386, 0.493, position=(0, 0, 0), axis=(0, 0, 1))
-    pts = np.array([[0.0, 0.0, 0.0], [0.08, 0.03, -0.1], [0.45, 0.0, 0.1],
-                    [0.3, 0.2, 0.4], [0.5, -0.2, -0.35], [0.12, 0.0, 0.3]])
+    pts = np.array(
+        [
+            [0.0, 0.0, 0.0],
+            [0.08, 0.03, -0.1],
+            [0.45, 0.0, 0.1],
+            [0.3, 0.2, 0.4],
+            [0.5, -0.2, -0.35],
+            [0.12, 0.0, 0.3],
+        ]
+    )
     ft = F.field_tensors(c, pts, method="quadrature")
     assert _rel(ft.B[0], _loop_reference(c, pts)) < 1e-12
 
@@ -192,9 +209,9 @@ def test_gradient_and_second_gradient_are_curl_and_divergence_free(cp):
     G, H = ft.grad[0], ft.hess[0]
     gs = np.max(np.abs(G), axis=(1, 2))[:, None, None]
     hs = np.max(np.abs(H), axis=(1, 2, 3))[:, None, None, None]
-    assert np.all(np.abs(G - G.transpose(0, 2, 1)) <= 1e-9 * gs)           # curl B = 0
+    assert np.all(np.abs(G - G.transpose(0, 2, 1)) <= 1e-9 * gs)  # curl B = 0
     assert np.all(np.abs(np.trace(G, axis1=1, axis2=2)) <= 1e-9 * gs[:, 0, 0])  # div B = 0
-    for perm in [(0, 2, 1, 3), (0, 1, 3, 2), (0, 3, 2, 1)]:                 # full symmetry
+    for perm in [(0, 2, 1, 3), (0, 1, 3, 2), (0, 3, 2, 1)]:  # full symmetry
         assert np.all(np.abs(H - H.transpose(perm)) <= 1e-9 * hs)
     assert np.all(np.abs(np.einsum("pijj->pi", H)) <= 1e-9 * hs[:, :, 0, 0])  # traceless
 
@@ -202,8 +219,7 @@ def test_gradient_and_second_gradient_are_curl_and_divergence_free(cp):
 @given(st.floats(-3, 3), st.floats(0.1, 10.0))
 def test_linear_scaling_with_current(scale, at):
     c = Coil(0.1, 0.3, 0.2, position=(0.5, 0, -1), axis=(0, 0, -1), ampere_turns_max=at)
-    c2 = Coil(0.1, 0.3, 0.2, position=(0.5, 0, -1), axis=(0, 0, -1),
-              ampere_turns_max=at * scale)
+    c2 = Coil(0.1, 0.3, 0.2, position=(0.5, 0, -1), axis=(0, 0, -1), ampere_turns_max=at * scale)
     k1 = F.coil_coefficients(c)
     k2 = F.coil_coefficients(c2)
     for name in F.FIELD_NAMES:
@@ -222,8 +238,7 @@ def test_reversed_axis_reverses_field():
 def test_rotation_equivariance():
     """Rotating coil and points together rotates B, grad and hess."""
     th = 0.7
-    Q = np.array([[math.cos(th), -math.sin(th), 0], [math.sin(th), math.cos(th), 0],
-                  [0, 0, 1]])
+    Q = np.array([[math.cos(th), -math.sin(th), 0], [math.sin(th), math.cos(th), 0], [0, 0, 1]])
     a = Coil(0.15, 0.3, 0.25, position=(0.6, 0.0, -0.9), axis=(0.2, 0.0, 1.0))
     b = Coil(0.15, 0.3, 0.25, position=Q @ [0.6, 0.0, -0.9], axis=Q @ [0.2, 0.0, 1.0])
     pts = np.array([[0.0, 0.0, 0.0], [0.1, 0.2, -0.1]])
@@ -240,19 +255,23 @@ def test_superposition_over_an_array_and_field_map():
     arr = planar_array(6, 0.386, 0.173, 0.493, 0.822, 1535.87e4, -0.9144)
     rng = np.random.default_rng(3)
     pts = rng.uniform(-0.3, 0.3, size=(50, 3))
-    pts[:3] = [[0.8, 0.0, -0.5], [0.0, 0.0, -0.6], [0.4, 0.4, -0.4]]   # some near coils
+    pts[:3] = [[0.8, 0.0, -0.5], [0.0, 0.0, -0.6], [0.4, 0.4, -0.4]]  # some near coils
     ft = F.field_tensors(arr, pts)
     for i, c in enumerate(arr):
         one = F.field_tensors(c, pts)
         np.testing.assert_allclose(ft.B[i], one.B[0], rtol=1e-12, atol=1e-13 * np.abs(ft.B).max())
-        np.testing.assert_allclose(ft.grad[i], one.grad[0], rtol=1e-9,
-                                   atol=1e-12 * np.abs(ft.grad).max())
+        np.testing.assert_allclose(
+            ft.grad[i], one.grad[0], rtol=1e-9, atol=1e-12 * np.abs(ft.grad).max()
+        )
     cur = rng.uniform(-1, 1, len(arr)) * arr.ampere_turns_max
     fm = F.field_map(arr, pts, cur)
-    np.testing.assert_allclose(fm.B, np.einsum("c,cpi->pi", cur, ft.B),
-                               rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(fm.grad, np.einsum("c,cpij->pij", cur, ft.grad),
-                               rtol=1e-9, atol=1e-12 * np.abs(fm.grad).max())
+    np.testing.assert_allclose(fm.B, np.einsum("c,cpi->pi", cur, ft.B), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(
+        fm.grad,
+        np.einsum("c,cpij->pij", cur, ft.grad),
+        rtol=1e-9,
+        atol=1e-12 * np.abs(fm.grad).max(),
+    )
     # superposition of two coils equals the field of one coil built from both windings
     # (a thick coil = inner part + outer part, current density equal)
     whole = Coil.from_current_density(0.1, 0.3, 0.2, 1.0, position=(0.3, 0, -1))
@@ -260,8 +279,9 @@ def test_superposition_over_an_array_and_field_map():
     outer = Coil.from_current_density(0.17, 0.3, 0.2, 1.0, position=(0.3, 0, -1))
     kw, ki, ko = (F.coil_coefficients(c) for c in (whole, inner, outer))
     for name in F.FIELD_NAMES:
-        np.testing.assert_allclose(kw[name], ki[name] + ko[name], rtol=1e-11,
-                                   atol=1e-13 * abs(kw["Bz"][0]))
+        np.testing.assert_allclose(
+            kw[name], ki[name] + ko[name], rtol=1e-11, atol=1e-13 * abs(kw["Bz"][0])
+        )
 
 
 def test_field_map_defaults_to_maximum_current_and_has_to_dict():
@@ -291,8 +311,9 @@ def test_bad_points_and_options_raise_clear_messages():
     with pytest.raises(ConfigError, match="1 point.* lie inside or on the winding of coil 1"):
         F.field_tensors(Coil(0.1, 0.2, 0.3), [[0.15, 0.0, 0.0], [1.0, 1.0, 1.0]])
     with pytest.raises(ConfigError, match="inside or on the winding of coil 2"):
-        F.field_map([Coil(0.1, 0.2, 0.3), Coil(0.1, 0.2, 0.3, position=(1, 0, 0))],
-                    [[1.2, 0.0, 0.15]])
+        F.field_map(
+            [Coil(0.1, 0.2, 0.3), Coil(0.1, 0.2, 0.3, position=(1, 0, 0))], [[1.2, 0.0, 0.15]]
+        )
     with pytest.raises(ConfigError, match="at least one coil"):
         F.field_tensors([], [0, 0, 0])
 
@@ -308,9 +329,20 @@ def _local_points(coil, rho_z):
 def test_order_keyword_skips_higher_derivatives_on_every_method():
     # bore / above the face (axial), beside the coil (ends), far (exterior), at the corner
     # of the winding (direct)
-    pts = _local_points(COIL, [[0.0, 0.0], [0.1, 0.2], [0.05, 0.45], [0.55, 0.0],
-                               [0.6, 0.1], [0.9, 0.5], [0.0, -1.2], [0.40, 0.26],
-                               [0.15, 0.26]])
+    pts = _local_points(
+        COIL,
+        [
+            [0.0, 0.0],
+            [0.1, 0.2],
+            [0.05, 0.45],
+            [0.55, 0.0],
+            [0.6, 0.1],
+            [0.9, 0.5],
+            [0.0, -1.2],
+            [0.40, 0.26],
+            [0.15, 0.26],
+        ],
+    )
     full = F.field_tensors(COIL, pts)
     assert set(full.method[0]) == {"axial", "ends", "exterior", "quadrature"}
     assert full.order == 2 and full.hess.shape == (1, len(pts), 3, 3, 3)
@@ -323,8 +355,9 @@ def test_order_keyword_skips_higher_derivatives_on_every_method():
         if order == 0:
             assert ft.grad is None and ft.grad_error is None
         else:
-            np.testing.assert_allclose(ft.grad, full.grad, rtol=0,
-                                       atol=1e-12 * np.abs(full.grad).max())
+            np.testing.assert_allclose(
+                ft.grad, full.grad, rtol=0, atol=1e-12 * np.abs(full.grad).max()
+            )
         d = ft.to_dict()
         assert d["hess"] is None and d["order"] == order
     for bad in (-1, 3, 1.5, True, "2"):
@@ -377,10 +410,18 @@ def test_axial_series_agrees_with_direct_quadrature_within_error_estimates(cp):
     # covered by the centre-to-centre test)
     sg = d.grad_error[0] < 1e-7 * gs
     sh = d.hess_error[0] < 1e-7 * hs
-    assert np.all((np.abs(a.grad[0] - d.grad[0]).max(axis=(1, 2))
-                   <= 2 * (a.grad_error[0] + d.grad_error[0]) + 1e-10 * gs)[sg])
-    assert np.all((np.abs(a.hess[0] - d.hess[0]).max(axis=(1, 2, 3))
-                   <= 2 * (a.hess_error[0] + d.hess_error[0]) + 1e-9 * hs)[sh])
+    assert np.all(
+        (
+            np.abs(a.grad[0] - d.grad[0]).max(axis=(1, 2))
+            <= 2 * (a.grad_error[0] + d.grad_error[0]) + 1e-10 * gs
+        )[sg]
+    )
+    assert np.all(
+        (
+            np.abs(a.hess[0] - d.hess[0]).max(axis=(1, 2, 3))
+            <= 2 * (a.hess_error[0] + d.hess_error[0]) + 1e-9 * hs
+        )[sh]
+    )
     # certified digits relative to the largest entry over the points (a tensor can
     # vanish at a point, e.g. the second gradient near the centre of a symmetric coil)
     assert np.all(a.grad_error[0] < 1e-9 * gs.max())
@@ -394,8 +435,13 @@ def test_axial_series_about_different_centres_agree(seed):
     to 2e-11 relative to the largest entry over the points."""
     rng = np.random.default_rng(seed)
     ri = rng.uniform(0.02, 0.5)
-    coil = Coil(ri, ri + rng.uniform(0.01, 0.5), rng.uniform(0.01, 1.0),
-                position=rng.uniform(-1, 1, 3), axis=rng.normal(size=3) + [0, 0, 0.1])
+    coil = Coil(
+        ri,
+        ri + rng.uniform(0.01, 0.5),
+        rng.uniform(0.01, 1.0),
+        position=rng.uniform(-1, 1, 3),
+        axis=rng.normal(size=3) + [0, 0, 0.1],
+    )
     L = coil.bounding_radius
     rho, z = rng.uniform(0, 1.5 * L, 60), rng.uniform(-1.5 * L, 1.5 * L, 60)
     ul = np.column_stack((rho * 0.6, rho * 0.8, z))
@@ -408,11 +454,21 @@ def test_axial_series_about_different_centres_agree(seed):
     for k in (k1[sel], k2[sel]):
         shape.ensure(k)
         qk = np.hypot(rho[sel], z[sel] - shape.zc[k]) / shape.rc[k]
-        nt = np.array([shape.nterms[int(i)][max(int(np.ceil(v / 0.01 - 1e-9)) - 1, 0), 2]
-                       for i, v in zip(k, qk)])
+        nt = np.array(
+            [
+                shape.nterms[int(i)][max(int(np.ceil(v / 0.01 - 1e-9)) - 1, 0), 2]
+                for i, v in zip(k, qk)
+            ]
+        )
         sel2 = nt <= F_axial.AXIAL_TERMS_MAX
-        out.append((F_axial._axial_tensors(coil, ul[sel], shape, k, np.minimum(nt, F_axial.AXIAL_TERMS_MAX),
-                                     2), sel2))
+        out.append(
+            (
+                F_axial._axial_tensors(
+                    coil, ul[sel], shape, k, np.minimum(nt, F_axial.AXIAL_TERMS_MAX), 2
+                ),
+                sel2,
+            )
+        )
     (a, oka), (b, okb) = out
     ok = oka & okb
     for i, tol in ((0, 2e-12), (1, 2e-12), (2, 2e-11)):
@@ -424,8 +480,10 @@ def test_end_face_series_agrees_with_exterior_series_and_fixes_long_coils():
     """The end-face (magnetic charge disc) series vs the exterior series where both apply,
     and beside a long thin coil, where the direct quadrature loses digits to cancellation
     (a point that failed the 1e-9 trace test with the direct method: trace 1.7e-9)."""
-    pts = np.asarray(COIL.position) + _random_directions(40, 8) * np.linspace(
-        1.6, 4.0, 40)[:, None] * COIL.bounding_radius
+    pts = (
+        np.asarray(COIL.position)
+        + _random_directions(40, 8) * np.linspace(1.6, 4.0, 40)[:, None] * COIL.bounding_radius
+    )
     e = F.field_tensors(COIL, pts, method="ends")
     h = F.field_tensors(COIL, pts, method="exterior")
     assert _rel(e.B, h.B) < 1e-13 and _rel(e.grad, h.grad) < 1e-13
@@ -438,13 +496,13 @@ def test_end_face_series_agrees_with_exterior_series_and_fixes_long_coils():
     H = ft.hess[0]
     hs = np.abs(H).max(axis=(1, 2, 3))
     assert np.all(np.abs(np.einsum("pijj->pi", H)).max(axis=1) <= 1e-13 * hs)
-    assert np.all(np.abs(H - d.hess[0]).max(axis=(1, 2, 3)) <= ft.hess_error[0]
-                  + d.hess_error[0])
+    assert np.all(np.abs(H - d.hess[0]).max(axis=(1, 2, 3)) <= ft.hess_error[0] + d.hess_error[0])
     assert _rel(ft.grad, d.grad) < 1e-9
 
 
 def _mss_coils():
     from magsus.systems.stereotaxis import load_mss
+
     return load_mss().coils()
 
 
@@ -470,8 +528,15 @@ def test_mss_series_match_brute_force_magpylib_loops():
     """B of the -Z coil (the one closest to the region: z = -14 cm lies 0.7 cm from its
     inner face plane) at the region's corners equals 64 x 64 magpylib loops to 1e-12."""
     coils = _mss_coils()
-    pts = np.array([[0.1, 0.1, -0.14], [-0.1, 0.05, -0.14], [0.0, 0.0, -0.14],
-                    [0.1, -0.1, 0.06], [0.03, 0.02, -0.05]])
+    pts = np.array(
+        [
+            [0.1, 0.1, -0.14],
+            [-0.1, 0.05, -0.14],
+            [0.0, 0.0, -0.14],
+            [0.1, -0.1, 0.06],
+            [0.03, 0.02, -0.05],
+        ]
+    )
     a = F.field_tensors(coils[4], pts, order=0)
     assert set(a.method[0]) <= {"axial", "exterior"}
     assert _rel(a.B[0], _loop_reference(coils[4], pts)) < 1e-12

@@ -37,8 +37,7 @@ def test_the_page_names_every_key_in_its_table():
 COMMANDS = {
     "planar-array": ["lgmss"],
     "radial-bearing": ["bearing"],
-    "stereotaxis-helmet": ["mss", "--point", "1", "2", "-1", "--direction", "0.3", "0.2",
-                           "0.9"],
+    "stereotaxis-helmet": ["mss", "--point", "1", "2", "-1", "--direction", "0.3", "0.2", "0.9"],
     "rotor": ["rotor"],
 }
 

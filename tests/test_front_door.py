@@ -15,20 +15,28 @@ from magsus.errors import ConfigError
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 
-KIND_OF_BUILTIN = {"bearing-3dof": "radial-bearing", "bearing-asym6": "radial-bearing",
-                   "bearing-sym4": "radial-bearing", "bearing-sym8": "radial-bearing",
-                   "lgmss-5coil": "planar-array", "lgmss-6coil": "planar-array",
-                   "lgmss-7coil": "planar-array", "lgmss-8coil": "planar-array",
-                   "mss": "stereotaxis-helmet", "mss-corners": "stereotaxis-helmet",
-                   "rotor-four-magnet": "rotor", "rotor-single-magnet": "rotor",
-                   "rotor-two-magnet": "rotor"}
+KIND_OF_BUILTIN = {
+    "bearing-3dof": "radial-bearing",
+    "bearing-asym6": "radial-bearing",
+    "bearing-sym4": "radial-bearing",
+    "bearing-sym8": "radial-bearing",
+    "lgmss-5coil": "planar-array",
+    "lgmss-6coil": "planar-array",
+    "lgmss-7coil": "planar-array",
+    "lgmss-8coil": "planar-array",
+    "mss": "stereotaxis-helmet",
+    "mss-corners": "stereotaxis-helmet",
+    "rotor-four-magnet": "rotor",
+    "rotor-single-magnet": "rotor",
+    "rotor-two-magnet": "rotor",
+}
 
 
 def test_builtin_systems_are_listed_with_their_kinds():
     assert magsus.builtin_systems() == sorted(KIND_OF_BUILTIN)
     for name, kind in KIND_OF_BUILTIN.items():
         assert magsus.systems.kind_of(magsus.load(name)) == kind, name
-    assert magsus.systems.kind_of(magsus.load("sym8")) == "radial-bearing"   # alias
+    assert magsus.systems.kind_of(magsus.load("sym8")) == "radial-bearing"  # alias
 
 
 @pytest.mark.parametrize("name", sorted(KIND_OF_BUILTIN))
@@ -51,7 +59,7 @@ def test_readme_three_lines_run():
     code = block.group(1)
     assert "magsus.load(" in code and "magsus.analyze(" in code
     ns: dict = {}
-    exec(compile(code, "README.md", "exec"), ns)        # noqa: S102 - the README's own code
+    exec(compile(code, "README.md", "exec"), ns)  # noqa: S102 - the README's own code
 
 
 def _builtin_text(name: str) -> str:
@@ -60,8 +68,11 @@ def _builtin_text(name: str) -> str:
 
 @pytest.mark.parametrize("name", ["lgmss-5coil", "sym8", "mss", "rotor-two-magnet"])
 def test_a_file_without_kind_is_read_by_its_keys(tmp_path, name):
-    text = re.sub(r'(?m)^kind = "(planar-array|radial-bearing|stereotaxis-helmet|rotor)"\n',
-                  "", _builtin_text(name))
+    text = re.sub(
+        r'(?m)^kind = "(planar-array|radial-bearing|stereotaxis-helmet|rotor)"\n',
+        "",
+        _builtin_text(name),
+    )
     f = tmp_path / "nokind.toml"
     f.write_text(text)
     assert magsus.systems.kind_of(magsus.load(f)) == KIND_OF_BUILTIN[builtin_name(name)]
@@ -119,8 +130,9 @@ def test_planar_array_currents_in_amperes_with_turns(tmp_path):
 
 def test_rotor_files_of_the_older_form_still_load(tmp_path):
     """Before the kind key, rotor files gave their layout as kind = "two-magnet"."""
-    text = _builtin_text("rotor-two-magnet").replace('kind = "rotor"\nlayout = "two-magnet"',
-                                                     'kind = "two-magnet"')
+    text = _builtin_text("rotor-two-magnet").replace(
+        'kind = "rotor"\nlayout = "two-magnet"', 'kind = "two-magnet"'
+    )
     assert 'kind = "two-magnet"' in text
     f = tmp_path / "old.toml"
     f.write_text(text)

@@ -24,15 +24,18 @@ def test_from_current_density_gives_ampere_turns():
     assert c.current_density_max == pytest.approx(1535.87e4, rel=1e-12)
 
 
-@pytest.mark.parametrize("args, fragment", [
-    ((-0.1, 0.2, 0.3), "inner_radius must be positive"),
-    ((0.1, -0.2, 0.3), "outer_radius must be positive"),
-    ((0.0, 0.2, 0.3), "inner_radius must be positive"),
-    ((0.2, 0.2, 0.3), "inner_radius (0.2 m) must be smaller than outer_radius (0.2 m)"),
-    ((0.3, 0.2, 0.3), "must be smaller than outer_radius"),
-    ((0.1, 0.2, 0.0), "height must be positive"),
-    ((0.1, 0.2, -1.0), "height must be positive"),
-])
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        ((-0.1, 0.2, 0.3), "inner_radius must be positive"),
+        ((0.1, -0.2, 0.3), "outer_radius must be positive"),
+        ((0.0, 0.2, 0.3), "inner_radius must be positive"),
+        ((0.2, 0.2, 0.3), "inner_radius (0.2 m) must be smaller than outer_radius (0.2 m)"),
+        ((0.3, 0.2, 0.3), "must be smaller than outer_radius"),
+        ((0.1, 0.2, 0.0), "height must be positive"),
+        ((0.1, 0.2, -1.0), "height must be positive"),
+    ],
+)
 def test_bad_dimensions_raise_clear_messages(args, fragment):
     with pytest.raises(ConfigError) as exc:
         Coil(*args)
@@ -45,11 +48,14 @@ def test_zero_axis_is_rejected():
     assert "axis must be a nonzero vector" in str(exc.value)
 
 
-@pytest.mark.parametrize("kw, fragment", [
-    ({"position": (1, 2)}, "position must be a vector of 3 numbers"),
-    ({"axis": (0, float("nan"), 1)}, "axis must be finite"),
-    ({"ampere_turns_max": "lots"}, "ampere_turns_max must be a number"),
-])
+@pytest.mark.parametrize(
+    "kw, fragment",
+    [
+        ({"position": (1, 2)}, "position must be a vector of 3 numbers"),
+        ({"axis": (0, float("nan"), 1)}, "axis must be finite"),
+        ({"ampere_turns_max": "lots"}, "ampere_turns_max must be a number"),
+    ],
+)
 def test_bad_vectors_and_values(kw, fragment):
     with pytest.raises(ConfigError) as exc:
         Coil(0.1, 0.2, 0.3, **kw)
@@ -87,8 +93,8 @@ def test_planar_array_conventions(n):
         x, y, z = c.position
         assert x == pytest.approx(rloc * math.cos(phi), abs=1e-15)
         assert y == pytest.approx(rloc * math.sin(phi), abs=1e-15)
-        assert z + 0.5 * height == pytest.approx(-h)         # top face at -h
-        assert c.axis == (0.0, 0.0, -1.0)                    # positive current: dipole down
+        assert z + 0.5 * height == pytest.approx(-h)  # top face at -h
+        assert c.axis == (0.0, 0.0, -1.0)  # positive current: dipole down
         assert c.ampere_turns_max == pytest.approx(1535.87e4 * 0.213 * height)
 
 
@@ -106,6 +112,5 @@ def test_coil_axis_of_extreme_magnitude():
     by property testing: the norm overflowed or underflowed to 0)."""
     from magsus.geometry import Coil
 
-    assert np.allclose(Coil(0.1, 0.2, 0.1, axis=(1e200, 1e200, 0)).axis,
-                       (2 ** -0.5, 2 ** -0.5, 0))
+    assert np.allclose(Coil(0.1, 0.2, 0.1, axis=(1e200, 1e200, 0)).axis, (2**-0.5, 2**-0.5, 0))
     assert np.allclose(Coil(0.1, 0.2, 0.1, axis=(1e-320, 0, 0)).axis, (1, 0, 0))

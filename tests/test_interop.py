@@ -32,8 +32,15 @@ def test_magpylib_loops_reproduce_the_field_engine(seed):
     coils = []
     for _ in range(3):
         ri = rng.uniform(0.02, 0.1)
-        coils.append(Coil(ri, ri * rng.uniform(1.2, 2.5), rng.uniform(0.02, 0.2),
-                          position=rng.normal(size=3) * 0.15, axis=rng.normal(size=3)))
+        coils.append(
+            Coil(
+                ri,
+                ri * rng.uniform(1.2, 2.5),
+                rng.uniform(0.02, 0.2),
+                position=rng.normal(size=3) * 0.15,
+                axis=rng.normal(size=3),
+            )
+        )
     at = rng.uniform(-2000, 2000, size=3)
     pts = _far_from_windings(coils, rng.uniform(-0.6, 0.6, size=(100, 3)))
     assert len(pts) >= 50
@@ -48,7 +55,7 @@ def test_magpylib_collection_structure_and_checks():
     assert [c.style.label for c in col.children] == ["a", "b"]
     assert all(len(c.children) == 6 for c in col.children)
     total = sum(loop.current for c in col.children for loop in c.children)
-    assert total == pytest.approx(2.0)        # 1 A-turn per coil by default
+    assert total == pytest.approx(2.0)  # 1 A-turn per coil by default
     with pytest.raises(Exception, match="ampere_turns must be 2 finite numbers"):
         to_magpylib(coils, [1.0])
     with pytest.raises(Exception, match="loops must be two positive integers"):
@@ -81,8 +88,8 @@ def test_planar_array_to_magpylib_matches_the_field_engine():
 
     array = magsus.load("lgmss-5coil")
     rng = np.random.default_rng(4)
-    pts = rng.uniform(-0.3, 0.3, size=(100, 3))          # around the core (origin)
-    cur = rng.uniform(-1e5, 1e5, 5)                       # ampere-turns (no turns given)
+    pts = rng.uniform(-0.3, 0.3, size=(100, 3))  # around the core (origin)
+    cur = rng.uniform(-1e5, 1e5, 5)  # ampere-turns (no turns given)
     Bm = array.to_magpylib(cur).getB(pts)
     Be = field_map(list(coil_array(array)), pts, cur).B
     assert np.abs(Bm - Be).max() <= 1e-6 * np.abs(Be).max()

@@ -7,13 +7,22 @@ import pytest
 
 from magsus.cli import main
 
-KEYS = ("equilibrium_currents", "equilibrium_currents_inf_norm", "uncontrolled", "modes",
-        "controllable", "observable", "bx_null_currents", "coil_coefficients")
+KEYS = (
+    "equilibrium_currents",
+    "equilibrium_currents_inf_norm",
+    "uncontrolled",
+    "modes",
+    "controllable",
+    "observable",
+    "bx_null_currents",
+    "coil_coefficients",
+)
 
 
-@pytest.mark.parametrize("system, fields", [("lgmss-5coil", "published"),
-                                            ("lgmss-6coil", "geometry"),
-                                            ("lgmss-8coil", "published")])
+@pytest.mark.parametrize(
+    "system, fields",
+    [("lgmss-5coil", "published"), ("lgmss-6coil", "geometry"), ("lgmss-8coil", "published")],
+)
 def test_json(capsys, system, fields):
     assert main(["lgmss", "--system", system, "--fields", fields, "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
@@ -38,14 +47,21 @@ def test_json_matches_eq_59(capsys):
     assert main(["lgmss", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["equilibrium_currents"] == pytest.approx(
-        [-0.7751, -0.2398, 0.6274, 0.6274, -0.2398], abs=2e-4)       # eq 59
+        [-0.7751, -0.2398, 0.6274, 0.6274, -0.2398], abs=2e-4
+    )  # eq 59
 
 
 def test_tables(capsys):
     assert main(["lgmss", "--system", "lgmss-6coil"]) == 0
-    out = " ".join(capsys.readouterr().out.split())   # rich wraps at the terminal width
-    for words in ("Equilibrium currents", "Uncontrolled fields", "Open-loop modes",
-                  "compass-needle", "not independently controllable", "controllable"):
+    out = " ".join(capsys.readouterr().out.split())  # rich wraps at the terminal width
+    for words in (
+        "Equilibrium currents",
+        "Uncontrolled fields",
+        "Open-loop modes",
+        "compass-needle",
+        "not independently controllable",
+        "controllable",
+    ):
         assert words in out
 
 
@@ -60,8 +76,9 @@ def test_custom_nine_coil_layout_from_toml(tmp_path, capsys):
     from importlib import resources
 
     base = (resources.files("magsus") / "data" / "lgmss-8coil.toml").read_text()
-    text = base[:base.index("[published]")].replace("count = 8", "count = 9\nangles_deg = "
-                                                    "[0, 38, 80, 122, 160, 200, 238, 280, 322]")
+    text = base[: base.index("[published]")].replace(
+        "count = 8", "count = 9\nangles_deg = [0, 38, 80, 122, 160, 200, 238, 280, 322]"
+    )
     text = text.replace('name = "lgmss-8coil"', 'name = "nine"')
     # nine coils of the 8-coil array's size need a wider circle (38 deg apart: 1.04 m)
     text = re.sub(r"(?m)^location_radius = [0-9.]+", "location_radius = 1.10", text)
@@ -93,7 +110,7 @@ def test_coil_limit_verdict(tmp_path, capsys):
         if line.startswith("height") and "core centre" in line:
             line = "height = 2.5"
         lines.append(line)
-    assert "height = 2.5" in lines                   # the core height was replaced
+    assert "height = 2.5" in lines  # the core height was replaced
     f = tmp_path / "far.toml"
     f.write_text("\n".join(lines) + "\n")
     assert main(["lgmss", "--system", str(f), "--fields", "geometry", "--json"]) == 0
@@ -113,7 +130,7 @@ def test_published_table_checked_against_the_geometry(tmp_path, capsys):
 
     assert main(["lgmss", "--system", "lgmss-8coil", "--json"]) == 0
     c = json.loads(capsys.readouterr().out)["published_table_check"]
-    assert c["consistent"] and c["difference"] < 0.05           # TP-3229 Table A5: ~4.6 %
+    assert c["consistent"] and c["difference"] < 0.05  # TP-3229 Table A5: ~4.6 %
     text = (resources.files("magsus") / "data" / "lgmss-8coil.toml").read_text()
     text = re.sub(r"(?m)^location_radius = [0-9.]+", "location_radius = 1.2", text)
     f = tmp_path / "moved.toml"

@@ -34,8 +34,9 @@ def test_coefficient_rows_units_empty_classes_and_roundoff(n):
     # the ratio list holds only entries with |v| >= 0.005 (8-coil Bzz 0.886 is excluded)
     from magsus.systems.planar_array.schema import FIELD_NAMES
 
-    nbig = sum(int(np.sum(np.abs(pub.coefficients[k]) >= coefficients.COEF_BIG))
-               for k in FIELD_NAMES)
+    nbig = sum(
+        int(np.sum(np.abs(pub.coefficients[k]) >= coefficients.COEF_BIG)) for k in FIELD_NAMES
+    )
     assert len(ratios) == nbig
     assert min(ratios) > 0.99 and max(ratios) < 1.05
 
@@ -45,7 +46,7 @@ def test_8coil_bzz_has_no_relative_class():
     geo = lgmss.run_configuration(8, "geometry")
     rows, _, _ = coefficients.coefficient_comparison(pub.coefficients, geo.coefficients)
     bzz = next(r for r in rows if r[0] == "Bzz")
-    assert bzz[5] is None                       # all |Bzz| = 0.001 < 0.005
+    assert bzz[5] is None  # all |Bzz| = 0.001 < 0.005
     assert bzz[4] == pytest.approx(0.886, abs=1e-3)  # excluded from the ratio range
 
 
@@ -80,4 +81,4 @@ def test_tracking_is_not_by_rank():
     j_div = tm.labels.index("translational divergence (y)")
     assert np.all(np.abs(tm.eigenvalues[:, j_rock].real) < 1e-9)
     assert np.all(np.abs(tm.eigenvalues[:, j_div].imag) < 1e-9)
-    assert np.all(tm.spread() < 0.02)       # "do not change significantly" with yaw
+    assert np.all(tm.spread() < 0.02)  # "do not change significantly" with yaw

@@ -43,8 +43,9 @@ def test_published_view_matches_reference():
     for table, vecs in lgmss.PUBLISHED["eigenvectors"].items():
         for k, (printed, (_, _, ref)) in enumerate(zip(vecs, MODES[table])):
             assert {s: v for s, v in printed.items() if v is not None} == ref
-            assert {s for s, v in printed.items() if v is None} == \
-                EIGENVECTOR_UNREADABLE.get((table, k), set())
+            assert {s for s, v in printed.items() if v is None} == EIGENVECTOR_UNREADABLE.get(
+                (table, k), set()
+            )
 
 
 @pytest.fixture(scope="module")
@@ -60,20 +61,35 @@ def test_section_comparisons_all_within_tolerance(section):
     assert not bad, bad
     # every published current, eigenvalue and B_x-null result appears
     qs = " ".join(c.quantity for c in sec.comparisons)
-    for ref in ("eq 59", "eq 60", "eq 62", "eq 64", "eq 61", "eq 63", "eq 65", "Table 1",
-                "Table 3", "Table 4", "Table 6", "Table 8", "Table 10", "Table 2", "Table 9"):
+    for ref in (
+        "eq 59",
+        "eq 60",
+        "eq 62",
+        "eq 64",
+        "eq 61",
+        "eq 63",
+        "eq 65",
+        "Table 1",
+        "Table 3",
+        "Table 4",
+        "Table 6",
+        "Table 8",
+        "Table 10",
+        "Table 2",
+        "Table 9",
+    ):
         assert ref in qs
     assert len(sec.comparisons) > 100
 
 
 def test_section_figures_and_tables(section):
     sec, figdir = section
-    assert len(sec.figures) == 9           # modes + yaw for 4 configurations, modes vs yaw
+    assert len(sec.figures) == 9  # modes + yaw for 4 configurations, modes vs yaw
     for f in sec.figures:
         assert (figdir / f.filename).stat().st_size > 5000
     titles = " ".join(t.title for t in sec.tables)
     assert "geometry (field engine) vs OPERA" in titles and "B_x-null" in titles
     assert "above OPERA" in sec.summary
     ratio = sec.data["coefficient_ratio_mean"]
-    assert 1.0 < ratio < 1.03                # ours ~1-2 % above OPERA's
+    assert 1.0 < ratio < 1.03  # ours ~1-2 % above OPERA's
     assert np.isfinite(ratio)

@@ -33,12 +33,20 @@ def _table(name):
 
 @pytest.mark.parametrize("n", SYSTEMS)
 def test_schema_keys_and_lengths(n):
-    raw = tomllib.loads((resources.files("magsus") / "data" / f"{SYSTEMS[n]}.toml")
-                        .read_text(encoding="utf-8"))
+    raw = tomllib.loads(
+        (resources.files("magsus") / "data" / f"{SYSTEMS[n]}.toml").read_text(encoding="utf-8")
+    )
     assert raw["name"] == SYSTEMS[n]
     assert "TP-3229" in raw["source"]
-    assert set(raw["core"]) == {"diameter", "length", "mass", "inertia", "volume",
-                                "magnetization", "height"}
+    assert set(raw["core"]) == {
+        "diameter",
+        "length",
+        "mass",
+        "inertia",
+        "volume",
+        "magnetization",
+        "height",
+    }
     assert raw["coils"]["count"] == n
     assert set(raw["published"]) == set(FIELD_NAMES)
     assert all(len(v) == n for v in raw["published"].values())
@@ -48,7 +56,7 @@ def test_schema_keys_and_lengths(n):
 def test_mirror_symmetry_exact(n):
     _, t = _table(SYSTEMS[n])
     for k, v in t.items():
-        mirror = v[[(-i) % n for i in range(n)]]      # coil n <-> coil N+2-n (0-based -i)
+        mirror = v[[(-i) % n for i in range(n)]]  # coil n <-> coil N+2-n (0-based -i)
         sign = -1.0 if k in ODD else 1.0
         np.testing.assert_array_equal(v, sign * mirror, err_msg=f"{SYSTEMS[n]} {k}")
         if k in ODD:
@@ -77,12 +85,20 @@ def _rotated_coil1(t, n, location_radius):
     """Coil 1's tensors rotated to every azimuth; B_(yy)z = -B_xz/R for coil 1 (exact for
     an axisymmetric coil), B_(zz)z from the trace."""
     b = np.array([t["Bx"][0], 0.0, t["Bz"][0]])
-    g = np.array([[t["Bxx"][0], 0, t["Bxz"][0]], [0, t["Byy"][0], 0],
-                  [t["Bxz"][0], 0, t["Bzz"][0]]])
+    g = np.array(
+        [[t["Bxx"][0], 0, t["Bxz"][0]], [0, t["Byy"][0], 0], [t["Bxz"][0], 0, t["Bzz"][0]]]
+    )
     tyyz = -t["Bxz"][0] / location_radius
-    comp = {(0, 0, 0): t["Bxxx"][0], (0, 0, 2): t["Bxzx"][0], (0, 1, 1): t["Bxyy"][0],
-            (0, 2, 2): t["Bxzz"][0], (1, 1, 2): tyyz, (2, 2, 2): -t["Bxzx"][0] - tyyz}
+    comp = {
+        (0, 0, 0): t["Bxxx"][0],
+        (0, 0, 2): t["Bxzx"][0],
+        (0, 1, 1): t["Bxyy"][0],
+        (0, 2, 2): t["Bxzz"][0],
+        (1, 1, 2): tyyz,
+        (2, 2, 2): -t["Bxzx"][0] - tyyz,
+    }
     from itertools import permutations
+
     tt = np.zeros((3, 3, 3))
     for idx, v in comp.items():
         for p in set(permutations(idx)):
@@ -92,8 +108,21 @@ def _rotated_coil1(t, n, location_radius):
         r = rotation_z(2 * math.pi * m / n)
         bb, gg = r @ b, r @ g @ r.T
         t3 = np.einsum("ai,bj,ck,ijk->abc", r, r, r, tt)
-        vals = [*bb, gg[0, 0], gg[0, 1], gg[0, 2], gg[1, 1], gg[1, 2], gg[2, 2],
-                t3[0, 0, 0], t3[0, 0, 1], t3[0, 0, 2], t3[0, 1, 1], t3[0, 1, 2], t3[0, 2, 2]]
+        vals = [
+            *bb,
+            gg[0, 0],
+            gg[0, 1],
+            gg[0, 2],
+            gg[1, 1],
+            gg[1, 2],
+            gg[2, 2],
+            t3[0, 0, 0],
+            t3[0, 0, 1],
+            t3[0, 0, 2],
+            t3[0, 1, 1],
+            t3[0, 1, 2],
+            t3[0, 2, 2],
+        ]
         for k, v in zip(FIELD_NAMES, vals):
             out[k][m] = v
     return out
@@ -121,13 +150,13 @@ def test_byy_of_coil1_is_axisymmetric_value():
 def test_repaired_entries():
     # the specific repairs named in the TOML comments
     _, t5 = _table("lgmss-5coil")
-    assert t5["Bxz"][1] == -0.0152                       # A2(b) coil 2, printed ".0152"
-    assert t5["Bxx"][1] == -0.0269                       # printed "0269"
+    assert t5["Bxz"][1] == -0.0152  # A2(b) coil 2, printed ".0152"
+    assert t5["Bxx"][1] == -0.0269  # printed "0269"
     _, t7 = _table("lgmss-7coil")
-    assert t7["Bx"][3] == t7["Bx"][4] == -0.0153         # A4(b) rows 3/4 merged
+    assert t7["Bx"][3] == t7["Bx"][4] == -0.0153  # A4(b) rows 3/4 merged
     _, t8 = _table("lgmss-8coil")
-    assert t8["Bxz"][7] == -0.0174                       # A5(b) coil 8, printed "´0174"
-    assert t8["Bxx"][1] == t8["Bxx"][7] == 0.0003        # A5(b) coils 2, 4 printed "0003"
+    assert t8["Bxz"][7] == -0.0174  # A5(b) coil 8, printed "´0174"
+    assert t8["Bxx"][1] == t8["Bxx"][7] == 0.0003  # A5(b) coils 2, 4 printed "0003"
 
 
 def test_core_parameters_balance_weight():

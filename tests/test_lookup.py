@@ -27,7 +27,7 @@ def test_error_below_one_percent_of_bias(table):
     assert table.error["relative_to_bias"] < 0.01
     fresh = table_error(table, M8, IO, n_check=150, rng=11)
     assert fresh["relative_to_bias"] < 0.01
-    assert fresh["max_abs_error"] > 0          # an interpolation, not a copy
+    assert fresh["max_abs_error"] > 0  # an interpolation, not a copy
 
 
 def test_exact_bias_at_zero_force(table):
@@ -50,8 +50,12 @@ def test_single_equals_batch(table, f1, f2):
     assert np.allclose(table.single(f1, f2), table(np.array([f1, f2])), rtol=0, atol=1e-13)
 
 
-@given(r=st.floats(0, 0.99), th=st.floats(-np.pi, np.pi), dth=st.floats(-1e-7, 1e-7),
-       dr=st.floats(-1e-7, 1e-7))
+@given(
+    r=st.floats(0, 0.99),
+    th=st.floats(-np.pi, np.pi),
+    dth=st.floats(-1e-7, 1e-7),
+    dr=st.floats(-1e-7, 1e-7),
+)
 def test_continuity(table, r, th, dth, dr):
     """Tiny force changes give tiny current changes everywhere, including across the angle
     wrap-around and at the origin (Lipschitz bound of the multilinear interpolant)."""
@@ -60,8 +64,9 @@ def test_continuity(table, r, th, dth, dr):
     b = table(np.array([r2 * np.cos(th + dth), r2 * np.sin(th + dth)]))
     df = np.hypot(r2 * np.cos(th + dth) - r * np.cos(th), r2 * np.sin(th + dth) - r * np.sin(th))
     slope_s = np.abs(np.diff(table.currents, axis=1)).max() / (table.s[1] - table.s[0])
-    slope_t = np.abs(table.currents - np.roll(table.currents, 1, axis=0)).max() / \
-        (2 * np.pi / table.angles[0].size)
+    slope_t = np.abs(table.currents - np.roll(table.currents, 1, axis=0)).max() / (
+        2 * np.pi / table.angles[0].size
+    )
     bound = slope_s * df + slope_t * (abs(dth) + df / max(r, 1e-300)) * r
     assert np.abs(a - b).max() <= 2 * bound + 1e-14
 

@@ -3,9 +3,9 @@ the coil field engine and the Table 10.1 geometry, plus system loading, CLI and 
 
 Deviations from the acceptance tolerances found with the printed Table 10.1 geometry are
 tested at the tolerance they actually meet, with the reason, and listed in docs/mss.md:
-* example 1.1 (G nearly singular, sigma_min/sigma_max = 6.5e-3 of the row-scaled G): -Y is 4.4 % above the printed
-  1389 (the other five within 3 %); rounding of the printed point (+-0.005 cm) alone moves
-  our -Y current by up to 8 %;
+* example 1.1 (G nearly singular, sigma_min/sigma_max = 6.5e-3 of the row-scaled G): -Y is
+  4.4 % above the printed 1389 (the other five within 3 %); rounding of the printed point
+  (+-0.005 cm) alone moves our -Y current by up to 8 %;
 * Table 10.5: four small entries (3.3 -X and +Y, 3.4 +Y, 3.6 -Z) differ by 2.0-2.9 %; every
   entry is within 2 % of the largest current of its row; 3.6 -Z moves by 2.9 % under the
   rounding of the printed inputs.
@@ -50,6 +50,7 @@ def BD(system):
 # system description (Table 10.1)
 # ---------------------------------------------------------------------------------------
 
+
 def test_builtin_system_table_10_1(system):
     """Table 10.1: X, Y coils 28.00/37.20 cm diameters, 7.01 cm thick, inner faces 45.69 cm
     apart; Z coils 32.10/41.10, 3.72, 29.38; 207.2 turns/cm^2; 100 A; seed 0.016 A m^2."""
@@ -93,16 +94,19 @@ def test_published_view_matches_reference():
     assert P["10.5"]["currents"][1][5] == 2290
 
 
-@pytest.mark.parametrize("edit, key, words", [
-    (("inner_diameter = 0.2800", "inner_diameter = 0.4000", 1), "pairs.x", "smaller than"),
-    (("seed_moment = 0.016", "seed_moment = -0.016", 1), "seed_moment", "between 1e-09 and"),
-    (("seed_moment = 0.016", "seed_moment = 1e300", 1), "seed_moment", "0.016 A m^2"),
-    (("alpha_min = 0.0", "alpha_min = 1e300", 1), "alpha_min", "between 0 and"),
-    (("outer_diameter = 0.4110", "outer_diameter = 0.5000", 1), None, "Z coils intersect"),
-    (("face_gap = 0.2938", "face_gap = 0.2000", 1), None, "inner face"),
-    (("max_current = 100.0", "max_current = 0.0", 1), "pairs.x.max_current", "positive"),
-    (("alpha_min = 0.0", "alpha_min = 0.0\nbogus = 1", 1), "bogus", "unknown key"),
-])
+@pytest.mark.parametrize(
+    "edit, key, words",
+    [
+        (("inner_diameter = 0.2800", "inner_diameter = 0.4000", 1), "pairs.x", "smaller than"),
+        (("seed_moment = 0.016", "seed_moment = -0.016", 1), "seed_moment", "between 1e-09 and"),
+        (("seed_moment = 0.016", "seed_moment = 1e300", 1), "seed_moment", "0.016 A m^2"),
+        (("alpha_min = 0.0", "alpha_min = 1e300", 1), "alpha_min", "between 0 and"),
+        (("outer_diameter = 0.4110", "outer_diameter = 0.5000", 1), None, "Z coils intersect"),
+        (("face_gap = 0.2938", "face_gap = 0.2000", 1), None, "inner face"),
+        (("max_current = 100.0", "max_current = 0.0", 1), "pairs.x.max_current", "positive"),
+        (("alpha_min = 0.0", "alpha_min = 0.0\nbogus = 1", 1), "bogus", "unknown key"),
+    ],
+)
 def test_bad_system_files(tmp_path, edit, key, words):
     from importlib import resources
 
@@ -123,6 +127,7 @@ def test_bad_system_files(tmp_path, edit, key, words):
 # Table 10.3 (no skid, eqs 10.5-10.16)
 # ---------------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("k", [1, 2, 3, 4])
 def test_table_10_3_regular(tabset, k):
     """Table 10.3 examples 1.2-1.5: every current within 3 %, alpha within max(0.1, 2 %);
@@ -133,8 +138,8 @@ def test_table_10_3_regular(tabset, k):
     assert abs(s.alpha - a) <= max(0.1, 0.02 * abs(a))
     if k == 4:
         assert s.status == st.STATUS_SINGULAR and s.rank == 5
-        assert s.sigma_ratio < 1e-12             # exact symmetry singularity
-    elif a == 0.0:                               # 1.3, 1.4: alpha = 0, the seed is unheld
+        assert s.sigma_ratio < 1e-12  # exact symmetry singularity
+    elif a == 0.0:  # 1.3, 1.4: alpha = 0, the seed is unheld
         assert s.status == st.STATUS_UNHELD and s.alpha == 0.0 and not s.ok
     else:
         assert s.status == st.STATUS_OK
@@ -177,14 +182,15 @@ def test_table_10_3_example_1_6(tabset):
     # tolerance below sigma_min/sigma_max the regular route gives alpha_opt ~ the same value
     B, D = mw.dipole_matrices(mw.load_mss(), np.array(ref.TABLE_10_2_POINTS_CM[5]) / 100)
     r = st.no_skid(B[0], D[0], 0.016, ref.TABLE_10_2_DIRECTIONS[5], rank_rtol=1e-9)
-    assert r.status == st.STATUS_UNHELD and r.sigma_ratio < 1e-4   # alpha = 0: unheld
+    assert r.status == st.STATUS_UNHELD and r.sigma_ratio < 1e-4  # alpha = 0: unheld
     assert r.alpha_opt == pytest.approx(s.alpha, abs=1e-3)
-    assert r.alpha == 0.0 and np.max(np.abs(r.currents)) > 1e5    # the meaningless number
+    assert r.alpha == 0.0 and np.max(np.abs(r.currents)) > 1e5  # the meaningless number
 
 
 # ---------------------------------------------------------------------------------------
 # Table 10.4 (limited skid, 20 degrees, eqs 10.17-10.24)
 # ---------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("k", range(6))
 def test_table_10_4(tabset, BD, k):
@@ -196,11 +202,15 @@ def test_table_10_4(tabset, BD, k):
     B, D = BD[0][k], BD[1][k]
     f = st.unit_vectors(ref.TABLE_10_2_DIRECTIONS[k])
     assert s.cost <= 1.01 * float(np.sum(np.square(cur)))
-    assert np.allclose(st.seed_force(B, D, 0.016, s.currents) if s.alpha > 0 else
-                       st.force_rows(D, -0.016 * st.skid_direction(f, *np.radians(s.eps_deg)))
-                       @ s.currents, f, atol=1e-9)
+    assert np.allclose(
+        st.seed_force(B, D, 0.016, s.currents)
+        if s.alpha > 0
+        else st.force_rows(D, -0.016 * st.skid_direction(f, *np.radians(s.eps_deg))) @ s.currents,
+        f,
+        atol=1e-9,
+    )
     e1, e2 = np.radians(s.eps_deg)
-    assert e1 ** 2 + e2 ** 2 <= np.radians(20.0) ** 2 * (1 + 1e-9)
+    assert e1**2 + e2**2 <= np.radians(20.0) ** 2 * (1 + 1e-9)
     fh = st.skid_direction(f, e1, e2)
     assert np.allclose(B @ s.currents, -s.alpha * fh, atol=1e-9)
     assert s.skid_angle_deg <= 20.0 + 1e-9
@@ -217,6 +227,7 @@ def test_table_10_4_example_2_5_is_no_skid(tabset):
 # ---------------------------------------------------------------------------------------
 # Table 10.5 (unlimited skid, eqs 10.1-10.4)
 # ---------------------------------------------------------------------------------------
+
 
 def test_table_10_5_row_3_2_print_error(BD):
     """Table 10.5 row 3.2 prints +Z = 2290; the physics gives ~290: the printed vector does
@@ -254,8 +265,11 @@ def test_table_10_5(tabset, BD, k):
     assert s.n_minima >= 2
     # force on the aligned seed: exact
     B, D = BD[0][k], BD[1][k]
-    assert np.allclose(st.seed_force(B, D, 0.016, s.currents),
-                       st.unit_vectors(ref.TABLE_10_2_DIRECTIONS[k]), atol=1e-9)
+    assert np.allclose(
+        st.seed_force(B, D, 0.016, s.currents),
+        st.unit_vectors(ref.TABLE_10_2_DIRECTIONS[k]),
+        atol=1e-9,
+    )
 
 
 def test_unlimited_newton_agrees_with_sphere(BD):
@@ -276,7 +290,8 @@ def test_unlimited_newton_agrees_with_sphere(BD):
 
 points_cm = hs.tuples(hs.floats(-10, 10), hs.floats(-10, 10), hs.floats(-14, 6))
 dirs = hs.tuples(hs.floats(-1, 1), hs.floats(-1, 1), hs.floats(-1, 1)).filter(
-    lambda v: np.linalg.norm(v) > 0.1)
+    lambda v: np.linalg.norm(v) > 0.1
+)
 
 
 @settings(max_examples=25)
@@ -316,6 +331,7 @@ def test_property_unlimited_mss(system, p, f):
 # CLI and maps
 # ---------------------------------------------------------------------------------------
 
+
 def run_cli(capsys, *argv):
     rc = main(["mss", *argv])
     out = capsys.readouterr()
@@ -323,8 +339,18 @@ def run_cli(capsys, *argv):
 
 
 def test_cli_json_no_skid(capsys):
-    rc, out, _ = run_cli(capsys, "--point", "2.88", "2.09", "-2.89", "--direction", "0.736",
-                         "-0.624", "0.259", "--json")
+    rc, out, _ = run_cli(
+        capsys,
+        "--point",
+        "2.88",
+        "2.09",
+        "-2.89",
+        "--direction",
+        "0.736",
+        "-0.624",
+        "0.259",
+        "--json",
+    )
     assert rc == 0
     d = json.loads(out)
     assert d["status"] == "ok" and d["skid_angle_deg"] == 0.0
@@ -334,33 +360,73 @@ def test_cli_json_no_skid(capsys):
 
 
 def test_cli_json_singular_and_modes(capsys):
-    rc, out, _ = run_cli(capsys, "--point", "-3.30", "-4.23", "5.04", "--direction", "0.506",
-                         "-0.046", "0.860", "--json")
+    rc, out, _ = run_cli(
+        capsys,
+        "--point",
+        "-3.30",
+        "-4.23",
+        "5.04",
+        "--direction",
+        "0.506",
+        "-0.046",
+        "0.860",
+        "--json",
+    )
     d = json.loads(out)
     assert rc == 0 and d["status"] == "no-aligned-solution"
     assert d["currents"] == [None] * 6 and abs(d["alpha"] + 4.18) < 0.1
-    rc, out, _ = run_cli(capsys, "--point", "5", "5", "0", "--direction", "0.707", "0.707",
-                         "0", "--json")
+    rc, out, _ = run_cli(
+        capsys, "--point", "5", "5", "0", "--direction", "0.707", "0.707", "0", "--json"
+    )
     assert json.loads(out)["status"] == "singular-realigned"
-    rc, out, _ = run_cli(capsys, "--point", "-3.30", "-4.23", "5.04", "--direction", "0.506",
-                         "-0.046", "0.860", "--skid", "limited:20", "--json")
+    rc, out, _ = run_cli(
+        capsys,
+        "--point",
+        "-3.30",
+        "-4.23",
+        "5.04",
+        "--direction",
+        "0.506",
+        "-0.046",
+        "0.860",
+        "--skid",
+        "limited:20",
+        "--json",
+    )
     d = json.loads(out)
     assert d["status"] in ("ok", "unheld") and d["skid_angle_deg"] <= 20
     assert (d["status"] == "unheld") == (d["alpha"] == 0.0)
-    rc, out, _ = run_cli(capsys, "--point", "1.5", "7.4", "-4.68", "--direction", "-0.936",
-                         "0.338", "-0.094", "--skid", "unlimited", "--json")
+    rc, out, _ = run_cli(
+        capsys,
+        "--point",
+        "1.5",
+        "7.4",
+        "-4.68",
+        "--direction",
+        "-0.936",
+        "0.338",
+        "-0.094",
+        "--skid",
+        "unlimited",
+        "--json",
+    )
     d = json.loads(out)
     assert d["status"] == "ok" and d["n_minima"] >= 2 and abs(d["alpha"] - 9.73) < 0.1
 
 
-@pytest.mark.parametrize("argv, words", [
-    (["--point", "30", "0", "0", "--direction", "1", "0", "0"], "outside the helmet"),
-    (["--point", "1", "0", "0", "--direction", "0", "0", "0"], "non-zero"),
-    (["--point", "1", "0", "0", "--direction", "1", "0", "0", "--skid", "sideways"], "skid"),
-    (["--point", "1", "0", "0", "--direction", "1", "0", "0", "--skid", "limited:120"],
-     "(0, 90)"),
-    (["--point", "1", "0", "0"], "--direction"),
-])
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["--point", "30", "0", "0", "--direction", "1", "0", "0"], "outside the helmet"),
+        (["--point", "1", "0", "0", "--direction", "0", "0", "0"], "non-zero"),
+        (["--point", "1", "0", "0", "--direction", "1", "0", "0", "--skid", "sideways"], "skid"),
+        (
+            ["--point", "1", "0", "0", "--direction", "1", "0", "0", "--skid", "limited:120"],
+            "(0, 90)",
+        ),
+        (["--point", "1", "0", "0"], "--direction"),
+    ],
+)
 def test_cli_errors(capsys, argv, words):
     rc, _, err = run_cli(capsys, *argv)
     assert rc == 2 and words in err
@@ -398,8 +464,15 @@ def test_axes_are_singular_for_every_direction(system, p_cm):
 
 
 def test_workspace_slice_small(system):
-    sl = mw.workspace_slice("z", -3.0, n=3, system=system, modes=("none", "unlimited"),
-                            directions=mw.generic_directions(4), n_starts=6)
+    sl = mw.workspace_slice(
+        "z",
+        -3.0,
+        n=3,
+        system=system,
+        modes=("none", "unlimited"),
+        directions=mw.generic_directions(4),
+        n_starts=6,
+    )
     assert sl.norm["none"].shape == (3, 3, 4) and sl.worst["unlimited"].shape == (3, 3, 4)
     ok = np.isfinite(sl.norm["none"])
     assert np.all(sl.worst["none"][ok] <= sl.norm["none"][ok] + 1e-9)
@@ -411,6 +484,7 @@ def test_workspace_slice_small(system):
 # ---------------------------------------------------------------------------------------
 # readings of Table 10.1 (why the remaining misses stay: docs/mss.md, "Readings tried")
 # ---------------------------------------------------------------------------------------
+
 
 def _loop_sum_BD(system, model, points_m, n=12, h=2e-4):
     """B (npts, 3, 6) T/A and D (npts, 3, 3, 6) T/(A m) of the six coils written as sums of
@@ -435,7 +509,7 @@ def _loop_sum_BD(system, model, points_m, n=12, h=2e-4):
             return np.array([rm]), np.array([0.0]), np.array([1.0])
         if model == "sheet":
             return np.full(n, rm), 0.5 * t * x, w / 2
-        return rm + 0.5 * (ro - ri) * x, np.zeros(n), w / 2            # disc
+        return rm + 0.5 * (ro - ri) * x, np.zeros(n), w / 2  # disc
 
     def field(c, pts):
         ax = np.array(c.axis)
@@ -446,13 +520,13 @@ def _loop_sum_BD(system, model, points_m, n=12, h=2e-4):
         Br, Bz = 0.0, 0.0
         for a, z0, wk in zip(*filaments(c)):
             zz = z - z0
-            den = (a + rho) ** 2 + zz ** 2
+            den = (a + rho) ** 2 + zz**2
             m = 4 * a * rho / den
             K, E = ellipk(m), ellipe(m)
-            q = (a - rho) ** 2 + zz ** 2
+            q = (a - rho) ** 2 + zz**2
             k0 = MU0 / (2 * np.pi) / np.sqrt(den)
-            Bz = Bz + wk * k0 * (K + (a * a - rho ** 2 - zz ** 2) / q * E)
-            Br = Br + wk * k0 * zz / rho * (-K + (a * a + rho ** 2 + zz ** 2) / q * E)
+            Bz = Bz + wk * k0 * (K + (a * a - rho**2 - zz**2) / q * E)
+            Br = Br + wk * k0 * zz / rho * (-K + (a * a + rho**2 + zz**2) / q * E)
         return Br[:, None] * rv / rho[:, None] + Bz[:, None] * ax
 
     coils = system.coils()
@@ -467,8 +541,9 @@ def _loop_sum_BD(system, model, points_m, n=12, h=2e-4):
     for j in range(3):
         e = np.zeros(3)
         e[j] = h
-        D[:, j] = (8 * (allB(pts + e) - allB(pts - e)) - (allB(pts + 2 * e)
-                                                          - allB(pts - 2 * e))) / (12 * h)
+        D[:, j] = (
+            8 * (allB(pts + e) - allB(pts - e)) - (allB(pts + 2 * e) - allB(pts - 2 * e))
+        ) / (12 * h)
     return B, D
 
 
@@ -529,14 +604,14 @@ def _moved(system, dxy, dz):
         coils.append(replace(c, position=tuple(pos + d * np.sign(pos))))
     try:
         ft = field_tensors(coils, np.array(ref.TABLE_10_2_POINTS_CM) / 100, order=1)
-    except TypeError:                 # a field engine without the order keyword
+    except TypeError:  # a field engine without the order keyword
         ft = field_tensors(coils, np.array(ref.TABLE_10_2_POINTS_CM) / 100)
     N = system.turns
     return np.einsum("cpi,c->pic", ft.B, N), np.einsum("cpij,c->pjic", ft.grad, N)
 
 
-PITCH_SQUARE = 1 / np.sqrt(207.2e4)                       # m, square packing
-PITCH_HEX = np.sqrt(2 / (np.sqrt(3) * 207.2e4))           # m, hexagonal (axial pitch)
+PITCH_SQUARE = 1 / np.sqrt(207.2e4)  # m, square packing
+PITCH_HEX = np.sqrt(2 / (np.sqrt(3) * 207.2e4))  # m, hexagonal (axial pitch)
 
 
 def _layers(rule, pack):
@@ -546,10 +621,17 @@ def _layers(rule, pack):
     return f(0.046 / pr) * f(0.0701 / pz), f(0.045 / pr) * f(0.0372 / pz)
 
 
-@pytest.mark.parametrize("reading", [
-    "gap between coil centres", "gap between outer faces",
-    "filament at mean radius", "current sheet", "flat disc",
-    *[f"whole layers {p} {r}" for p in ("square", "hex") for r in ("floor", "round", "ceil")]])
+@pytest.mark.parametrize(
+    "reading",
+    [
+        "gap between coil centres",
+        "gap between outer faces",
+        "filament at mean radius",
+        "current sheet",
+        "flat disc",
+        *[f"whole layers {p} {r}" for p in ("square", "hex") for r in ("floor", "round", "ceil")],
+    ],
+)
 def test_no_alternative_reading_fits_all(system, BD, printed_misses, reading):
     """Each alternative reading of Table 10.1 (gap definition, coil model, turns rounded to
     whole layers of a 207.2 turns/cm^2 winding) misses at least one acceptance tolerance
@@ -564,14 +646,16 @@ def test_no_alternative_reading_fits_all(system, BD, printed_misses, reading):
         _, _, pack, rule = reading.split()
         B, D = _scaled(BD, *_layers(rule, pack), system)
     else:
-        model = {"filament at mean radius": "filament", "current sheet": "sheet",
-                 "flat disc": "disc"}[reading]
+        model = {
+            "filament at mean radius": "filament",
+            "current sheet": "sheet",
+            "flat disc": "disc",
+        }[reading]
         B, D = _loop_sum_BD(system, model, np.array(ref.TABLE_10_2_POINTS_CM) / 100)
     e11, e3, e5 = _table_misses(B, D)
     worst = max(e11 / 0.03, e3 / 0.03, e5 / 0.02)
     assert worst > 1.0
-    assert worst > max(printed_misses[0] / 0.03, printed_misses[1] / 0.03,
-                       printed_misses[2] / 0.02)
+    assert worst > max(printed_misses[0] / 0.03, printed_misses[1] / 0.03, printed_misses[2] / 0.02)
 
 
 def test_least_squares_diagnostic_is_not_a_reading(system, BD):
@@ -583,8 +667,9 @@ def test_least_squares_diagnostic_is_not_a_reading(system, BD):
     B, D = _scaled((B, D), system.turns[0], system.turns[4] * (1 - 0.006), system)
     e11, e3, e5 = _table_misses(B, D)
     assert e11 < 0.02 and e3 < 0.01 and 0.03 < e5 < 0.035
-    assert st.no_skid(B[4], D[4], 0.016, ref.TABLE_10_2_DIRECTIONS[4]).alpha == pytest.approx(0.85,
-                                                                                   abs=0.01)
+    assert st.no_skid(B[4], D[4], 0.016, ref.TABLE_10_2_DIRECTIONS[4]).alpha == pytest.approx(
+        0.85, abs=0.01
+    )
 
 
 def test_table_10_5_rounding_sensitivity_3_6(system):
@@ -598,6 +683,8 @@ def test_table_10_5_rounding_sensitivity_3_6(system):
     dirs = np.vstack([f0, np.repeat(f0[None], 6, 0), f0 + 5e-4 * E])
     B, D = mw.dipole_matrices(system, pts)
     pub = np.array(ref.TABLE_10_5["3.6"][0], float)
-    iz = [mw.sign_matched(unlimited_skid(B[j], D[j], 0.016, dirs[j], n_starts=40).currents,
-                          pub)[0][4] for j in range(13)]
+    iz = [
+        mw.sign_matched(unlimited_skid(B[j], D[j], 0.016, dirs[j], n_starts=40).currents, pub)[0][4]
+        for j in range(13)
+    ]
     assert (max(iz) - min(iz)) / iz[0] > 0.02

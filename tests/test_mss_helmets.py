@@ -48,6 +48,7 @@ def _check_no_skid(B, D, f, sol, rtol=1e-9):
 
 # ---------------------------------------------------------------- the built-in 8-coil helmet
 
+
 def test_corner_helmet_geometry():
     """Eight identical coils on the cube diagonals, 32 cm out, axes towards the centre; each
     winding subtends less than half the 70.53 deg between neighbouring diagonals, so the coils
@@ -80,12 +81,17 @@ def test_corner_helmet_solves_the_table_cases():
         _check_no_skid(B[k], D[k], f, sol)
     # while the six-coil MSS has no aligned solution for 1.6
     B6, D6 = mw.dipole_matrices(MSS, P[5])
-    assert st.no_skid(B6[0], D6[0], GAMMA, TABLE_10_2_DIRECTIONS[5]).status == \
-        "no-aligned-solution"
+    assert st.no_skid(B6[0], D6[0], GAMMA, TABLE_10_2_DIRECTIONS[5]).status == "no-aligned-solution"
 
 
-@given(st_.floats(0, 1), st_.floats(0, 1), st_.floats(0, 1),
-       st_.floats(-1, 1), st_.floats(-1, 1), st_.floats(-1, 1))
+@given(
+    st_.floats(0, 1),
+    st_.floats(0, 1),
+    st_.floats(0, 1),
+    st_.floats(-1, 1),
+    st_.floats(-1, 1),
+    st_.floats(-1, 1),
+)
 def test_corner_helmet_no_skid_and_unlimited_forces(u, v, w, fx, fy, fz):
     """Random point of the operating region and direction: no-skid currents give 1 N along f
     with b anti-parallel to f (1e-9 relative); unlimited-skid currents give 1 N along f on
@@ -95,8 +101,13 @@ def test_corner_helmet_no_skid_and_unlimited_forces(u, v, w, fx, fy, fz):
         return
     f = f / np.linalg.norm(f)
     r = CORNERS.region
-    p = np.array([r.x[0] + u * (r.x[1] - r.x[0]), r.y[0] + v * (r.y[1] - r.y[0]),
-                  r.z[0] + w * (r.z[1] - r.z[0])])
+    p = np.array(
+        [
+            r.x[0] + u * (r.x[1] - r.x[0]),
+            r.y[0] + v * (r.y[1] - r.y[0]),
+            r.z[0] + w * (r.z[1] - r.z[0]),
+        ]
+    )
     B, D = mw.dipole_matrices(CORNERS, p)
     sol = st.no_skid(B[0], D[0], GAMMA, f)
     if sol.status != "no-aligned-solution":
@@ -108,13 +119,14 @@ def test_corner_helmet_no_skid_and_unlimited_forces(u, v, w, fx, fy, fz):
 
 # ----------------------------------------------------------- more coils: the minimum-norm inverse
 
+
 @given(st_.integers(0, 10_000), st_.integers(1, 4))
 def test_extra_coils_never_cost_more(seed, extra):
     """Adding coils to the MSS can only lower the cheapest no-skid i'i (the padded six-coil
     solution stays feasible): random extra columns of B and D (a field-like, traceless
     symmetric gradient) at a random Table 10.2 point."""
     rng = np.random.default_rng(seed)
-    k = int(rng.integers(0, 5))           # 1.1-1.5 (1.6 has no six-coil solution)
+    k = int(rng.integers(0, 5))  # 1.1-1.5 (1.6 has no six-coil solution)
     B, D = mw.dipole_matrices(MSS, TABLE_10_2_POINTS_CM[k] / 100)
     B, D = B[0], D[0]
     f = st.unit_vectors(TABLE_10_2_DIRECTIONS[k])
@@ -156,6 +168,7 @@ def test_fewer_than_six_coils_is_refused():
 
 # ------------------------------------------------------------------------ helmet statistics
 
+
 def test_helmet_statistics_more_coils_remove_singularities():
     """Meeker (1996) ch 11: "the use of many coils would also help to eliminate the
     singularity problems that arise in the present MSS along lines of symmetry".  Over the
@@ -172,7 +185,7 @@ def test_helmet_statistics_more_coils_remove_singularities():
     assert eight.no_skid_norm_pct[0] > six.no_skid_norm_pct[0]
     # unlimited skid is never dearer than no skid at the same case, in the cost it minimises
     # (C = i'i/|b|, eq 10.1), for both helmets
-    for h in (six, eight):   # Newton from 8 starts finds a minimum in (almost) every case
+    for h in (six, eight):  # Newton from 8 starts finds a minimum in (almost) every case
         assert h.unlimited_samples == 100 and np.mean(np.isfinite(h.unlimited_norms)) > 0.9
         json.dumps(h.to_dict())
     P, F = mw.random_cases(CORNERS, 100)
@@ -180,7 +193,7 @@ def test_helmet_statistics_more_coils_remove_singularities():
     r = st.no_skid_batch(B, D, GAMMA, F)
     u = unlimited_skid_batch(B, D, GAMMA, F, n_starts=8)
     c_unl = u["cost"] / u["alpha"]
-    ok = (r.alpha > 0) & np.isfinite(r.cost) & np.isfinite(c_unl)   # alpha = 0: C undefined
+    ok = (r.alpha > 0) & np.isfinite(r.cost) & np.isfinite(c_unl)  # alpha = 0: C undefined
     c_none = r.cost[ok] / r.alpha[ok]
     assert ok.sum() > 20 and np.all(c_unl[ok] <= c_none * (1 + 1e-6))
 
@@ -193,6 +206,7 @@ def test_helmet_statistics_arguments():
 
 
 # ---------------------------------------------------------------------- [[coil]] validation
+
 
 def _bad(data: dict, match: str) -> None:
     with pytest.raises(ConfigError, match=match):
@@ -208,7 +222,7 @@ def test_coil_table_validation():
     d["coil"][3]["name"] = d["coil"][0]["name"]
     _bad(d, "coil names must be unique; repeated: ---")
     d = copy.deepcopy(base)
-    d["coil"][2]["axis"] = [-x for x in d["coil"][2]["axis"]]     # pointing outwards
+    d["coil"][2]["axis"] = [-x for x in d["coil"][2]["axis"]]  # pointing outwards
     _bad(d, "coil '-\\+-': the operating region reaches its inner face")
     d = copy.deepcopy(base)
     d["coil"][1]["axis"] = [0, 0, 0]
@@ -226,26 +240,61 @@ def test_coil_table_validation():
     del d["coil"]
     _bad(d, "not neither")
     d = copy.deepcopy(base)
-    d["region"]["z"] = [-0.40, 0.06]      # the region reaches the lower coils
+    d["region"]["z"] = [-0.40, 0.06]  # the region reaches the lower coils
     _bad(d, "the operating region reaches its inner face")
 
 
 def test_point_outside_a_general_helmet_is_named():
-    with pytest.raises(ConfigError, match="outside the helmet: .* beyond the inner face of "
-                                          "coil '---'"):
+    with pytest.raises(
+        ConfigError, match="outside the helmet: .* beyond the inner face of coil '---'"
+    ):
         mw.solve([-20, -20, -20], [1, 0, 0], system=CORNERS)
 
 
 # ------------------------------------------------------------------------------------ CLI
 
+
 def test_cli_general_helmet(capsys):
-    assert main(["mss", "--system", "mss-corners", "--point", "5", "5", "0",
-                 "--direction", "0.707", "0.707", "0", "--json"]) == 0
+    assert (
+        main(
+            [
+                "mss",
+                "--system",
+                "mss-corners",
+                "--point",
+                "5",
+                "5",
+                "0",
+                "--direction",
+                "0.707",
+                "0.707",
+                "0",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["coil_order"] == list(CORNERS.coil_names)
-    assert len(out["currents"]) == 8 and out["status"] == "singular-realigned"   # as 1.5
-    assert main(["mss", "--system", "mss-corners", "--point", "-3.3", "-4.23", "5.04",
-                 "--direction", "0.506", "-0.046", "0.860"]) == 0      # example 1.6
+    assert len(out["currents"]) == 8 and out["status"] == "singular-realigned"  # as 1.5
+    assert (
+        main(
+            [
+                "mss",
+                "--system",
+                "mss-corners",
+                "--point",
+                "-3.3",
+                "-4.23",
+                "5.04",
+                "--direction",
+                "0.506",
+                "-0.046",
+                "0.860",
+            ]
+        )
+        == 0
+    )  # example 1.6
     text = capsys.readouterr().out
     assert "+++" in text and "status: unheld" in text and "nothing holds the seed" in text
 

@@ -20,7 +20,7 @@ from magsus.systems.radial_bearing.operating_point import (
     operating_point,
 )
 
-ALPHA = 0.392699081698724           # 22.5 deg, ROSS's default alpha
+ALPHA = 0.392699081698724  # 22.5 deg, ROSS's default alpha
 G0, AG, NW, I0 = 1e-3, 1e-4, 200, 1.0
 
 ROSS_FIXTURE = """
@@ -34,8 +34,12 @@ gap = 1e-3
 bias_currents = [1, -1, 1, -1, 1, -1, 1, -1]
 wiring = [[1, 0], [-1, 0], [0, 1], [0, -1], [-1, 0], [1, 0], [0, -1], [0, 1]]
 b_sat = 1.2
-""".format(poles="\n".join(f"[[poles]]\nangle_deg = {a}" for a in
-                           (-22.5, 22.5, 67.5, 112.5, 157.5, 202.5, 247.5, 292.5)))
+""".format(
+    poles="\n".join(
+        f"[[poles]]\nangle_deg = {a}"
+        for a in (-22.5, 22.5, 67.5, 112.5, 157.5, 202.5, 247.5, 292.5)
+    )
+)
 
 
 @pytest.fixture(scope="module")
@@ -54,11 +58,16 @@ def test_ross_fixture_current_gain_and_stiffness_closed_forms(ross):
     ks_ross = MU0 * NW**2 * AG * I0**2 * np.cos(ALPHA) / G0**3
     th = np.deg2rad(ross.angles_deg)
     mmf = 100 * op.bias_currents_A
-    shared = MU0 * AG / G0**3 * (np.sum(mmf**2 * np.cos(th) ** 2)
-                                 - np.sum(mmf * np.cos(th)) ** 2 / th.size)
+    shared = (
+        MU0
+        * AG
+        / G0**3
+        * (np.sum(mmf**2 * np.cos(th) ** 2) - np.sum(mmf * np.cos(th)) ** 2 / th.size)
+    )
     assert op.current_gain_N_per_A == pytest.approx(ki * np.eye(2), rel=1e-9, abs=1e-9 * ki)
-    assert op.position_stiffness_N_per_m == pytest.approx(shared * np.eye(2), rel=1e-9,
-                                                          abs=1e-9 * shared)
+    assert op.position_stiffness_N_per_m == pytest.approx(
+        shared * np.eye(2), rel=1e-9, abs=1e-9 * shared
+    )
     assert shared == pytest.approx(ks_ross / np.cos(ALPHA), rel=1e-12)
     assert op.bias_flux_T == pytest.approx(MU0 * 100 * I0 / G0 * np.array([1, -1] * 4))
     assert np.abs(op.force_N).max() < 1e-12 and op.ok and op.units == "SI"
@@ -67,12 +76,12 @@ def test_ross_fixture_current_gain_and_stiffness_closed_forms(ross):
 def test_ross_element_current_gain(ross):
     """Where ROSS is installed, its MagneticBearingElement has our current gain to 1e-9."""
     rs = pytest.importorskip("ross")
-    el = rs.MagneticBearingElement(n=0, g0=G0, i0=I0, ag=AG, nw=NW, alpha=ALPHA, kp_pid=1.0,
-                                   kd_pid=0.0)
+    el = rs.MagneticBearingElement(
+        n=0, g0=G0, i0=I0, ag=AG, nw=NW, alpha=ALPHA, kp_pid=1.0, kd_pid=0.0
+    )
     op = operating_point(ross)
     assert op.current_gain_N_per_A[0, 0] == pytest.approx(el.ki, rel=1e-9)
-    assert op.position_stiffness_N_per_m[0, 0] == pytest.approx(-el.ks / np.cos(ALPHA),
-                                                                rel=1e-9)
+    assert op.position_stiffness_N_per_m[0, 0] == pytest.approx(-el.ks / np.cos(ALPHA), rel=1e-9)
 
 
 def _random_bearing(seed: int):
@@ -122,12 +131,13 @@ def test_bias_linearization_makes_the_force_linear(seed):
     try:
         Wc = bias_linearization_columns(bearing.M, bias)
     except InfeasibleError:
-        return                           # some random biases admit no linearization
+        return  # some random biases admit no linearization
     f0 = np.einsum("a,jab,b->j", bias, bearing.M, bias)
     for f in rng.normal(size=(5, 2)) * 50:
         i = bias + Wc @ f
         assert np.einsum("a,jab,b->j", i, bearing.M, i) == pytest.approx(
-            f0 + f, abs=1e-8 * (1 + np.abs(f).max()))
+            f0 + f, abs=1e-8 * (1 + np.abs(f).max())
+        )
 
 
 def test_load_capacity_against_brute_force(ross):
@@ -149,7 +159,7 @@ def test_load_capacity_against_brute_force(ross):
         worst = min(worst, float(np.einsum("a,jab,b->j", i, ross.M, i) @ d))
     assert op.load_capacity_N == pytest.approx(worst, rel=1e-6)
     assert np.abs(Vs @ op.coil_current_at_capacity_A).max() == pytest.approx(b_sat, rel=1e-9)
-    assert op.force_direction_error_deg < 1e-3      # differential pairs: force along u
+    assert op.force_direction_error_deg < 1e-3  # differential pairs: force along u
 
 
 def test_flux_bias_pattern_uneven_stiffness_and_bad_input(ross):
@@ -181,7 +191,8 @@ def test_bias_linearization_of_the_nsns_eight_pole_bearing():
         assert np.einsum("a,jab,b->j", i, sym8.M, i) == pytest.approx(f, abs=1e-12)
     # symmetric 8 poles, NSNS: the pull is isotropic
     assert op.position_stiffness_N_per_m == pytest.approx(
-        op.position_stiffness_N_per_m[0, 0] * np.eye(2), abs=1e-12)
+        op.position_stiffness_N_per_m[0, 0] * np.eye(2), abs=1e-12
+    )
     assert op.load_capacity_N > 0 and not op.notes
 
 
@@ -227,10 +238,26 @@ def test_twelve_pole_si_bearing_faults_and_direct_law_match_the_app_a_form(tmp_p
     si, nd = tmp_path / "twelve.toml", tmp_path / "twelve-app-a.toml"
     si.write_text(TWELVE_SI)
     nd.write_text(TWELVE_APP_A)
-    scale = 3.0e-4 * 1.4**2 / MU0                       # a b_sat^2 / mu0, N
+    scale = 3.0e-4 * 1.4**2 / MU0  # a b_sat^2 / mu0, N
     for f in (si, nd):
-        assert main(["bearing", "--system", str(f), "--faults", "--max-failed", "2",
-                     "--fault-starts", "8", "--fault-workers", "1", "--json"]) == 0
+        assert (
+            main(
+                [
+                    "bearing",
+                    "--system",
+                    str(f),
+                    "--faults",
+                    "--max-failed",
+                    "2",
+                    "--fault-starts",
+                    "8",
+                    "--fault-workers",
+                    "1",
+                    "--json",
+                ]
+            )
+            == 0
+        )
         if f == si:
             a = _strict(capsys)
         else:
@@ -243,19 +270,38 @@ def test_twelve_pole_si_bearing_faults_and_direct_law_match_the_app_a_form(tmp_p
     assert a["reference_load_capacity_N"] == pytest.approx(a["reference_f_max"] * scale)
     assert "load_capacity_N" not in b["fault_cases"][0]
     for f in (si, nd):
-        assert main(["bearing", "--system", str(f), "--direct-optimal", "--bias", "0.25",
-                     "--saturation", "none", "--directions", "24", "--json"]) == 0
+        assert (
+            main(
+                [
+                    "bearing",
+                    "--system",
+                    str(f),
+                    "--direct-optimal",
+                    "--bias",
+                    "0.25",
+                    "--saturation",
+                    "none",
+                    "--directions",
+                    "24",
+                    "--json",
+                ]
+            )
+            == 0
+        )
         if f == si:
             da = _strict(capsys)
         else:
             db = _strict(capsys)
     assert da["saturation_force"]["minimum"] == pytest.approx(
-        db["saturation_force"]["minimum"], rel=1e-9)
+        db["saturation_force"]["minimum"], rel=1e-9
+    )
     assert da["si"]["saturation_force_N"] == pytest.approx(
-        db["saturation_force"]["minimum"] * scale, rel=1e-9)
+        db["saturation_force"]["minimum"] * scale, rel=1e-9
+    )
     current = 0.6e-3 * 1.4 / (MU0 * 80)
     assert da["si"]["bias_currents_A"] == pytest.approx(
-        [v * current for v in db["bias_vector"]], rel=1e-12)
+        [v * current for v in db["bias_vector"]], rel=1e-12
+    )
     assert "si" not in db
 
 
@@ -271,7 +317,7 @@ def test_an_si_bearing_without_b_sat_is_refused_for_faults(tmp_path, capsys):
 def _pd(kp=6000.0, kd=8.0, wf=2 * np.pi * 2000):
     import control
 
-    return control.tf([kd * wf + kp, kp * wf], [1.0, wf])     # kp + kd s wf / (s + wf)
+    return control.tf([kd * wf + kp, kp * wf], [1.0, wf])  # kp + kd s wf / (s + wf)
 
 
 def test_bearing_coefficients_at_zero_frequency(ross):
@@ -302,7 +348,8 @@ def test_ross_elements(ross):
     assert isinstance(el, rs.MagneticBearingElement) and el.n == 3
     assert el.ki == pytest.approx(res.operating_point.current_gain_N_per_A[0, 0], rel=1e-9)
     assert -el.ks / np.cos(ALPHA) == pytest.approx(
-        res.operating_point.position_stiffness_N_per_m[0, 0], rel=1e-9)
+        res.operating_point.position_stiffness_N_per_m[0, 0], rel=1e-9
+    )
     twelve = RadialBearing.load(_written_twelve())
     r12 = analyze_bearing(twelve)
     C = _pd(kp=1.0e6 / 1.0, kd=300.0)

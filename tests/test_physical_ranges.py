@@ -23,8 +23,11 @@ def _text(name: str) -> str:
 
 def _scalar_keys(kind: str) -> list[tuple[str, str, str]]:
     """(table, key, unit) of the scalar number keys with a physical range."""
-    return [(r["table"], r["key"], r["unit"]) for r in rows(model_of(kind))
-            if r["unit"] in RANGES and r["type"] in ("number", "number or \"balance\"")]
+    return [
+        (r["table"], r["key"], r["unit"])
+        for r in rows(model_of(kind))
+        if r["unit"] in RANGES and r["type"] in ("number", 'number or "balance"')
+    ]
 
 
 @pytest.mark.parametrize("kind", TEMPLATES)
@@ -33,8 +36,14 @@ def test_extreme_numbers_are_refused_with_key_and_unit(kind, bad, tmp_path):
     base = template(kind)
     tried = 0
     for table, key, unit in _scalar_keys(kind):
-        header = "" if not table else (rf"^\[\[?{re.escape(table)}\]\]?[^\n]*\n"
-                                       r"(?:(?!\[)[^\n]*\n)*?")
+        header = (
+            ""
+            if not table
+            else (
+                rf"^\[\[?{re.escape(table)}\]\]?[^\n]*\n"
+                r"(?:(?!\[)[^\n]*\n)*?"
+            )
+        )
         pattern = re.compile(rf"(?m)({header})^{key} = [^\n#]*", re.M)
         if not pattern.search(base):
             continue
@@ -50,12 +59,15 @@ def test_extreme_numbers_are_refused_with_key_and_unit(kind, bad, tmp_path):
     assert tried >= 3, f"{kind}: only {tried} keys mutated"
 
 
-@pytest.mark.parametrize("argv, old, new, key", [
-    (["lgmss"], "mass = 23.11", "mass = 5e-324", "core.mass"),
-    (["lgmss", "--fields", "geometry"], "height = 0.9144", "height = 1e308", "core.height"),
-    (["mss"], "thickness = 0.0701", "thickness = 5e-324", "pairs.x.thickness"),
-    (["mss"], "outer_diameter = 0.3720", "outer_diameter = 1e308", "pairs.x.outer_diameter"),
-])
+@pytest.mark.parametrize(
+    "argv, old, new, key",
+    [
+        (["lgmss"], "mass = 23.11", "mass = 5e-324", "core.mass"),
+        (["lgmss", "--fields", "geometry"], "height = 0.9144", "height = 1e308", "core.height"),
+        (["mss"], "thickness = 0.0701", "thickness = 5e-324", "pairs.x.thickness"),
+        (["mss"], "outer_diameter = 0.3720", "outer_diameter = 1e308", "pairs.x.outer_diameter"),
+    ],
+)
 def test_the_reported_extremes_give_one_line(argv, old, new, key, tmp_path, capsys):
     name = "lgmss-5coil" if argv[0] == "lgmss" else "mss"
     text = _text(name)

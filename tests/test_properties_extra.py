@@ -103,8 +103,13 @@ def test_load_capacity_invariant_under_force_frame_and_bias_scale(phi, reflect, 
 
 # ------------------------------------------------------------------ direct-optimal law
 @settings(max_examples=20)
-@given(th=st.floats(0, 2 * np.pi), r=st.floats(0.05, 0.6), q=st.floats(-3, 3),
-       a=st.floats(-3, 3), c=st.floats(-1.5, 1.5))
+@given(
+    th=st.floats(0, 2 * np.pi),
+    r=st.floats(0.05, 0.6),
+    q=st.floats(-3, 3),
+    a=st.floats(-3, 3),
+    c=st.floats(-1.5, 1.5),
+)
 def test_direct_optimal_invariances(th, r, q, a, c):
     """Eq. 7.2 on the 8-pole bearing of App. A: the minimizer is unchanged by a positive
     scale of the weight Q (10^q), unchanged by a change of force unit (M -> 10^a M,
@@ -113,9 +118,9 @@ def test_direct_optimal_invariances(th, r, q, a, c):
     f = r * np.array([np.cos(th), np.sin(th)])
     i_ref, _ = solve_direct(M8, IO8, f)
     sc = np.abs(i_ref).max()
-    iq, _ = solve_direct(M8, IO8, f, Q=10.0 ** q * np.eye(8))
-    ia, _ = solve_direct(10.0 ** a * M8, IO8, 10.0 ** a * f)
-    s = 10.0 ** c
+    iq, _ = solve_direct(M8, IO8, f, Q=10.0**q * np.eye(8))
+    ia, _ = solve_direct(10.0**a * M8, IO8, 10.0**a * f)
+    s = 10.0**c
     ic, _ = solve_direct(M8, s * IO8, s * s * f)
     assert np.abs(iq - i_ref).max() < 1e-9 * sc
     assert np.abs(ia - i_ref).max() < 1e-9 * sc
@@ -125,7 +130,7 @@ def test_direct_optimal_invariances(th, r, q, a, c):
 def test_direct_optimal_zero_force_checks_the_bias():
     """Regression: with every force zero the bias vector was returned unchecked."""
     io = np.zeros(8)
-    io[0] = 0.3                                   # not a bias vector: i_o'M_j i_o != 0
+    io[0] = 0.3  # not a bias vector: i_o'M_j i_o != 0
     with pytest.raises(InfeasibleError):
         solve_direct(M8, io, [0.0, 0.0])
 
@@ -175,7 +180,7 @@ def test_no_skid_seed_moment_scaling(seed, lc):
     to 1e-9 relative and the force on the aligned seed is the requested 1 N (1e-9)."""
     rng = np.random.default_rng(seed)
     B, D, f = _random_BD(rng)
-    c = 10.0 ** lc
+    c = 10.0**lc
     r1 = sk.no_skid(B, D, 0.016, f)
     r2 = sk.no_skid(B, D, 0.016 * c, f)
     assume(r1.status == r2.status == "ok")
@@ -196,7 +201,7 @@ def test_no_skid_small_seed_moment_mss_point():
     s1 = s0.model_copy(update={"seed_moment": 1.6e-4})
     r0 = solve(TABLE_10_2_POINTS_CM[2], TABLE_10_2_DIRECTIONS[2], system=s0)
     r1 = solve(TABLE_10_2_POINTS_CM[2], TABLE_10_2_DIRECTIONS[2], system=s1)
-    assert r0.status == r1.status == "unheld"      # Table 10.3 1.3: alpha = 0 (published 0)
+    assert r0.status == r1.status == "unheld"  # Table 10.3 1.3: alpha = 0 (published 0)
     assert r0.alpha == r1.alpha == 0.0
     assert np.abs(r1.currents / 100.0 - r0.currents).max() < 1e-9 * np.abs(r0.currents).max()
 
@@ -215,7 +220,7 @@ def test_min_inf_norm_currents_feasible_and_homogeneous(seed, n, lb):
     I, _ = min_inf_norm_currents(K, b)
     assert np.abs(K @ I - b).max() < 1e-9 * np.abs(b).max()
     assert np.abs(I).max() <= np.abs(solve_currents(K, b)).max() * (1 + 1e-9)
-    c = 10.0 ** lb
+    c = 10.0**lb
     Ic, _ = min_inf_norm_currents(K, c * b)
     assert np.abs(Ic).max() == pytest.approx(c * np.abs(I).max(), rel=1e-7)
 
@@ -269,14 +274,17 @@ def test_field_tensors_scale_and_translation(seed, ls):
     rel = p - pos
     u = rel @ (ax / np.linalg.norm(ax))
     rho = np.linalg.norm(rel - u * ax / np.linalg.norm(ax))
-    assume(not (ri * 0.98 <= rho <= ro * 1.02 and abs(u) <= 0.51 * h))   # outside winding
-    s = 10.0 ** ls
+    assume(not (ri * 0.98 <= rho <= ro * 1.02 and abs(u) <= 0.51 * h))  # outside winding
+    s = 10.0**ls
     t = rng.uniform(-5, 5, 3)
     a = field_tensors(Coil(ri, ro, h, tuple(pos), tuple(ax)), p)
     b = field_tensors(Coil(s * ri, s * ro, s * h, tuple(s * pos), tuple(ax)), s * p)
     c = field_tensors(Coil(ri, ro, h, tuple(pos + t), tuple(ax)), p + t)
-    for x, y, z, pw in ((a.B, b.B, c.B, 1), (a.grad, b.grad, c.grad, 2),
-                        (a.hess, b.hess, c.hess, 3)):
+    for x, y, z, pw in (
+        (a.B, b.B, c.B, 1),
+        (a.grad, b.grad, c.grad, 2),
+        (a.hess, b.hess, c.hess, 3),
+    ):
         sc = np.abs(x).max()
         assert np.abs(y * s**pw - x).max() <= 1e-7 * sc
         assert np.abs(z - x).max() <= 1e-7 * sc
@@ -292,8 +300,9 @@ def two_magnet():
 
     s = load_rotor_system("two-magnet")
     p = Bearing.from_system(s)
-    g = dy.design_controller(p, d.poles_from_pairs(s.control.poles),
-                             direction_y=s.control.input_direction_y).gains
+    g = dy.design_controller(
+        p, d.poles_from_pairs(s.control.poles), direction_y=s.control.input_direction_y
+    ).gains
     return p.with_gains(g)
 
 

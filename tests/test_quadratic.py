@@ -29,8 +29,7 @@ def test_force_and_jacobian_vectorized(seed, k, n):
     F = act.force(I)
     assert F.shape == (7, k)
     for m in range(7):
-        np.testing.assert_allclose(F[m], [I[m] @ M @ I[m] for M in act.M], rtol=1e-12,
-                                   atol=1e-12)
+        np.testing.assert_allclose(F[m], [I[m] @ M @ I[m] for M in act.M], rtol=1e-12, atol=1e-12)
     J = act.jacobian(I)
     h = 1e-6
     for c in range(n):
@@ -87,8 +86,17 @@ def test_common_null_space_removed():
 def test_gram_schmidt_reproduces_eq_3_24():
     """K of eq. 3.24 is the Gram-Schmidt of the rows of N (eq. 3.20); printed to 6 digits."""
     from magsus.reference.meeker1996 import EQ_3_24_K, TOL6
-    N = np.array([[1, -2, 0, 0, 0, 0], [0, 2, -3, 0, 0, 0], [0, 0, 3, -2, 0, 0],
-                  [0, 0, 0, 2, -1, 0], [0, 0, 0, 0, 1, -2]], float)
+
+    N = np.array(
+        [
+            [1, -2, 0, 0, 0, 0],
+            [0, 2, -3, 0, 0, 0],
+            [0, 0, 3, -2, 0, 0],
+            [0, 0, 0, 2, -1, 0],
+            [0, 0, 0, 0, 1, -2],
+        ],
+        float,
+    )
     np.testing.assert_allclose(gram_schmidt_rows(N), EQ_3_24_K, atol=TOL6)
 
 

@@ -52,7 +52,7 @@ def test_eq_5_22_all_forces_but_not_finite_slew_rate():
 def test_semidefinite_pencil_fails_theorem_5_1():
     """A pencil that is semidefinite somewhere cannot produce all forces (Theorem 5.1)."""
     Ma = np.diag([1.0, -1.0, 0.5])
-    Mb = np.diag([1.0, 1.0, 1.0])          # definite: f_2 < 0 impossible
+    Mb = np.diag([1.0, 1.0, 1.0])  # definite: f_2 < 0 impossible
     v = pencil_test([Ma, Mb])
     assert v.holds is False and "semidefinite" in v.reason
 
@@ -67,7 +67,7 @@ def test_prop_5_3_diagonal_lp():
     np.testing.assert_allclose(np.array([[1, -1, 0], [0, 1, -1]]) @ e, 0, atol=1e-9)
     assert diagonal_test([np.diag([1, -1, 0.0]), np.diag([0, 1, 1.0])]).holds is False
     assert diagonal_test([np.diag([1, -1.0]), np.diag([2, -2.0])]).holds is False  # rank 1
-    assert diagonal_test([M1_521, M2_521]).holds is None          # not diagonal
+    assert diagonal_test([M1_521, M2_521]).holds is None  # not diagonal
 
 
 def test_theorem_6_1_isotropic_dimension():
@@ -81,8 +81,7 @@ def test_theorem_6_1_isotropic_dimension():
 def test_eight_pole_bearing_all_conditions_hold():
     rep = assess(symmetric_radial_bearing(8).M())
     assert rep.realizable and rep.linearizable_possible
-    i_o = np.array(next(v for v in rep.verdicts if v.condition == "Theorem 5.2")
-                   .evidence["i_o"])
+    i_o = np.array(next(v for v in rep.verdicts if v.condition == "Theorem 5.2").evidence["i_o"])
     M = symmetric_radial_bearing(8).M()
     np.testing.assert_allclose(np.einsum("a,jab,b->j", i_o, M, i_o), 0, atol=1e-12)
 
@@ -172,7 +171,7 @@ def test_verdicts_and_report_follow_the_result_protocol():
     for v, dv in zip(rep.verdicts, d["conditions"]):
         assert v.status in v.STATUSES and v.message == v.reason and v.ok is (v.holds is True)
         assert dv["holds"] is v.holds and dv["reason"] == v.reason and dv["status"] == v.status
-    prop = rep.verdicts[0]                 # the bearing's M_j are not diagonal
+    prop = rep.verdicts[0]  # the bearing's M_j are not diagonal
     assert prop.condition == "Prop 5.3" and prop.holds is None
     assert prop.status == "not-applicable" and not prop.ok
     red, _ = QuadraticActuator(M).without_coils([0, 1, 2, 3, 4, 5])

@@ -28,7 +28,7 @@ def seed_lines(name: str, start: int, end: int) -> list[str]:
     path = SEEDS / name
     if not path.exists():
         pytest.skip(f"seed {name} not available")
-    return path.read_text(encoding="utf-8").split("\n")[start - 1:end]
+    return path.read_text(encoding="utf-8").split("\n")[start - 1 : end]
 
 
 def _numbers(text: str) -> list[float]:
@@ -47,12 +47,19 @@ def test_tp3229_currents_eqs_59_to_65():
         body = line.split("=", 1)[1]
         tag = re.search(r"\((\d\d)\)|\\tag\{(\d\d)\}", body)
         if tag:
-            num, body = int(tag.group(1) or tag.group(2)), body[:tag.start()]
+            num, body = int(tag.group(1) or tag.group(2)), body[: tag.start()]
         else:
             num = int(re.fullmatch(r"\((\d\d)\)", lines[k + 1].strip()).group(1))
         eqs[num] = _numbers(body)
-    assert eqs == {59: tp.EQ_59, 60: tp.EQ_60, 61: tp.EQ_61, 62: tp.EQ_62, 63: tp.EQ_63,
-                   64: tp.EQ_64, 65: tp.EQ_65}
+    assert eqs == {
+        59: tp.EQ_59,
+        60: tp.EQ_60,
+        61: tp.EQ_61,
+        62: tp.EQ_62,
+        63: tp.EQ_63,
+        64: tp.EQ_64,
+        65: tp.EQ_65,
+    }
     for n, cur in tp.EQUILIBRIUM_CURRENTS.items():
         assert len(cur) == n and cur == eqs[int(tp.EQUILIBRIUM_CURRENTS_SOURCE[n][3:])]
     for n, cur in tp.BX_NULL_CURRENTS.items():
@@ -72,7 +79,7 @@ def test_tp3229_eigenvalues_tables_1_to_10():
             want = tp.EIGENVALUES_PRINTED.get((table, k), abs(lam))
             assert float(mag) == pytest.approx(want, abs=1e-12), (table, k)
     for (table, k), mag in tp.EIGENVALUES_PRINTED.items():
-        assert abs(abs(tp.MODES[table][k][0]) - mag) > 1e-3     # a repair, not a copy
+        assert abs(abs(tp.MODES[table][k][0]) - mag) > 1e-3  # a repair, not a copy
 
 
 def test_tp3229_printed_scalars():
@@ -80,8 +87,9 @@ def test_tp3229_printed_scalars():
     text = "\n".join(seed_lines(TP3229, 386, 386))
     assert float(re.search(r"found to be (\d\.\d+) T/m", text).group(1)) == tp.EQ_52_BXZ
     a1 = "\n".join(seed_lines(TP3229, 488, 498))
-    assert float(re.search(r"mass, .*?(\d+\.\d+)\s*$", a1, re.M).group(1)) == \
-        tp.TABLE_A1_CORE["mass"]
+    assert (
+        float(re.search(r"mass, .*?(\d+\.\d+)\s*$", a1, re.M).group(1)) == tp.TABLE_A1_CORE["mass"]
+    )
 
 
 # --------------------------------------------------------------------- Meeker 1996
@@ -95,8 +103,11 @@ def test_meeker_eqs_3_24_8_8_8_9():
     assert np.array_equal(_latex_matrix(seed_lines(MEEKER, 581, 581)[0]), mk.EQ_3_24_K)
     assert np.array_equal(_latex_matrix(seed_lines(MEEKER, 1834, 1834)[0]), mk.EQ_8_8_W)
     text = seed_lines(MEEKER, 1839, 1839)[0]
-    rows = re.findall(r"&= ([-+]?\d\.\d+)\\hat\{i\}_\{o\} ([-+]\d\.\d+)f_\{x\}/\\hat\{i\}_\{o\} "
-                      r"([-+]\d\.\d+)f_\{y\}", text)
+    rows = re.findall(
+        r"&= ([-+]?\d\.\d+)\\hat\{i\}_\{o\} ([-+]\d\.\d+)f_\{x\}/\\hat\{i\}_\{o\} "
+        r"([-+]\d\.\d+)f_\{y\}",
+        text,
+    )
     assert np.array_equal(np.array(rows, float), mk.EQ_8_9)
 
 
@@ -104,8 +115,11 @@ def test_meeker_tables_10_2_to_10_5():
     """Tables 10.2-10.5 as printed ('-' = no solution, row 1.6); the one repair is Table
     10.5 row 3.2 +Z, 2290 -> 290, and it is kept beside the printed row."""
     lines = seed_lines(MEEKER, 2480, 2570)
-    pts = [re.findall(r"-?\d+\.\d+", ln.split("\t", 1)[1]) for ln in lines
-           if re.match(r"[1-6]\t\{", ln)]
+    pts = [
+        re.findall(r"-?\d+\.\d+", ln.split("\t", 1)[1])
+        for ln in lines
+        if re.match(r"[1-6]\t\{", ln)
+    ]
     pts = np.array(pts, float)
     assert np.array_equal(pts[:, :3], mk.TABLE_10_2_POINTS_CM)
     assert np.array_equal(pts[:, 3:], mk.TABLE_10_2_DIRECTIONS)
@@ -115,11 +129,15 @@ def test_meeker_tables_10_2_to_10_5():
         if re.fullmatch(r"[123]\.[1-6]", f[0]):
             vals = [_numbers(x) for x in f[1:] if x.strip()]
             cur = None if not vals[0] else tuple(v[0] for v in vals[:6])
-            rows[f[0]] = (cur, *(v[0] for v in vals[6 if cur else len(vals) - 1:]))
+            rows[f[0]] = (cur, *(v[0] for v in vals[6 if cur else len(vals) - 1 :]))
     for table, prefix in ((mk.TABLE_10_3, "1."), (mk.TABLE_10_4, "2."), (mk.TABLE_10_5, "3.")):
         assert {k: v for k, v in rows.items() if k.startswith(prefix)} == table
-    diff = {(k, j) for k in mk.TABLE_10_5 for j in range(6)
-            if mk.TABLE_10_5[k][0][j] != mk.TABLE_10_5_REPAIRED[k][0][j]}
+    diff = {
+        (k, j)
+        for k in mk.TABLE_10_5
+        for j in range(6)
+        if mk.TABLE_10_5[k][0][j] != mk.TABLE_10_5_REPAIRED[k][0][j]
+    }
     assert diff == {("3.2", 5)}
     assert mk.TABLE_10_5_REPAIRED["3.2"][0][5] == 290 and mk.TABLE_10_5["3.2"][0][5] == 2290
 
@@ -136,8 +154,11 @@ def test_meeker_appendix_a1_a25_b2():
     assert f"there are {mk.APP_A_1_N_MAPS_0_TO_3} different ways" in a1[2]
     assert f"f_{{max}} = {mk.APP_A_1_F_MAX_CASE1}" in seed_lines(MEEKER, 2784, 2784)[0]
     assert f"f}}_{{max}} = {mk.APP_A_1_F_MAX_CASE10}" in seed_lines(MEEKER, 2823, 2823)[0]
-    history = tuple(float(v) for ln in seed_lines(MEEKER, 3660, 3681)
-                    for v in re.findall(r"max\}? = (0\.\d{6})", ln))
+    history = tuple(
+        float(v)
+        for ln in seed_lines(MEEKER, 3660, 3681)
+        for v in re.findall(r"max\}? = (0\.\d{6})", ln)
+    )
     assert history == mk.APP_A_2_5_HISTORY and history[-1] == mk.APP_A_2_5_F_MAX
     listing = [float(v) for ln in seed_lines(MEEKER, 3684, 3707) for v in DEC6.findall(ln)]
     assert sorted(listing) == sorted(mk.APP_A_2_5_W.ravel().tolist())
@@ -145,18 +166,25 @@ def test_meeker_appendix_a1_a25_b2():
     assert np.array_equal(np.array(b2), mk.APP_B_2_W)
     ring = seed_lines(MEEKER, 4152, 4152)[0]
     assert re.findall(r"i\}_\{max\} = (\d\.\d)", ring) == [
-        str(mk.APP_B_2_RING_I_MAX_ALL), str(mk.APP_B_2_RING_I_MAX_WITHOUT_ONE_COIL)]
-    assert f"f_{{max}} = {mk.APP_B_2_F_MAX}$ for a half back iron" in \
-        seed_lines(MEEKER, 4163, 4163)[0]
+        str(mk.APP_B_2_RING_I_MAX_ALL),
+        str(mk.APP_B_2_RING_I_MAX_WITHOUT_ONE_COIL),
+    ]
+    assert (
+        f"f_{{max}} = {mk.APP_B_2_F_MAX}$ for a half back iron" in seed_lines(MEEKER, 4163, 4163)[0]
+    )
 
 
 def test_meeker_chapters_7_and_9_scalars():
     """Section 7.2 bias levels, section 9.2 saturation force, section 9.3.1 horseshoe."""
-    assert "c = " + ", ".join(f"{c:g}" for c in mk.SEC_7_2_BIAS_LEVELS) + "." in \
-        seed_lines(MEEKER, 1658, 1658)[0]
+    assert (
+        "c = " + ", ".join(f"{c:g}" for c in mk.SEC_7_2_BIAS_LEVELS) + "."
+        in seed_lines(MEEKER, 1658, 1658)[0]
+    )
     s92 = seed_lines(MEEKER, 2097, 2097)[0]
-    assert f"achieved at f = {mk.SEC_9_2_SATURATION_FORCE}, compared with " \
-           f"{mk.SEC_9_2_BIAS_LINEARIZATION_FORCE} for the bias linearization" in s92
+    assert (
+        f"achieved at f = {mk.SEC_9_2_SATURATION_FORCE}, compared with "
+        f"{mk.SEC_9_2_BIAS_LINEARIZATION_FORCE} for the bias linearization" in s92
+    )
     assert f"= {mk.SEC_9_3_1_BIAS_CURRENT} \\,\\mathrm{{A}}" in seed_lines(MEEKER, 2151, 2151)[0]
     s931 = seed_lines(MEEKER, 2156, 2156)[0]
     assert f"About {mk.SEC_9_3_1_NEWTON_STEPS} steps" in s931
@@ -165,24 +193,30 @@ def test_meeker_chapters_7_and_9_scalars():
 
 
 # ------------------------------------------------------------------ Hebbale & Taylor
-@pytest.mark.parametrize("line, text", [
-    (168, f"x_0 = {ht.SINGLE_X0}$"),
-    (473, "K = [" + " \\ ".join(f"{g:.2f}" for g in ht.TABLE_1_GAINS) + "]"),
-    (236, f"there are {ht.TWO_N_EQUILIBRIA} equilibrium points"),
-    (236, f"$y \\sim {ht.TWO_OUTER_EQUILIBRIA[0] * 1e4:.1f} \\cdot 10^{{-4}}$ and "
-          f"$y \\sim {ht.TWO_OUTER_EQUILIBRIA[1] * 1e4:.1f} \\cdot 10^{{-4}}$"),
-    (240, f"\\Omega = {ht.TWO_FOLD_RPM:.0f}$ rpm"),
-    (246, f"\\Omega = {ht.TWO_HOPF_RPM:.0f}$ rpm"),
-    (272, "3^2 equilibrium points" if ht.FOUR_N_EQUILIBRIA == 3 ** 2 else "(9 != 3^2)"),
-    (274, f"At about {ht.FOUR_COALESCENCE_RPM:,.0f} rpm points 3 and 9 coalesce"),
-    (282, f"critical speed of {ht.FOUR_HOPF_RPM:.0f} rpm"),
-    (284, "an unstable limit cycle"),
-    (286, f"\\Omega = {ht.FOUR_TRANSIENT_RPM:.0f}$ rpm"),
-    (286, "Two converge to the equilibrium point and one diverges"),
-    (294, f"loss of lift is about {100 * ht.LIFT_LOSS_12500:.0f}% at 12500 rpm"),
-    (429, f"approximately {100 * ht.HARMONIC_STEP_CHANGE:.0f}% change in the lift force"),
-    (429, f"{ht.DEFAULT_HARMONICS} terms were used in all the calculations"),
-])
+@pytest.mark.parametrize(
+    "line, text",
+    [
+        (168, f"x_0 = {ht.SINGLE_X0}$"),
+        (473, "K = [" + " \\ ".join(f"{g:.2f}" for g in ht.TABLE_1_GAINS) + "]"),
+        (236, f"there are {ht.TWO_N_EQUILIBRIA} equilibrium points"),
+        (
+            236,
+            f"$y \\sim {ht.TWO_OUTER_EQUILIBRIA[0] * 1e4:.1f} \\cdot 10^{{-4}}$ and "
+            f"$y \\sim {ht.TWO_OUTER_EQUILIBRIA[1] * 1e4:.1f} \\cdot 10^{{-4}}$",
+        ),
+        (240, f"\\Omega = {ht.TWO_FOLD_RPM:.0f}$ rpm"),
+        (246, f"\\Omega = {ht.TWO_HOPF_RPM:.0f}$ rpm"),
+        (272, "3^2 equilibrium points" if ht.FOUR_N_EQUILIBRIA == 3**2 else "(9 != 3^2)"),
+        (274, f"At about {ht.FOUR_COALESCENCE_RPM:,.0f} rpm points 3 and 9 coalesce"),
+        (282, f"critical speed of {ht.FOUR_HOPF_RPM:.0f} rpm"),
+        (284, "an unstable limit cycle"),
+        (286, f"\\Omega = {ht.FOUR_TRANSIENT_RPM:.0f}$ rpm"),
+        (286, "Two converge to the equilibrium point and one diverges"),
+        (294, f"loss of lift is about {100 * ht.LIFT_LOSS_12500:.0f}% at 12500 rpm"),
+        (429, f"approximately {100 * ht.HARMONIC_STEP_CHANGE:.0f}% change in the lift force"),
+        (429, f"{ht.DEFAULT_HARMONICS} terms were used in all the calculations"),
+    ],
+)
 def test_hebbale_taylor_printed_values(line, text):
     """Each value of magsus.reference.hebbale_taylor is printed at the line it names."""
     assert text in seed_lines(HEBBALE, line, line)[0]

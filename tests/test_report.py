@@ -79,23 +79,36 @@ def test_scoreboard_counts_and_wide_figures(tmp_path):
 
     fig, _ = new_figure(size=(14.0, 4.0))
     wide = save(fig, tmp_path / "wide.png")
-    a = Section("A", "s", comparisons=(Comparison("x", 1.0, 1.0, "exact", True),
-                                       Comparison("y", 2.0, 1.0, "exact", False),
-                                       Comparison("z", 3.0, None, "", None)),
-                figures=(Figure(wide, "wide one"),))
-    b = Section("B", "s", comparisons=(Comparison("x", 1.0, 1.0, "exact", True),
-                                       Comparison("w", 1.0, 1.0, "exact", np.bool_(True))))
-    assert tally(a) == (1, 1, 1) and tally(b) == (2, 0, 0)      # numpy bools count too
+    a = Section(
+        "A",
+        "s",
+        comparisons=(
+            Comparison("x", 1.0, 1.0, "exact", True),
+            Comparison("y", 2.0, 1.0, "exact", False),
+            Comparison("z", 3.0, None, "", None),
+        ),
+        figures=(Figure(wide, "wide one"),),
+    )
+    b = Section(
+        "B",
+        "s",
+        comparisons=(
+            Comparison("x", 1.0, 1.0, "exact", True),
+            Comparison("w", 1.0, 1.0, "exact", np.bool_(True)),
+        ),
+    )
+    assert tally(a) == (1, 1, 1) and tally(b) == (2, 0, 0)  # numpy bools count too
     page = render_html([a, b], 1.0, tmp_path)
-    assert "<td><b>1</b></td><td><b>3</b></td><td><b>1</b></td>" in page   # out, within, n/a
-    assert ("3 comparisons with the reference: 1 within tolerance, 1 outside, 1 not "
-            "comparable") in page
+    assert "<td><b>1</b></td><td><b>3</b></td><td><b>1</b></td>" in page  # out, within, n/a
+    assert (
+        "3 comparisons with the reference: 1 within tolerance, 1 outside, 1 not comparable"
+    ) in page
     assert '<td><a href="#s0-outside">1</a></td>' in page
     assert '<div id="s0-outside"><h3>1 outside tolerance</h3>' in page
     assert '<details id="s0-within"><summary>1 within tolerance</summary>' in page
     assert 'id="s0-outside-0"' in page and 'id="s1-within-1"' in page
     assert '<figure class="wide"><div class="scroll"><a href="figures/wide.png">' in page
-    assert "(<a href=\"figures/wide.png\">full size</a>)" in page
+    assert '(<a href="figures/wide.png">full size</a>)' in page
     assert "name='viewport'" in page
-    assert page.index("class=\"score\"") < page.index('<section id="s0">')
+    assert page.index('class="score"') < page.index('<section id="s0">')
     assert fmt(-1.6354e-17) == "-1.6e-17" and fmt(0.290717) == "0.290717"

@@ -40,10 +40,12 @@ def _report(folder: Path, tag: str) -> None:
 
 def _complete(folder: Path) -> str:
     """The tag of the complete report at ``folder`` (fails unless it is complete)."""
-    tags = {(folder / "index.html").read_text().split("</title>")[1],
-            json.loads((folder / "results.json").read_text())["tag"],
-            (folder / "figures" / "f0.png").read_text(),
-            (folder / "figures" / "f1.png").read_text()}
+    tags = {
+        (folder / "index.html").read_text().split("</title>")[1],
+        json.loads((folder / "results.json").read_text())["tag"],
+        (folder / "figures" / "f0.png").read_text(),
+        (folder / "figures" / "f1.png").read_text(),
+    }
     assert len(tags) == 1, f"a mix of two reports: {tags}"
     return tags.pop()
 
@@ -66,8 +68,12 @@ def test_user_files_anywhere_under_the_report_survive(tmp_path):
     (out / "sub" / "deeper").mkdir(parents=True)
     (out / "sub" / "deeper" / "data.csv").write_text("1,2")
     os.symlink("notes.txt", out / "link-to-notes")
-    assert user_files(out) == ["figures/my-sketch.png", "link-to-notes", "notes.txt",
-                               "sub/deeper/data.csv"]
+    assert user_files(out) == [
+        "figures/my-sketch.png",
+        "link-to-notes",
+        "notes.txt",
+        "sub/deeper/data.csv",
+    ]
     _publish(out, "two")
     assert _complete(out) == "two"
     assert (out / "notes.txt").read_text() == "mine"
@@ -85,7 +91,7 @@ def test_a_user_file_named_like_a_report_file_stops_the_swap(tmp_path):
     out = tmp_path / "rep"
     _publish(out, "one")
     man = json.loads((out / MANIFEST).read_text())
-    man["files"].remove("figures/f1.png")       # f1.png now counts as the user's
+    man["files"].remove("figures/f1.png")  # f1.png now counts as the user's
     (out / MANIFEST).write_text(json.dumps(man))
     tmp = new_build_folder(out)
     _report(tmp, "two")
@@ -167,8 +173,11 @@ def test_sigkill_at_the_swap_and_the_next_run_cleans_up(tmp_path, point):
     complete report and no temporary folder is left."""
     out = tmp_path / "rep"
     _publish(out, "one")
-    proc = subprocess.run([sys.executable, "-c", _KILL_SCRIPT, str(out), point,
-                           str(Path(__file__).parent)], capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-c", _KILL_SCRIPT, str(out), point, str(Path(__file__).parent)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == -signal.SIGKILL, proc.stderr
     clean_leftovers(out)
     assert _complete(out) in ("one", "two")

@@ -40,15 +40,18 @@ def test_builtin_systems_load():
         assert s.layout == name and s.kind == "rotor"
 
 
-@pytest.mark.parametrize("old, new, key, words", [
-    ("mass = 15.6", "mass = -1.0", "rotor.mass", "positive"),
-    ("voltages = [7.5, 2.5]", "voltages = [7.5]", "", "needs 2 voltages"),
-    ("voltages = [7.5, 2.5]", "voltages = [2.5, 7.5]", "", "stronger"),
-    ("pole_corner_far = 0.0375", "pole_corner_far = 0.005", "magnet", "must exceed"),
-    ("pole_angle_deg = 15.0", "pole_angle_deg = 95.0", "magnet.pole_angle_deg", "90"),
-    ("[-100.0, -100.0]]", "[-100.0, -90.0]]", "control.poles", "conjugate"),
-    ("resistance = 3.0", "resistance = 3.0\ncolour = 1", "magnet.colour", "unknown key"),
-])
+@pytest.mark.parametrize(
+    "old, new, key, words",
+    [
+        ("mass = 15.6", "mass = -1.0", "rotor.mass", "positive"),
+        ("voltages = [7.5, 2.5]", "voltages = [7.5]", "", "needs 2 voltages"),
+        ("voltages = [7.5, 2.5]", "voltages = [2.5, 7.5]", "", "stronger"),
+        ("pole_corner_far = 0.0375", "pole_corner_far = 0.005", "magnet", "must exceed"),
+        ("pole_angle_deg = 15.0", "pole_angle_deg = 95.0", "magnet.pole_angle_deg", "90"),
+        ("[-100.0, -100.0]]", "[-100.0, -90.0]]", "control.poles", "conjugate"),
+        ("resistance = 3.0", "resistance = 3.0\ncolour = 1", "magnet.colour", "unknown key"),
+    ],
+)
 def test_config_errors_name_key(tmp_path, old, new, key, words):
     p = tmp_path / "bad.toml"
     assert old in TWO
@@ -123,8 +126,7 @@ def test_pole_formatting_for_the_report():
     """Poles print as prose (conjugate pairs once, with +-), not as numpy arrays."""
     from magsus.systems.rotor.analysis import fmt_poles
 
-    assert fmt_poles([-16442, -91.5 - 21.7j, -91.5 + 21.7j, 216.8]) == \
-        "-16442, -91.5 +- 21.7j, 217"
+    assert fmt_poles([-16442, -91.5 - 21.7j, -91.5 + 21.7j, 216.8]) == "-16442, -91.5 +- 21.7j, 217"
 
 
 def test_rotor_analysis_result_protocol():

@@ -34,7 +34,7 @@ def test_travelling_wave_solution_satisfies_interface_conditions():
     q = k * np.sqrt(1 + 1j * eddy.slip(k, v, mur, sig))
     r = MU0 * q / (mur * MU0 * k)
     gam = np.cosh(k * g) + r * np.sinh(k * g)
-    cc = -bi * (np.sinh(k * g) + r * np.cosh(k * g)) / gam   # sinh coefficient in the gap
+    cc = -bi * (np.sinh(k * g) + r * np.cosh(k * g)) / gam  # sinh coefficient in the gap
     by_gap = bi * np.cosh(k * g) + cc * np.sinh(k * g)
     bx_gap = 1j * (bi * np.sinh(k * g) + cc * np.cosh(k * g))
     assert by_gap == pytest.approx(by[0], rel=1e-12)

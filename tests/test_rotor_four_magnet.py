@@ -43,7 +43,7 @@ def test_per_axis_design(design, system):
     assert d.pole_distance(design.circuit_poles, np.concatenate([p, p])) < 1e-2
     assert design.directions["x"] == "mirror-symmetric modal"
     k = design.gains
-    np.testing.assert_allclose(k[1, [2, 3]], -k[3, [2, 3]], rtol=1e-9)   # mirror symmetric
+    np.testing.assert_allclose(k[1, [2, 3]], -k[3, [2, 3]], rtol=1e-9)  # mirror symmetric
     np.testing.assert_allclose(k[1, [5, 7]], k[3, [7, 5]], rtol=1e-9)
 
 
@@ -59,9 +59,12 @@ def test_published_x_columns_uncontrollable(plant):
     bd = b[np.ix_(st, [1, 3])] @ np.array([1.0, -1.0])
     assert controllability_rank(a[np.ix_(st, st)], bd[:, None]).rank == 3
     with pytest.raises(Exception, match="not controllable"):
-        d.place_direction(a[np.ix_(st, st)], b[np.ix_(st, [1, 3])], [-1000, -1000,
-                                                                     -100 + 100j,
-                                                                     -100 - 100j], (1, 1))
+        d.place_direction(
+            a[np.ix_(st, st)],
+            b[np.ix_(st, [1, 3])],
+            [-1000, -1000, -100 + 100j, -100 - 100j],
+            (1, 1),
+        )
 
 
 def test_nine_equilibria_at_rest(eqs0, model):
@@ -73,7 +76,7 @@ def test_nine_equilibria_at_rest(eqs0, model):
     xs = sorted({round(e.state[3], 7) for e in eqs0})
     ys = sorted({round(e.state[1], 7) for e in eqs0})
     assert len(xs) == 3 and len(ys) == 3
-    assert xs[0] == pytest.approx(-xs[2], rel=1e-6)   # mirror symmetric in x
+    assert xs[0] == pytest.approx(-xs[2], rel=1e-6)  # mirror symmetric in x
 
 
 def test_continuation_of_all_nine(model, eqs0):
@@ -86,7 +89,7 @@ def test_continuation_of_all_nine(model, eqs0):
         folds.append(fk)
         if k:
             first = np.argmax(br.p) if fk else len(br.p)
-            assert not np.any(br.stable[1:first - 1])
+            assert not np.any(br.stable[1 : first - 1])
     assert len(folds[0]) == 1
     centre_fold = folds[0][0]
     partners = [k for k in range(1, 9) if any(abs(f - centre_fold) < 1.0 for f in folds[k])]
@@ -106,8 +109,9 @@ def test_transient_at_2500_rpm(model):
 def test_basin_grid_parallel_with_progress(model):
     eq = dy.equilibria(model, 2500.0)[0]
     seen = []
-    res = basin_of_attraction(model, eq.state, 2500.0, 2e-4, n=3, workers=2,
-                              progress=lambda k, n: seen.append((k, n)))
+    res = basin_of_attraction(
+        model, eq.state, 2500.0, 2e-4, n=3, workers=2, progress=lambda k, n: seen.append((k, n))
+    )
     assert res.outcome.shape == (3, 3)
     assert res.outcome[1, 1] == "converged"
     assert res.outcome[0, 0] == "diverged" and res.outcome[2, 2] == "diverged"

@@ -39,8 +39,7 @@ def test_circuit_force_is_coenergy_gradient(y, i1, i3):
 
     h = 1e-9
     dwdy = (coenergy(y + h) - coenergy(y - h)) / (2 * h)
-    assert m.net_force(np.array([0.0, y]), cur_, 0.0)[1] == pytest.approx(dwdy, rel=1e-5,
-                                                                          abs=1e-4)
+    assert m.net_force(np.array([0.0, y]), cur_, 0.0)[1] == pytest.approx(dwdy, rel=1e-5, abs=1e-4)
 
 
 @given(st.floats(1000, 40000))

@@ -25,15 +25,21 @@ def test_circuit_relations(gap, cur):
     lam = em.flux_linkage(gap, cur, alpha, beta)
     assert lam == pytest.approx(em.inductance(gap, alpha, beta) * cur, rel=1e-12)
     assert em.flux(gap, cur, 800, 2.5e-4, beta) == pytest.approx(
-        em.flux_density(gap, cur, 800, beta) * 2.5e-4, rel=1e-12)
+        em.flux_density(gap, cur, 800, beta) * 2.5e-4, rel=1e-12
+    )
     assert lam == pytest.approx(800 * em.flux(gap, cur, 800, 2.5e-4, beta), rel=1e-12)
     h = 1e-9
     dl = (em.inductance(gap + h, alpha, beta) - em.inductance(gap - h, alpha, beta)) / (2 * h)
     assert em.force(gap, cur, alpha, beta) == pytest.approx(-0.5 * cur**2 * dl, rel=1e-6)
 
 
-@given(st.floats(1e-4, 3e-3), st.floats(-2.0, 2.0), st.floats(0.2, 3.0), st.floats(-5, 5),
-       st.floats(-20, 20))
+@given(
+    st.floats(1e-4, 3e-3),
+    st.floats(-2.0, 2.0),
+    st.floats(0.2, 3.0),
+    st.floats(-5, 5),
+    st.floats(-20, 20),
+)
 def test_voltage_equation_eq21(gap, gdot, cur, idot_guess, volt):
     """dI/dt from eq 21 satisfies E = I R + d(L I)/dt with the motion-induced term."""
     alpha, beta = em.circuit_constants(800, 2.5e-4, 0.28, 1e4, 0.05, 100.0)
@@ -57,8 +63,10 @@ def test_eq13_matches_jacobian(sm):
     eps = 1e-3
     up = sm.with_gains((0, 0, 0))
     s = sm.x_ref
-    db = (SingleMagnet(up.mass, up.gravity, up.e0 + eps, up.resistance, up.alpha, up.beta)
-          .rhs(s)[2] - up.rhs(s)[2]) / eps
+    db = (
+        SingleMagnet(up.mass, up.gravity, up.e0 + eps, up.resistance, up.alpha, up.beta).rhs(s)[2]
+        - up.rhs(s)[2]
+    ) / eps
     assert db == pytest.approx(b[2, 0], rel=1e-9)
 
 
@@ -85,11 +93,9 @@ def test_second_equilibrium_is_saddle(sm):
     x2 = eqs[1]
     assert 0 < x2[0] < m.x0 and x2[2] < 0
     np.testing.assert_allclose(m.rhs(x2), 0, atol=1e-8)
-    ev = np.linalg.eigvals(jacobian_fd(lambda x, p: m.rhs(x), x2, 0.0,
-                                       scale=[1e-4, 0.1, 1.0]))
+    ev = np.linalg.eigvals(jacobian_fd(lambda x, p: m.rhs(x), x2, 0.0, scale=[1e-4, 0.1, 1.0]))
     assert np.sum(ev.real > 0) == 1 and np.all(np.abs(ev.imag) < 1e-6)
-    ev1 = np.linalg.eigvals(jacobian_fd(lambda x, p: m.rhs(x), eqs[0], 0.0,
-                                        scale=[1e-4, 0.1, 1.0]))
+    ev1 = np.linalg.eigvals(jacobian_fd(lambda x, p: m.rhs(x), eqs[0], 0.0, scale=[1e-4, 0.1, 1.0]))
     assert np.all(ev1.real < 0)
 
 
@@ -107,7 +113,7 @@ def test_eq20_agrees_with_eigenvalues(sm):
                 ev = np.linalg.eigvals(a + b @ np.array([[c1, c2, c3]]))
                 stable = bool(np.all(ev.real < -1e-9))
                 cond = all(sm.stability_conditions((c1, c2, c3)))
-                if abs(np.max(ev.real)) > 1e-6:   # skip points on the boundary
+                if abs(np.max(ev.real)) > 1e-6:  # skip points on the boundary
                     assert cond == stable, (c1, c2, c3)
                     agree += 1
     assert agree > 1000

@@ -23,8 +23,11 @@ def plant(system):
 
 @pytest.fixture(scope="module")
 def design(plant, system):
-    return dy.design_controller(plant, d.poles_from_pairs(system.control.poles),
-                                direction_y=system.control.input_direction_y)
+    return dy.design_controller(
+        plant,
+        d.poles_from_pairs(system.control.poles),
+        direction_y=system.control.input_direction_y,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +42,7 @@ def sweep(model):
 
 def test_pinned_modelling_choices(system, plant):
     """The choices the text leaves open (docs/rotor.md shows the sensitivity)."""
-    assert system.control.input_direction_y == (3.0, 1.0)   # Table 2 rows are 3:1
+    assert system.control.input_direction_y == (3.0, 1.0)  # Table 2 rows are 3:1
     assert plant.force_model == "field" and plant.eddy.harmonics == 25
     assert plant.cos_theta == pytest.approx(np.cos(np.radians(15.0)))
     assert system.gap == "balance"
@@ -135,8 +138,12 @@ def test_stable_limit_cycle_simulated(limit_cycle):
 def test_lyapunov_coefficient_step_independent(model, sweep):
     _, hopf, _ = sweep
     h = hopf[0]
-    vals = [cont.lyapunov_coefficient(lambda x, p: model.rhs(x, p), h.state, h.rpm,
-                                      scale=model.state_scale, h=s)[0] for s in (3e-3, 3e-2)]
+    vals = [
+        cont.lyapunov_coefficient(
+            lambda x, p: model.rhs(x, p), h.state, h.rpm, scale=model.state_scale, h=s
+        )[0]
+        for s in (3e-3, 3e-2)
+    ]
     assert vals[0] == pytest.approx(vals[1], rel=1e-3)
     assert h.lyapunov == pytest.approx(vals[1], rel=1e-3)
 

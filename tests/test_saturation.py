@@ -19,7 +19,7 @@ ACT = symmetric_radial_bearing(8)
 M8 = ACT.M()
 V8 = ACT.V()
 IO = pub.SEC_9_2_BIAS * (-1.0) ** np.arange(8)
-FULL = stator_flux_map(V8, 1.0, 1.0)          # full back iron and journal (section 9.2)
+FULL = stator_flux_map(V8, 1.0, 1.0)  # full back iron and journal (section 9.2)
 
 
 @pytest.fixture(scope="module")
@@ -36,8 +36,9 @@ def test_onset_two_methods_agree(onset):
     """
     dt = 2 * np.pi / 72
     th = np.arctan2(onset.worst_direction[1], onset.worst_direction[0])
-    f_opt, th_opt = saturation_onset_slsqp(M8, IO, FULL.Vs, (th - dt, th + dt), starts=2,
-                                           xatol=1e-6)
+    f_opt, th_opt = saturation_onset_slsqp(
+        M8, IO, FULL.Vs, (th - dt, th + dt), starts=2, xatol=1e-6
+    )
     assert abs(f_opt - onset.worst_force) < 1e-4
     assert abs(onset.worst_force - 0.7326) < 5e-5
     # the worst direction points at a pole (22.5 deg + multiples of 45 deg)
@@ -70,8 +71,7 @@ def test_bias_linearization_full_back_iron():
 def hard_paths():
     C = FULL.unique_rows()
     th = np.linspace(0, 2 * np.pi, 24, endpoint=False) + 0.013
-    return C, [trace_hard(M8, IO, C, [np.cos(t), np.sin(t)], np.linspace(0, 1, 101))
-               for t in th]
+    return C, [trace_hard(M8, IO, C, [np.cos(t), np.sin(t)], np.linspace(0, 1, 101)) for t in th]
 
 
 def test_hard_reaches_full_load_everywhere(hard_paths):
@@ -120,7 +120,7 @@ def test_constraint_pick_up_and_drop():
     assert np.abs(hp.currents[after] - free.currents[0][after]).max() < 1e-9
     mid = np.flatnonzero((s > s_add) & (s < s_drop))
     assert np.abs(C @ hp.currents[mid].T).max() <= 0.27 + 1e-12
-    assert np.abs(C @ hp.currents[mid].T - 0.27).max() < 1e-10       # held at the limit
+    assert np.abs(C @ hp.currents[mid].T - 0.27).max() < 1e-10  # held at the limit
     q = mid[len(mid) // 2]
     x, cost, _ = hard_slsqp(M8, IO, C, s[q] * d, b_sat=0.27, starts=3)
     assert abs(cost - np.sum((hp.currents[q] - IO) ** 2)) < 1e-8
@@ -158,7 +158,7 @@ def test_horseshoe_continues_smoothly_to_400N(horseshoe):
     converge to the KKT tangent at second order (error / ~3.4 when the grid is halved,
     checked on a fine grid across the sharp bend between 390 and 400 N)."""
     errs = []
-    for n in (81, 161):          # fine grid over the sharp bend just below 400 N
+    for n in (81, 161):  # fine grid over the sharp bend just below 400 N
         fine = np.linspace(390.0, pub.SEC_9_3_1_F_MAX, n)
         f = np.concatenate([np.linspace(0, 390.0, 14)[:-1], fine])
         p = trace_smooth(horseshoe, f)
@@ -197,7 +197,7 @@ TH8 = np.deg2rad(22.5 + 45 * np.arange(8))
 def test_saturating_bearing_linear_limit():
     """With very permeable linear iron the extended circuit reduces to V_s of eq. 8.16 and the
     smooth-saturation law to the direct law of eq. 7.2 (error O(1/mu_r))."""
-    from magsus.inverse.smooth_saturation import SaturatingBearing
+    from magsus.inverse.saturating_bearing import SaturatingBearing
 
     P = SaturatingBearing(TH8, IO, bh=bh_linear(1e7))
     i = np.random.default_rng(0).normal(size=8) * 0.3
@@ -213,7 +213,7 @@ def test_saturating_bearing_linear_limit():
 def test_saturating_bearing_silicon_iron():
     """Section 9.3 for the 8-pole bearing (106-variable KKT system): the law reaches |f| = 1
     smoothly, as a minimum, while the flux is redistributed below b_sat."""
-    from magsus.inverse.smooth_saturation import SaturatingBearing
+    from magsus.inverse.saturating_bearing import SaturatingBearing
 
     P = SaturatingBearing(TH8, IO)
     y0 = P.initial_state()

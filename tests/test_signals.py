@@ -13,8 +13,9 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = pytest.mark.skipif(not Path("/proc/self/stat").exists(),
-                                reason="counts processes through /proc (Linux)")
+pytestmark = pytest.mark.skipif(
+    not Path("/proc/self/stat").exists(), reason="counts processes through /proc (Linux)"
+)
 
 
 def _session(sid: int) -> list[int]:
@@ -27,7 +28,7 @@ def _session(sid: int) -> list[int]:
             stat = (d / "stat").read_text()
         except OSError:
             continue
-        fields = stat[stat.rindex(")") + 2:].split()
+        fields = stat[stat.rindex(")") + 2 :].split()
         if int(fields[3]) == sid and fields[0] != "Z":
             out.append(int(d.name))
     return out
@@ -41,29 +42,38 @@ def _children(pid: int) -> list[int]:
                 stat = (d / "stat").read_text()
             except OSError:
                 continue
-            if int(stat[stat.rindex(")") + 2:].split()[1]) == pid:
+            if int(stat[stat.rindex(")") + 2 :].split()[1]) == pid:
                 out.append(int(d.name))
     return out
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("sig, status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-@pytest.mark.parametrize("argv", [
-    ["bearing", "--system", "sym8", "--faults", "--max-failed", "2", "--fault-workers", "2"],
-    ["rotor", "--system", "four-magnet", "--speed", "2500", "--basin", "40", "--workers", "2"],
-], ids=["faults", "basin"])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["bearing", "--system", "sym8", "--faults", "--max-failed", "2", "--fault-workers", "2"],
+        ["rotor", "--system", "four-magnet", "--speed", "2500", "--basin", "40", "--workers", "2"],
+    ],
+    ids=["faults", "basin"],
+)
 def test_signal_stops_every_process_within_a_second(argv, sig, status):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "magsus", *argv], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, env=env,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "magsus", *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        start_new_session=True,
+    )
     try:
         deadline = time.monotonic() + 60
         while len(_children(proc.pid)) < 2 and proc.poll() is None:
             assert time.monotonic() < deadline, "the workers never started"
             time.sleep(0.05)
         assert proc.poll() is None, "the run ended before it could be interrupted"
-        time.sleep(0.5)                    # let the workers take up tasks
+        time.sleep(0.5)  # let the workers take up tasks
         t0 = time.monotonic()
         os.kill(proc.pid, sig)
         proc.wait(timeout=10)

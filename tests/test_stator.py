@@ -30,7 +30,7 @@ def test_conservation_eq_8_11_and_min_norm(n, w, seed):
     i = rng.standard_normal(n)
     sm = stator_flux_map(_V(n), back_iron_width=w, journal_width=w)
     b = sm.flux(i)
-    bp, bb, bj = b[:n], b[n:2 * n], b[2 * n:]
+    bp, bb, bj = b[:n], b[n : 2 * n], b[2 * n :]
     for j in range(n - 1):
         assert w * bb[j] - bp[j] - w * bb[j + 1] == pytest.approx(0.0, abs=1e-12)
     assert bb.sum() == pytest.approx(0.0, abs=1e-12)
@@ -45,8 +45,7 @@ def test_pinv_equals_ampere_for_equal_lengths():
     B = section_flux_matrix(8, 0.5, method="ampere", section_length=1.0)
     assert np.allclose(A, B, atol=1e-13)
     # unequal lengths change the Ampere closure only by a circulating flux
-    C = section_flux_matrix(8, 0.5, method="ampere",
-                            section_length=np.linspace(1, 2, 8))
+    C = section_flux_matrix(8, 0.5, method="ampere", section_length=np.linspace(1, 2, 8))
     assert not np.allclose(A, C)
 
 
@@ -63,8 +62,9 @@ def test_vectorized_flux_and_peak():
     assert b.shape == (5, 7, 24)
     assert np.allclose(b[2, 3], sm.Vs @ I[2, 3])
     assert np.allclose(sm.peak(I), np.abs(b).max(axis=-1))
-    assert sm.labels[0] == "pole 1" and sm.labels[8] == "back iron 1" \
-        and sm.labels[16] == "journal 1"
+    assert (
+        sm.labels[0] == "pole 1" and sm.labels[8] == "back iron 1" and sm.labels[16] == "journal 1"
+    )
 
 
 def test_unique_rows_drop_journal_duplicates():

@@ -29,7 +29,7 @@ def random_BD(seed, scale_b=5e-3, scale_d=5e-2):
     S = rng.standard_normal((6, 3, 3))
     S = 0.5 * (S + np.swapaxes(S, 1, 2))
     S -= np.trace(S, axis1=1, axis2=2)[:, None, None] * np.eye(3) / 3
-    D = scale_d * np.transpose(S, (1, 2, 0))      # D[j, k, c] = dB_k/dx_j, symmetric in j,k
+    D = scale_d * np.transpose(S, (1, 2, 0))  # D[j, k, c] = dB_k/dx_j, symmetric in j,k
     f = rng.standard_normal(3)
     return B, D, f / np.linalg.norm(f)
 
@@ -39,12 +39,13 @@ def aligned_force(B, D, i):
     return st.seed_force(B, D, GAMMA, i)
 
 
-seeds = hs.integers(0, 2 ** 31 - 1)
+seeds = hs.integers(0, 2**31 - 1)
 
 
 # ---------------------------------------------------------------------------------------
 # no skid (eqs 10.5-10.16)
 # ---------------------------------------------------------------------------------------
+
 
 @settings(max_examples=60)
 @given(seed=seeds, amin=hs.floats(0.05, 20.0))
@@ -53,7 +54,7 @@ def test_no_skid_force_and_orientation(seed, amin):
     the stable orientation m || b is anti-parallel to f_d (no skid); tolerance 1e-9 rel."""
     B, D, f = random_BD(seed)
     r = st.no_skid(B, D, GAMMA, f, alpha_min=amin)
-    if r.status == st.STATUS_NONE:        # a rank-deficient draw: nothing to check here
+    if r.status == st.STATUS_NONE:  # a rank-deficient draw: nothing to check here
         return
     i = r.currents
     F = aligned_force(B, D, i)
@@ -89,7 +90,7 @@ def test_alpha_opt_minimises_cost(seed):
     U, s, Vh = np.linalg.svd(G)
     a = np.r_[f, 0, 0, 0]
     c = np.r_[0, 0, 0, f]
-    W = U @ np.diag(s ** -2.0) @ U.T
+    W = U @ np.diag(s**-2.0) @ U.T
     # round-off of the two forms grows like cond(G)^2 * eps
     tol = max(1e-9, 1e-15 * (s[0] / s[-1]) ** 2)
     assert ao == pytest.approx(-(a @ W @ (-c)) / (c @ W @ c), rel=tol)
@@ -110,8 +111,11 @@ def test_alpha_min_is_imposed():
 
 def test_batch_matches_single_and_shapes():
     Bs, Ds, Fs = zip(*(random_BD(s) for s in range(12)))
-    Bs, Ds, Fs = np.array(Bs).reshape(3, 4, 3, 6), np.array(Ds).reshape(3, 4, 3, 3, 6), \
-        np.array(Fs).reshape(3, 4, 3)
+    Bs, Ds, Fs = (
+        np.array(Bs).reshape(3, 4, 3, 6),
+        np.array(Ds).reshape(3, 4, 3, 3, 6),
+        np.array(Fs).reshape(3, 4, 3),
+    )
     r = st.no_skid_batch(Bs, Ds, GAMMA, Fs)
     assert r.currents.shape == (3, 4, 6) and r.alpha.shape == (3, 4)
     one = st.no_skid(Bs[1, 2], Ds[1, 2], GAMMA, Fs[1, 2])
@@ -132,7 +136,7 @@ def rank5_case(seed, alpha_target=None):
         u = np.random.default_rng(seed + 1).standard_normal(6)
         u -= (u @ a) * a + (u @ c) * c
     else:
-        u = a + c / alpha_target          # u'a = 1, u'c = 1/alpha -> alpha = u'a/u'c
+        u = a + c / alpha_target  # u'a = 1, u'c = 1/alpha -> alpha = u'a/u'c
     u /= np.linalg.norm(u)
     Gp = G - np.outer(u, u @ G)
     m = -GAMMA * f
@@ -156,7 +160,7 @@ def test_uniform_rank5_route(seed):
     i = r.currents
     assert np.allclose(G @ i, np.r_[f, -r.alpha * f], atol=1e-9 * np.linalg.norm(G @ i))
     v = np.linalg.svd(G)[2][-1]
-    assert abs(v @ i) < 1e-9 * np.linalg.norm(i)          # minimum norm: no null component
+    assert abs(v @ i) < 1e-9 * np.linalg.norm(i)  # minimum norm: no null component
     # alpha minimises i'i over the pseudo-inverse solutions (eq 10.13 restricted)
     P = np.linalg.pinv(G, rcond=1e-10)
     cost = lambda al: np.sum((P @ np.r_[f, -al * f]) ** 2)  # noqa: E731
@@ -185,6 +189,7 @@ def test_rank5_alpha_from_eq_10_15(target, status):
 # limited skid (eqs 10.17-10.24)
 # ---------------------------------------------------------------------------------------
 
+
 @settings(max_examples=40)
 @given(seed=seeds, e1=hs.floats(-0.5, 0.5), e2=hs.floats(-0.5, 0.5))
 def test_skid_frame_and_direction(seed, e1, e2):
@@ -194,8 +199,9 @@ def test_skid_frame_and_direction(seed, e1, e2):
     T = st.skid_frame(f)
     assert np.allclose(T @ T.T, np.eye(3), atol=1e-12)
     assert np.allclose(T[1], f)
-    assert np.linalg.det(T) == pytest.approx(1.0, abs=1e-12) or \
-        np.linalg.det(T) == pytest.approx(-1.0, abs=1e-12)
+    assert np.linalg.det(T) == pytest.approx(1.0, abs=1e-12) or np.linalg.det(T) == pytest.approx(
+        -1.0, abs=1e-12
+    )
     fh = st.skid_direction(f, e1, e2)
     assert np.linalg.norm(fh) == pytest.approx(1.0, abs=1e-12)
     assert fh @ f == pytest.approx(np.cos(e1) * np.cos(e2), abs=1e-12)
@@ -215,10 +221,11 @@ def test_limited_skid_constraints(seed, amin):
     e1, e2 = np.radians(r.eps_deg)
     true = np.degrees(np.arccos(np.cos(e1) * np.cos(e2)))
     assert true <= 15.0 + 1e-9 and abs(r.skid_angle_deg - true) < 1e-6
-    rd = limited_skid(B, D, GAMMA, f, eps_max_deg=15.0, alpha_min=amin, grid_step_deg=1.0,
-                      cone="disc")
+    rd = limited_skid(
+        B, D, GAMMA, f, eps_max_deg=15.0, alpha_min=amin, grid_step_deg=1.0, cone="disc"
+    )
     d1, d2 = np.radians(rd.eps_deg)
-    assert d1 ** 2 + d2 ** 2 <= np.radians(15.0) ** 2 * (1 + 1e-9)
+    assert d1**2 + d2**2 <= np.radians(15.0) ** 2 * (1 + 1e-9)
     assert r.cost <= rd.cost * (1 + 1e-6)
     fh = st.skid_direction(f, e1, e2)
     i = r.currents
@@ -242,6 +249,7 @@ def test_limited_refinement_not_worse_than_grid():
 # unlimited skid (eqs 10.1-10.4)
 # ---------------------------------------------------------------------------------------
 
+
 @settings(max_examples=15)
 @given(seed=seeds)
 def test_unlimited_skid_force_and_optimality(seed):
@@ -258,7 +266,7 @@ def test_unlimited_skid_force_and_optimality(seed):
     costs = [m["J"] for m in r.minima]
     assert costs == sorted(costs)
     sph = unlimited_skid_sphere(B, D, GAMMA, f, n_grid=4000)
-    J_newton = GAMMA * (i @ i) / r.alpha           # iota'iota = gamma i'i / |B i| (eq 10.1)
+    J_newton = GAMMA * (i @ i) / r.alpha  # iota'iota = gamma i'i / |B i| (eq 10.1)
     J_sphere = GAMMA * sph["C"]
     assert J_newton <= J_sphere * (1 + 1e-6)
 
@@ -271,8 +279,7 @@ def test_unlimited_transform_eq_4_13():
     i = rng.standard_normal(6) * 100
     iota = i * np.sqrt(GAMMA / np.linalg.norm(B @ i))
     M = st.dipole_M(B, D)
-    assert np.allclose(np.einsum("a,jab,b->j", iota, M, iota), aligned_force(B, D, i),
-                       rtol=1e-12)
+    assert np.allclose(np.einsum("a,jab,b->j", iota, M, iota), aligned_force(B, D, i), rtol=1e-12)
     assert np.allclose(st.physical_current(iota, B, GAMMA), i, rtol=1e-12)
 
 
@@ -284,7 +291,7 @@ def test_unlimited_batch_matches_single():
     bat = unlimited_skid_batch(B, D, GAMMA, F, n_starts=60)
     for k in range(3):
         one = unlimited_skid(B[k], D[k], GAMMA, F[k], n_starts=150)
-        assert bat["cost"][k] >= one.cost * (1 - 1e-8)       # best of fewer starts
+        assert bat["cost"][k] >= one.cost * (1 - 1e-8)  # best of fewer starts
         assert np.allclose(aligned_force(B[k], D[k], bat["currents"][k]), F[k], atol=1e-9)
 
 
@@ -292,13 +299,17 @@ def test_unlimited_batch_matches_single():
 # bad input
 # ---------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("kw, words", [
-    ({"f_d": np.zeros(3)}, "non-zero"),
-    ({"f_d": np.array([1.0, np.nan, 0])}, "finite"),
-    ({"gamma": -1.0}, "positive"),
-    ({"alpha_min": -1.0}, "alpha_min"),
-    ({"rank_rtol": 2.0}, "rank_rtol"),
-])
+
+@pytest.mark.parametrize(
+    "kw, words",
+    [
+        ({"f_d": np.zeros(3)}, "non-zero"),
+        ({"f_d": np.array([1.0, np.nan, 0])}, "finite"),
+        ({"gamma": -1.0}, "positive"),
+        ({"alpha_min": -1.0}, "alpha_min"),
+        ({"rank_rtol": 2.0}, "rank_rtol"),
+    ],
+)
 def test_bad_input_no_skid(kw, words):
     B, D, f = random_BD(0)
     args = {"B": B, "D": D, "gamma": GAMMA, "f_d": f} | kw
@@ -329,8 +340,8 @@ def test_cross_check_with_dipole_actuator():
     assert st.dipole_M is dip.dipole_M and st.seed_force is dip.aligned_force
     assert st.force_rows is dip.force_rows and st.physical_current is dip.physical_current
     cases = [random_BD(s) for s in (9, 10, 11, 12)]
-    B = np.array([c[0] for c in cases])             # (4, 3, 6)
-    D = np.array([c[1] for c in cases])             # (4, 3, 3, 6)
+    B = np.array([c[0] for c in cases])  # (4, 3, 6)
+    D = np.array([c[1] for c in cases])  # (4, 3, 3, 6)
     rng = np.random.default_rng(1)
     i = rng.standard_normal((4, 6)) * 100
     # elementary loop forms
@@ -343,9 +354,9 @@ def test_cross_check_with_dipole_actuator():
             for a in range(6):
                 F_loop[p, j] += i[p, a] * sum(m[k] * D[p, j, k, a] for k in range(3))
                 for c in range(6):
-                    M_loop[p, j, a, c] = 0.5 * sum(D[p, j, k, a] * B[p, k, c]
-                                                   + B[p, k, a] * D[p, j, k, c]
-                                                   for k in range(3))
+                    M_loop[p, j, a, c] = 0.5 * sum(
+                        D[p, j, k, a] * B[p, k, c] + B[p, k, a] * D[p, j, k, c] for k in range(3)
+                    )
     assert np.allclose(st.dipole_M(B, D), M_loop, rtol=1e-12, atol=0)
     assert np.allclose(st.seed_force(B, D, GAMMA, i), F_loop, rtol=1e-12, atol=0)
     # eq 4.12 = eq 4.16 with the corrected eq 4.13
@@ -363,14 +374,18 @@ def test_cross_check_with_dipole_actuator():
 def test_mixed_batch_rank_routes():
     """A batch mixing regular, uniform rank-5 and eq-10.15 rank-5 cases gives, element by
     element, the same answers as one-at-a-time solves (vectorized rank-deficient route)."""
-    cases = [random_BD(30), rank5_case(1), rank5_case(4, -0.5), rank5_case(4, 2.0),
-             random_BD(31)]
+    cases = [random_BD(30), rank5_case(1), rank5_case(4, -0.5), rank5_case(4, 2.0), random_BD(31)]
     B = np.array([c[0] for c in cases])
     D = np.array([c[1] for c in cases])
     F = np.array([c[2] for c in cases])
     bat = st.no_skid_batch(B, D, GAMMA, F, alpha_min=0.01)
-    assert list(bat.status) == [st.STATUS_OK, st.STATUS_SINGULAR, st.STATUS_NONE,
-                                st.STATUS_SINGULAR, st.STATUS_OK]
+    assert list(bat.status) == [
+        st.STATUS_OK,
+        st.STATUS_SINGULAR,
+        st.STATUS_NONE,
+        st.STATUS_SINGULAR,
+        st.STATUS_OK,
+    ]
     for k in range(5):
         one = st.no_skid(B[k], D[k], GAMMA, F[k], alpha_min=0.01)
         assert bat.status[k] == one.status
@@ -402,9 +417,17 @@ def test_skid_map_centre_is_no_skid():
         skid_map(B, D, GAMMA, f, 10, rotate="sideways")
 
 
-@pytest.mark.parametrize("p, d", [
-    ((0, 0, 0), (0, 0, 1)), ((0, 0, 0), (1, 0, 1)), ((0, 0, 5), (1, 1, 0)),
-    ((3, 3, 0), (0, 0, 1)), ((0, 4, 0), (1, 0, 0)), ((0, 4, 0), (1, 0, 1))])
+@pytest.mark.parametrize(
+    "p, d",
+    [
+        ((0, 0, 0), (0, 0, 1)),
+        ((0, 0, 0), (1, 0, 1)),
+        ((0, 0, 5), (1, 1, 0)),
+        ((3, 3, 0), (0, 0, 1)),
+        ((0, 4, 0), (1, 0, 0)),
+        ((0, 4, 0), (1, 0, 1)),
+    ],
+)
 def test_symmetry_zero_alpha_is_exactly_zero(p, d):
     """On mirror planes of the helmet where the only realizable alignment is b = 0 (eq 10.15
     gives alpha = 0 by symmetry), round-off must not decide the status: alpha is exactly 0
@@ -441,8 +464,13 @@ def test_skid_solution_follows_the_result_protocol():
         assert s.message == s.reason and s.message
         d = s.to_dict()
         assert d["status"] == status and d["reason"] == s.reason and d["ok"] is ok
-    bat = st.no_skid_batch(np.array([c[0] for c in cases]), np.array([c[1] for c in cases]),
-                           GAMMA, np.array([c[2] for c in cases]), alpha_min=0.01)
+    bat = st.no_skid_batch(
+        np.array([c[0] for c in cases]),
+        np.array([c[1] for c in cases]),
+        GAMMA,
+        np.array([c[2] for c in cases]),
+        alpha_min=0.01,
+    )
     assert bat.status.dtype.kind == "U"
     assert bat.to_dict()["status"] == [w[0] for w in want]
     assert np.isinf(bat.cost[2]) and np.isfinite(bat.cost[:2]).all()

@@ -45,8 +45,9 @@ def geometry():
 @pytest.mark.parametrize("n", SYSTEMS)
 def test_equilibrium_currents_eqs_59_60_62_64(published, n):
     # eqs 59, 60, 62, 64 within 0.0002 I/Imax
-    np.testing.assert_allclose(published[n].equilibrium.currents, EQUILIBRIUM_CURRENTS[n],
-                               atol=2e-4)
+    np.testing.assert_allclose(
+        published[n].equilibrium.currents, EQUILIBRIUM_CURRENTS[n], atol=2e-4
+    )
 
 
 @pytest.mark.parametrize("n", SYSTEMS)
@@ -85,9 +86,9 @@ def test_min_inf_norm_solution(published, n):
     inf = r.equilibrium.inf_norm
     np.testing.assert_allclose(k @ inf.currents, su.required_fields(EQ_52_BXZ), atol=1e-9)
     assert inf.max_current <= inf.two_norm_max_current + 1e-9
-    if n == 5:   # square K: the solution is unique
+    if n == 5:  # square K: the solution is unique
         assert inf.reduction == pytest.approx(0.0, abs=1e-9)
-    else:        # redundancy lowers the largest current (15-25 % for these arrays)
+    else:  # redundancy lowers the largest current (15-25 % for these arrays)
         assert 0.10 < inf.reduction < 0.30
         # no feasible point nearby has a smaller largest current (LP optimality, sampled)
         _, _, vt = np.linalg.svd(k)
@@ -113,7 +114,7 @@ def test_weighting_and_eq_53(published):
     r = published[5]
     core = r.core
     a = r.a
-    assert a[4, 2] == pytest.approx(-EQ_52_BXZ * core.moment / core.mass, rel=1e-12)   # eq 53
+    assert a[4, 2] == pytest.approx(-EQ_52_BXZ * core.moment / core.mass, rel=1e-12)  # eq 53
     assert a[0, 7] == pytest.approx(-EQ_52_BXZ * core.moment / core.inertia, rel=1e-12)
     assert a[0, 2] == pytest.approx(-r.uncontrolled["Bx"] * core.moment / core.inertia)
     w = np.diag(su.weighting_matrix(core))
@@ -130,19 +131,27 @@ def test_input_matrix_eq_49(published):
     b = r.b
     np.testing.assert_allclose(b[0], -co["Bz"] * core.moment / core.inertia)
     np.testing.assert_allclose(b[1], co["By"] * core.moment / core.inertia)
-    np.testing.assert_allclose(b[4:7], np.array([co["Bxx"], co["Bxy"], co["Bxz"]])
-                               * core.moment / core.mass)
+    np.testing.assert_allclose(
+        b[4:7], np.array([co["Bxx"], co["Bxy"], co["Bxz"]]) * core.moment / core.mass
+    )
     assert not np.any(b[[2, 3, 7, 8, 9]])
 
 
 def _plus(modes):
-    return [m for m in modes if m.eigenvalue.real > 1e-12 or
-            (abs(m.eigenvalue.real) <= 1e-12 and m.eigenvalue.imag > 1e-12)]
+    return [
+        m
+        for m in modes
+        if m.eigenvalue.real > 1e-12
+        or (abs(m.eigenvalue.real) <= 1e-12 and m.eigenvalue.imag > 1e-12)
+    ]
 
 
 def _match(modes, lam):
-    cands = [m for m in _plus(modes)
-             if (abs(m.eigenvalue.imag) > abs(m.eigenvalue.real)) == (abs(lam.imag) > 0)]
+    cands = [
+        m
+        for m in _plus(modes)
+        if (abs(m.eigenvalue.imag) > abs(m.eigenvalue.real)) == (abs(lam.imag) > 0)
+    ]
     return min(cands, key=lambda m: abs(abs(m.eigenvalue) - abs(lam)))
 
 
@@ -156,7 +165,7 @@ def _case(published, table):
 def test_eigenvalues_tables_1_3_4_6_8_10(published, table):
     modes = _case(published, table)
     nonzero = [m for m in modes if abs(m.eigenvalue) > 1e-6]
-    assert len(nonzero) == 2 * len(MODES[table])        # the tables list nonzero pairs
+    assert len(nonzero) == 2 * len(MODES[table])  # the tables list nonzero pairs
     for lam, label, _ in MODES[table]:
         m = _match(modes, lam)
         assert abs(m.eigenvalue) == pytest.approx(abs(lam), rel=1e-3), (table, lam)
@@ -183,9 +192,15 @@ def test_eigenvalue_pairs_and_stability_pattern(published):
         lam = np.array([m.eigenvalue for m in r.modes])
         np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(-lam), atol=1e-9)
         labels = sorted({m.label for m in r.modes})
-        assert labels == sorted({"compass-needle (pitch)", "compass-needle (yaw)",
-                                 "translational divergence (y)", "rocking",
-                                 "vertical oscillation (z)"})
+        assert labels == sorted(
+            {
+                "compass-needle (pitch)",
+                "compass-needle (yaw)",
+                "translational divergence (y)",
+                "rocking",
+                "vertical oscillation (z)",
+            }
+        )
 
 
 def test_table1_closed_form(published):
@@ -194,7 +209,7 @@ def test_table1_closed_form(published):
     lam4 = (core.moment * EQ_52_BXZ) ** 2 / (core.inertia * core.mass)
     for m in published[5].modes_bxz_only:
         if abs(m.eigenvalue) > 1e-6:
-            assert abs(m.eigenvalue) == pytest.approx(lam4 ** 0.25, rel=1e-12)
+            assert abs(m.eigenvalue) == pytest.approx(lam4**0.25, rel=1e-12)
 
 
 @pytest.mark.parametrize("n", SYSTEMS)
@@ -209,13 +224,14 @@ def test_rank_tests_can_fail(published):
     # Table 1 model (only Bxz): y, z and yaw are decoupled from pitch, so pitch alone does
     # not observe them, and coil currents cannot reach y if only Bxz (K_xz) drives
     from magsus.dynamics.control import controllability_rank, observability_rank
+
     r = published[5]
     a1 = su.system_matrix(su.reduced_fields(r.uncontrolled, ()), r.core)
     c = np.zeros((1, 10))
     c[0, 2] = 1.0
     assert observability_rank(a1, c).rank == 4
     b = np.zeros((10, 1))
-    b[6, 0] = 1.0                     # a pure vertical force
+    b[6, 0] = 1.0  # a pure vertical force
     assert controllability_rank(a1, b).rank == 2
 
 
@@ -228,7 +244,7 @@ def test_bx_null_paper_style_eqs_61_63_65(published, n):
     np.testing.assert_allclose(bx.currents, want, rtol=1e-2, atol=1e-2 * np.max(np.abs(want)))
     assert bx.ill_conditioned and bx.condition_number > 300
     assert bx.max_current == pytest.approx(np.max(np.abs(want)), rel=1e-2)
-    assert bx.max_current > 100           # exceeds the coil limit (|I/Imax| <= 1)
+    assert bx.max_current > 100  # exceeds the coil limit (|I/Imax| <= 1)
     # and within the rounding of the printed tables the extended system is rank 5
     assert bx.rank == 5 and not bx.independently_controllable
 
@@ -245,7 +261,7 @@ def test_bx_null_geometry_rank_deficient(geometry, n):
     bx = geometry[n].bx_null
     assert bx.rank == 5 and bx.exact_rank == 5
     assert not bx.independently_controllable and bx.currents is None
-    if n > 5:   # (with 5 coils the 6 x 5 system is short of a column anyway)
+    if n > 5:  # (with 5 coils the 6 x 5 system is short of a column anyway)
         assert bx.singular_values[5] < 1e-9 * bx.singular_values[0]
 
 
@@ -358,9 +374,16 @@ def test_completion_exact_for_geometry(geometry):
 
 def test_to_dict_keys(published):
     d = published[5].to_dict()
-    for key in ("equilibrium_currents", "equilibrium_currents_inf_norm", "uncontrolled",
-                "modes", "controllable", "observable", "bx_null_currents",
-                "coil_coefficients"):
+    for key in (
+        "equilibrium_currents",
+        "equilibrium_currents_inf_norm",
+        "uncontrolled",
+        "modes",
+        "controllable",
+        "observable",
+        "bx_null_currents",
+        "coil_coefficients",
+    ):
         assert key in d
     assert len(d["coil_coefficients"]) == 5 and set(d["coil_coefficients"][0]) >= {"Bx", "Bxzz"}
     m = d["modes"][0]
@@ -406,8 +429,7 @@ def test_bx_null_result_protocol(published):
     rng = np.random.default_rng(0)
     base = su.published_coefficients(load_lgmss("lgmss-6coil"))
     b = base.B + rng.normal(scale=0.01, size=base.B.shape)
-    full = su.bx_null(su.CoilCoefficients(b, base.G, base.T, "test", base.angles,
-                                          precision=1e-8))
+    full = su.bx_null(su.CoilCoefficients(b, base.G, base.T, "test", base.angles, precision=1e-8))
     assert full.ok and full.status == "independently-controllable"
     assert "rank 6 of 6" in full.message and "can be set independently" in full.message
     assert full.to_dict()["verdict"] == "independently controllable"

@@ -16,23 +16,51 @@ CASES = [
     # (old text, new text, key, words in the message)
     ("mass = 23.11", 'mass = "heavy"', "core.mass", "valid number"),
     ("count = 5", 'count = "five"', "coils.count", "valid integer"),
-    ("outer_radius = 0.386", "outer_radius = -0.386", "coils.outer_radius",
-     "must be a positive number"),
-    ("inner_radius = 0.173", "inner_radius = -0.1", "coils.inner_radius",
-     "must be a positive number"),
-    ("inner_radius = 0.173", "inner_radius = 0.386", "coils.inner_radius",
-     "must be smaller than outer radius"),
-    ("inner_radius = 0.173", "inner_radius = 0.5", "coils.inner_radius",
-     "must be smaller than outer radius"),
+    (
+        "outer_radius = 0.386",
+        "outer_radius = -0.386",
+        "coils.outer_radius",
+        "must be a positive number",
+    ),
+    (
+        "inner_radius = 0.173",
+        "inner_radius = -0.1",
+        "coils.inner_radius",
+        "must be a positive number",
+    ),
+    (
+        "inner_radius = 0.173",
+        "inner_radius = 0.386",
+        "coils.inner_radius",
+        "must be smaller than outer radius",
+    ),
+    (
+        "inner_radius = 0.173",
+        "inner_radius = 0.5",
+        "coils.inner_radius",
+        "must be smaller than outer radius",
+    ),
     ("count = 5", "count = 4", "coils.count", "cannot suspend"),
-    ("height = 0.9144           # m, h: core centre above the TOP face of the coils", "",
-     "core.height", "required key is missing"),
+    (
+        "height = 0.9144           # m, h: core centre above the TOP face of the coils",
+        "",
+        "core.height",
+        "required key is missing",
+    ),
     ("Bx   = [  0.0216,   0.0067,", "Bx   = [  0.0067,", "published", "'Bx' has 4 values"),
     ("count = 5", "count = 5\ncolour = 3", "coils.colour", "unknown key"),
-    ("count = 5", "count = 5\nangles_deg = [0, 72, 144]", "coils.angles_deg",
-     "has 3 angles but count = 5"),
-    ("count = 5", "count = 5\nangles_deg = [0, 72, 144, 144, 288]", "coils.angles_deg",
-     "same angle"),
+    (
+        "count = 5",
+        "count = 5\nangles_deg = [0, 72, 144]",
+        "coils.angles_deg",
+        "has 3 angles but count = 5",
+    ),
+    (
+        "count = 5",
+        "count = 5\nangles_deg = [0, 72, 144, 144, 288]",
+        "coils.angles_deg",
+        "same angle",
+    ),
     ("volume = 2.4711e-3", "volume = 0.0", "core.volume", "must be a positive number"),
 ]
 
@@ -67,14 +95,14 @@ def test_unknown_builtin_and_missing_file(tmp_path, capsys):
 
 
 def test_published_fields_need_published_table(tmp_path, capsys):
-    text = BASE[:BASE.index("[published]")]
+    text = BASE[: BASE.index("[published]")]
     p = tmp_path / "geo-only.toml"
     p.write_text(text)
-    s = load_lgmss(p)                       # valid without [published] ...
+    s = load_lgmss(p)  # valid without [published] ...
     assert s.published is None
     assert main(["lgmss", "--system", str(p), "--fields", "published"]) == 2  # not for this
     assert "[published]" in capsys.readouterr().err
-    assert main(["lgmss", "--system", str(p)]) == 0     # the default is then the geometry
+    assert main(["lgmss", "--system", str(p)]) == 0  # the default is then the geometry
 
 
 def test_builtins_load():
@@ -93,8 +121,9 @@ def test_overlapping_coils_are_refused():
     from magsus.config import validate
     from magsus.errors import ConfigError
 
-    data = tomllib.loads((resources.files("magsus") / "data" / "lgmss-5coil.toml")
-                         .read_text(encoding="utf-8"))
+    data = tomllib.loads(
+        (resources.files("magsus") / "data" / "lgmss-5coil.toml").read_text(encoding="utf-8")
+    )
     d = copy.deepcopy(data)
     d["coils"]["outer_radius"] = 0.6
     with pytest.raises(ConfigError, match="coils 1 and 2 overlap: their axes are 0.8229 m"):

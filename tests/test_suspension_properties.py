@@ -12,7 +12,7 @@
 """
 
 import math
-from functools import cache, lru_cache
+from functools import cache
 
 import numpy as np
 import pytest
@@ -23,7 +23,7 @@ from magsus.reference.tp3229 import EQ_52_BXZ
 from magsus.systems import planar_array as su
 from magsus.systems.planar_array.schema import CoilsConfig, CoreConfig, LgmssSystem, load_lgmss
 
-BXZ = EQ_52_BXZ          # the printed 0.096 T/m, the default B_xz of the planar-array functions
+BXZ = EQ_52_BXZ  # the printed 0.096 T/m, the default B_xz of the planar-array functions
 
 
 @cache
@@ -33,8 +33,11 @@ def _coeffs(n: int, fields: str):
 
 
 @settings(max_examples=40)
-@given(n=st.sampled_from([5, 6, 7, 8]), fields=st.sampled_from(["published", "geometry"]),
-       yaw_deg=st.floats(0.0, 360.0, allow_nan=False))
+@given(
+    n=st.sampled_from([5, 6, 7, 8]),
+    fields=st.sampled_from(["published", "geometry"]),
+    yaw_deg=st.floats(0.0, 360.0, allow_nan=False),
+)
 def test_random_yaw_equilibrium(n, fields, yaw_deg):
     co, core = _coeffs(n, fields)
     psi = math.radians(yaw_deg)
@@ -43,15 +46,16 @@ def test_random_yaw_equilibrium(n, fields, yaw_deg):
     b, g, _ = su.body_frame(co, psi)
     bb = eq.currents @ b[0]
     gg = np.einsum("n,nij->ij", eq.currents, g[0])
-    torque = core.moment * np.cross([1.0, 0.0, 0.0], bb)                 # eq 11
-    force = core.moment * gg @ np.array([1.0, 0.0, 0.0])                 # eq 15
+    torque = core.moment * np.cross([1.0, 0.0, 0.0], bb)  # eq 11
+    force = core.moment * gg @ np.array([1.0, 0.0, 0.0])  # eq 15
     np.testing.assert_allclose(torque, 0.0, atol=1e-10)
     np.testing.assert_allclose(force, [0.0, 0.0, core.moment * BXZ], atol=1e-9)
     assert abs(eq.currents.sum()) < 1e-12
     assert eq.inf_norm.max_current <= eq.inf_norm.two_norm_max_current + 1e-9
     # the inf-norm solution is feasible too
-    np.testing.assert_allclose(su.control_matrix(co, psi) @ eq.inf_norm.currents,
-                               su.required_fields(), atol=1e-9)
+    np.testing.assert_allclose(
+        su.control_matrix(co, psi) @ eq.inf_norm.currents, su.required_fields(), atol=1e-9
+    )
 
 
 def _system(angles_deg, ro=0.386, ri=0.173, height=0.493, radius=0.7, equal=False):
@@ -59,13 +63,26 @@ def _system(angles_deg, ro=0.386, ri=0.173, height=0.493, radius=0.7, equal=Fals
     windings do not overlap (CoilsConfig refuses coils closer than two outer radii)."""
     n = len(angles_deg)
     th = np.radians(np.asarray(angles_deg, dtype=float))
-    gap = min(abs(np.sin(0.5 * (a - b))) for i, a in enumerate(th) for b in th[i + 1:])
+    gap = min(abs(np.sin(0.5 * (a - b))) for i, a in enumerate(th) for b in th[i + 1 :])
     radius = max(radius, 1.001 * ro / gap)
-    coils = CoilsConfig(count=n, outer_radius=ro, inner_radius=ri, height=height,
-                        location_radius=radius, current_density_max=1.53587e7,
-                        angles_deg=None if equal else list(angles_deg))
-    core = CoreConfig(diameter=0.1016, length=0.3048, mass=23.11, inertia=0.6,
-                      volume=2.4711e-3, magnetization=9.54931e5, height=0.9144)
+    coils = CoilsConfig(
+        count=n,
+        outer_radius=ro,
+        inner_radius=ri,
+        height=height,
+        location_radius=radius,
+        current_density_max=1.53587e7,
+        angles_deg=None if equal else list(angles_deg),
+    )
+    core = CoreConfig(
+        diameter=0.1016,
+        length=0.3048,
+        mass=23.11,
+        inertia=0.6,
+        volume=2.4711e-3,
+        magnetization=9.54931e5,
+        height=0.9144,
+    )
     return LgmssSystem(name="random", core=core, coils=coils)
 
 
@@ -94,11 +111,22 @@ def test_random_layout_currents_produce_required_field(angles):
 
 
 @settings(max_examples=10)
-@given(n=st.integers(6, 9), ro=st.floats(0.25, 0.45), ratio=st.floats(0.2, 0.8),
-       height=st.floats(0.3, 0.6), radius=st.floats(0.6, 1.0))
+@given(
+    n=st.integers(6, 9),
+    ro=st.floats(0.25, 0.45),
+    ratio=st.floats(0.2, 0.8),
+    height=st.floats(0.3, 0.6),
+    radius=st.floats(0.6, 1.0),
+)
 def test_equally_spaced_bx_null_always_rank_deficient(n, ro, ratio, height, radius):
-    s = _system([360.0 * k / n for k in range(n)], ro=ro, ri=ro * ratio, height=height,
-                radius=radius, equal=True)
+    s = _system(
+        [360.0 * k / n for k in range(n)],
+        ro=ro,
+        ri=ro * ratio,
+        height=height,
+        radius=radius,
+        equal=True,
+    )
     bx = su.bx_null(su.geometry_coefficients(s))
     assert bx.rank == 5 and not bx.independently_controllable
 
@@ -109,5 +137,4 @@ def test_yaw_sweep_matches_single_solves(n, yaw_deg):
     co, core = _coeffs(n, "published")
     psi = math.radians(yaw_deg)
     ys = su.yaw_sweep(co, core, np.array([psi]), modes=False)
-    np.testing.assert_allclose(ys.currents[0], su.equilibrium(co, yaw=psi).currents,
-                               atol=1e-12)
+    np.testing.assert_allclose(ys.currents[0], su.equilibrium(co, yaw=psi).currents, atol=1e-12)

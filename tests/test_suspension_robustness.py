@@ -15,7 +15,7 @@ Regression tests of three bugs found by property testing:
 
 import json
 import math
-from functools import cache, lru_cache
+from functools import cache
 from importlib import resources
 
 import numpy as np
@@ -29,7 +29,7 @@ from magsus.reference.tp3229 import TABLE_A1_CORE
 from magsus.systems import planar_array as su
 from magsus.systems.planar_array.schema import LgmssSystem, load_lgmss
 
-G = su.G_TP3229        # 9.81 m/s^2, as TP-3229
+G = su.G_TP3229  # 9.81 m/s^2, as TP-3229
 seeds = st.integers(0, 2**31 - 1)
 
 
@@ -56,8 +56,7 @@ def _force_torque(coeffs, currents, core, yaw=0.0):
     b, g, _ = su.body_frame(coeffs, yaw)
     bb = currents @ b[0]
     gg = np.einsum("n,nij->ij", currents, g[0])
-    return core.moment * gg @ np.array([1.0, 0.0, 0.0]), \
-        core.moment * np.cross([1.0, 0.0, 0.0], bb)
+    return core.moment * gg @ np.array([1.0, 0.0, 0.0]), core.moment * np.cross([1.0, 0.0, 0.0], bb)
 
 
 def _toml(n: int, tmp_path, core_lines: dict[str, str], name: str = "custom"):
@@ -80,14 +79,23 @@ def _toml(n: int, tmp_path, core_lines: dict[str, str], name: str = "custom"):
 
 # ------------------------------------------------------------------ B_xz of the core (eq 52)
 @settings(max_examples=30, deadline=None)
-@given(n=st.sampled_from([5, 6, 7, 8]), lm=st.floats(-1.0, 1.0), lv=st.floats(-1.0, 1.0),
-       lmag=st.floats(-0.5, 0.5), yaw=st.floats(-math.pi, math.pi))
+@given(
+    n=st.sampled_from([5, 6, 7, 8]),
+    lm=st.floats(-1.0, 1.0),
+    lv=st.floats(-1.0, 1.0),
+    lmag=st.floats(-0.5, 0.5),
+    yaw=st.floats(-math.pi, math.pi),
+)
 def test_equilibrium_carries_the_weight_of_any_core(n, lm, lv, lmag, yaw):
     """Any core (mass, volume, magnetization x 10^[-1, 1]): vertical force = m_c g to 1e-6
     relative, no horizontal force or torque (eqs 11, 15, 51, 52), also the yaw sweep."""
     a1 = TABLE_A1_CORE
-    s = _with_core(n, mass=a1["mass"] * 10**lm, volume=a1["volume"] * 10**lv,
-                   magnetization=a1["magnetization"] * 10**lmag)
+    s = _with_core(
+        n,
+        mass=a1["mass"] * 10**lm,
+        volume=a1["volume"] * 10**lv,
+        magnetization=a1["magnetization"] * 10**lmag,
+    )
     core = su.CoreParameters.from_system(s)
     assume(not core.is_table_a1)
     res = su.analyze(s, coeffs=_coeffs(n, "published"))
@@ -115,15 +123,17 @@ def test_doubling_the_mass_doubles_the_lift_geometry_fields():
     s = _with_core(6, mass=2 * 23.11)
     core = su.CoreParameters.from_system(s)
     res = su.analyze(s, "geometry")
-    fm = field_map(su.coil_array(s), np.zeros((1, 3)),
-                   res.equilibrium.currents * s.coils.ampere_turns_max)
+    fm = field_map(
+        su.coil_array(s), np.zeros((1, 3)), res.equilibrium.currents * s.coils.ampere_turns_max
+    )
     fz = core.moment * fm.grad[0][0, 2]
     assert fz == pytest.approx(2 * 23.11 * G, rel=1e-6)
     # currents are linear in B_xz: twice eq 52 of Table A1, relative to the paper's 0.096
     base = su.analyze(_system(6), "geometry")
     ratio = res.equilibrium.currents / base.equilibrium.currents
-    np.testing.assert_allclose(ratio, 2 * su.CoreParameters.from_system(_system(6))
-                               .bxz_required() / 0.096, rtol=1e-9)
+    np.testing.assert_allclose(
+        ratio, 2 * su.CoreParameters.from_system(_system(6)).bxz_required() / 0.096, rtol=1e-9
+    )
 
 
 @pytest.mark.parametrize("n", [5, 6, 7, 8])
@@ -142,10 +152,10 @@ def test_built_in_systems_keep_the_printed_bxz(n):
 def test_same_mass_to_moment_ratio_is_table_a1():
     """Only m_c/(v M_x) enters eq 52: a core twice as heavy and twice as large is Table A1's
     for B_xz; a core 1e-6 heavier is not."""
-    assert su.CoreParameters.from_system(_with_core(5, mass=2 * 23.11,
-                                                    volume=2 * 2.4711e-3)).is_table_a1
-    assert not su.CoreParameters.from_system(_with_core(5, mass=23.11 * (1 + 1e-6))
-                                             ).is_table_a1
+    assert su.CoreParameters.from_system(
+        _with_core(5, mass=2 * 23.11, volume=2 * 2.4711e-3)
+    ).is_table_a1
+    assert not su.CoreParameters.from_system(_with_core(5, mass=23.11 * (1 + 1e-6))).is_table_a1
 
 
 def test_bxz_given_in_the_file_or_argument(tmp_path):
@@ -282,9 +292,14 @@ def test_equilibrium_bad_yaw(yaw):
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.one_of(st.floats(max_value=0.0), st.just(math.nan), st.just(math.inf)),
-       st.one_of(st.floats(allow_nan=False, allow_infinity=False, min_value=-10, max_value=10),
-                 st.just(math.nan), st.just(-math.inf)))
+@given(
+    st.one_of(st.floats(max_value=0.0), st.just(math.nan), st.just(math.inf)),
+    st.one_of(
+        st.floats(allow_nan=False, allow_infinity=False, min_value=-10, max_value=10),
+        st.just(math.nan),
+        st.just(-math.inf),
+    ),
+)
 def test_bad_arguments_always_config_error(bxz, yaw):
     """Never a traceback: every non-positive or non-finite B_xz, with any yaw, gives one
     ConfigError (from equilibrium, analyze, bx_null and yaw_sweep)."""
@@ -300,8 +315,7 @@ def test_bad_arguments_always_config_error(bxz, yaw):
         su.yaw_sweep(co, core, np.array([0.0, yaw]), bxz=bxz, modes=False)
 
 
-@pytest.mark.parametrize("yaw", [math.nan, np.array([0.0, math.inf]), "x",
-                                 np.zeros((2, 2))])
+@pytest.mark.parametrize("yaw", [math.nan, np.array([0.0, math.inf]), "x", np.zeros((2, 2))])
 def test_yaw_sweep_bad_yaw(yaw):
     core = su.CoreParameters.from_system(_system(5))
     with pytest.raises(ConfigError, match="yaw"):

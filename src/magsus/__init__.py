@@ -34,9 +34,14 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.1.0"
 
-_ENGINE = {"field_tensors": "magsus.fields", "field_map": "magsus.fields",
-           "coil_coefficients": "magsus.fields", "Coil": "magsus.geometry",
-           "CoilArray": "magsus.geometry", "planar_array": "magsus.geometry"}
+_ENGINE = {
+    "field_tensors": "magsus.fields",
+    "field_map": "magsus.fields",
+    "coil_coefficients": "magsus.fields",
+    "Coil": "magsus.geometry",
+    "CoilArray": "magsus.geometry",
+    "planar_array": "magsus.geometry",
+}
 """Engine names re-exported here, imported on first use (``import magsus`` stays light)."""
 
 
@@ -48,5 +53,14 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'magsus' has no attribute {name!r}")
 
 
-__all__ = ["__version__", "load", "analyze", "builtin_systems", "KINDS", "MagsusError",
-           "ConfigError", "InfeasibleError", *_ENGINE]
+__all__ = [
+    "__version__",
+    "load",
+    "analyze",
+    "builtin_systems",
+    "KINDS",
+    "MagsusError",
+    "ConfigError",
+    "InfeasibleError",
+    *_ENGINE,
+]

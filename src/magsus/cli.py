@@ -96,8 +96,13 @@ def main(argv: list[str] | None = None) -> int:
         sys.stdout.flush()
         return status
     except MagsusError as exc:
-        err.print(f"error: {cli_message(exc, getattr(args, '_flags', None) or {})}",
-                  style="bold red", highlight=False, markup=False, soft_wrap=True)
+        err.print(
+            f"error: {cli_message(exc, getattr(args, '_flags', None) or {})}",
+            style="bold red",
+            highlight=False,
+            markup=False,
+            soft_wrap=True,
+        )
         return 2
     except KeyboardInterrupt:
         err.print("interrupted")
@@ -113,8 +118,9 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
         what = exc.strerror or str(exc)
-        err.print(f"error: {what}{where}", style="bold red", highlight=False, markup=False,
-                  soft_wrap=True)
+        err.print(
+            f"error: {what}{where}", style="bold red", highlight=False, markup=False, soft_wrap=True
+        )
         return 2
     finally:
         if previous is not None:

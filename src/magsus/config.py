@@ -65,8 +65,9 @@ class StrictModel(BaseModel):
     such instead of as a list of missing keys.
     """
 
-    model_config = ConfigDict(frozen=True, extra="forbid", strict=False,
-                              str_strip_whitespace=True, allow_inf_nan=False)
+    model_config = ConfigDict(
+        frozen=True, extra="forbid", strict=False, str_strip_whitespace=True, allow_inf_nan=False
+    )
     toml_kind: ClassVar[str | None] = None
 
     @field_validator("*", mode="before")
@@ -83,15 +84,19 @@ class StrictModel(BaseModel):
             found = _holds(v, str)
             if found is not None:
                 bad, at = found
-                raise ValueError(f"{'element ' + at + ' ' if at else ''}must be a valid "
-                                 f"{what}, not text (got {bad!r}): write numbers without "
-                                 "quotes")
+                raise ValueError(
+                    f"{'element ' + at + ' ' if at else ''}must be a valid "
+                    f"{what}, not text (got {bad!r}): write numbers without "
+                    "quotes"
+                )
         if not _admits(ann, bool):
             found = _holds(v, bool)
             if found is not None:
                 bad, at = found
-                raise ValueError(f"{'element ' + at + ' ' if at else ''}must be a valid "
-                                 f"{what}, not {str(bad).lower()}")
+                raise ValueError(
+                    f"{'element ' + at + ' ' if at else ''}must be a valid "
+                    f"{what}, not {str(bad).lower()}"
+                )
         return v
 
     @field_validator("*", mode="after")
@@ -109,9 +114,13 @@ class StrictModel(BaseModel):
 
 
 BUILTIN_ALIASES: dict[str, str] = {
-    "sym8": "bearing-sym8", "asym6": "bearing-asym6", "sym4": "bearing-sym4",
-    "3dof": "bearing-3dof", "single-magnet": "rotor-single-magnet",
-    "two-magnet": "rotor-two-magnet", "four-magnet": "rotor-four-magnet",
+    "sym8": "bearing-sym8",
+    "asym6": "bearing-asym6",
+    "sym4": "bearing-sym4",
+    "3dof": "bearing-3dof",
+    "single-magnet": "rotor-single-magnet",
+    "two-magnet": "rotor-two-magnet",
+    "four-magnet": "rotor-four-magnet",
 }
 """Short names accepted for built-in systems (the names the commands have always taken)."""
 
@@ -140,7 +149,7 @@ TOML parser recurses per level and fails near a thousand)."""
 def _shorten(text: str, limit: int = 120) -> str:
     """``text`` cut to ``limit`` characters for a message (a 4000-character name says no more
     than its start and end)."""
-    return text if len(text) <= limit else f"{text[:limit // 2]}...{text[-limit // 2:]}"
+    return text if len(text) <= limit else f"{text[: limit // 2]}...{text[-limit // 2 :]}"
 
 
 def _nesting_depth(text: str) -> int:
@@ -177,17 +186,22 @@ def _read_file(p: Path, source: str) -> str:
     source = _shorten(source)
     try:
         if p.exists() and not p.is_file() and not p.is_dir():
-            raise ConfigError("not a regular file (a pipe, socket or device): give a TOML "
-                              "file", source=source)
+            raise ConfigError(
+                "not a regular file (a pipe, socket or device): give a TOML file", source=source
+            )
         if p.exists() and p.stat().st_size > MAX_TOML_BYTES:
-            raise ConfigError(f"{p.stat().st_size} bytes: far larger than any system "
-                              f"description (limit {MAX_TOML_BYTES} bytes)", source=source)
+            raise ConfigError(
+                f"{p.stat().st_size} bytes: far larger than any system "
+                f"description (limit {MAX_TOML_BYTES} bytes)",
+                source=source,
+            )
         return p.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ConfigError("file not found", source=source) from None
     except UnicodeDecodeError as exc:
-        raise ConfigError(f"not a UTF-8 text file (byte {exc.start}): TOML files are "
-                          "UTF-8 text", source=source) from None
+        raise ConfigError(
+            f"not a UTF-8 text file (byte {exc.start}): TOML files are UTF-8 text", source=source
+        ) from None
     except OSError as exc:
         raise ConfigError(f"cannot read file ({exc.strerror})", source=source) from None
 
@@ -204,14 +218,17 @@ def read_toml(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
     """
     text: str
     if not str(name_or_path).strip():
-        raise ConfigError("no system given: name a built-in system or a TOML file "
-                          f"(built-in systems: {', '.join(builtin_systems()) or 'none'})")
+        raise ConfigError(
+            "no system given: name a built-in system or a TOML file "
+            f"(built-in systems: {', '.join(builtin_systems()) or 'none'})"
+        )
     p = Path(name_or_path)
     try:
         is_file_name = p.suffix == ".toml" or p.exists()
     except OSError as exc:  # e.g. a name longer than the file system allows
-        raise ConfigError(f"not a usable file name ({exc.strerror})",
-                          source=_shorten(str(p))) from None
+        raise ConfigError(
+            f"not a usable file name ({exc.strerror})", source=_shorten(str(p))
+        ) from None
     if is_file_name:
         source = _shorten(str(p))
         text = _read_file(p, source)
@@ -222,12 +239,16 @@ def read_toml(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
             known = ", ".join(builtin_systems()) or "none"
             raise ConfigError(
                 f"no such built-in system and no such file (built-in systems: {known})",
-                source=_shorten(str(name_or_path)))
+                source=_shorten(str(name_or_path)),
+            )
         text = res.read_text(encoding="utf-8")
     depth = _nesting_depth(text)
     if depth > MAX_TOML_DEPTH:
-        raise ConfigError(f"arrays or tables nested {depth} levels deep: far deeper than any "
-                          f"system description (limit {MAX_TOML_DEPTH})", source=source)
+        raise ConfigError(
+            f"arrays or tables nested {depth} levels deep: far deeper than any "
+            f"system description (limit {MAX_TOML_DEPTH})",
+            source=source,
+        )
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -302,9 +323,15 @@ def _problem(err: dict[str, Any], model: type[BaseModel] | None) -> tuple[str, s
         parent = _model_at(model, tuple(p for p in loc[:-1] if isinstance(p, str)))
         known = [k for k in (parent.model_fields if parent else {}) if k != "toml_kind"]
         close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
-        msg = (f"unknown key '{name}'" + (f" in [{where}]" if where else "")
-               + (f": did you mean '{close[0]}'?" if close else
-                  (f" (keys here: {', '.join(known)})" if known else "")))
+        msg = (
+            f"unknown key '{name}'"
+            + (f" in [{where}]" if where else "")
+            + (
+                f": did you mean '{close[0]}'?"
+                if close
+                else (f" (keys here: {', '.join(known)})" if known else "")
+            )
+        )
     elif "input" in err and kind not in ("value_error",):
         inp = err["input"]
         if not isinstance(inp, dict | list):
@@ -312,8 +339,9 @@ def _problem(err: dict[str, Any], model: type[BaseModel] | None) -> tuple[str, s
     return key, msg
 
 
-def validation_error(exc: ValidationError, source: str,
-                     model: type[BaseModel] | None = None) -> ConfigError:
+def validation_error(
+    exc: ValidationError, source: str, model: type[BaseModel] | None = None
+) -> ConfigError:
     """One ConfigError listing every problem of a file (the first one's key as its ``key``):
     an unknown key with the closest known key of its table, a missing key, a bad value."""
     errs = exc.errors(include_url=False)
@@ -330,8 +358,12 @@ def validation_error(exc: ValidationError, source: str,
     return ConfigError(msg, source=source, key=key or None)
 
 
-COMMAND_OF_KIND = {"planar-array": "magsus lgmss", "radial-bearing": "magsus bearing",
-                   "stereotaxis-helmet": "magsus mss", "rotor": "magsus rotor"}
+COMMAND_OF_KIND = {
+    "planar-array": "magsus lgmss",
+    "radial-bearing": "magsus bearing",
+    "stereotaxis-helmet": "magsus mss",
+    "rotor": "magsus rotor",
+}
 """The system kinds a file may declare (``kind = "..."``) and the command of each."""
 
 
@@ -345,12 +377,20 @@ def wrong_kind(model: type[BaseModel], data: Any, source: str) -> ConfigError | 
     fields = model.model_fields
     mine = fields["kind"].default if "kind" in fields else None
     theirs = data.get("kind")
-    if isinstance(mine, str) and isinstance(theirs, str) and theirs != mine \
-            and theirs in COMMAND_OF_KIND:
+    if (
+        isinstance(mine, str)
+        and isinstance(theirs, str)
+        and theirs != mine
+        and theirs in COMMAND_OF_KIND
+    ):
         what = getattr(model, "toml_kind", None) or mine
-        return ConfigError(f"this file describes a {theirs} (kind = {theirs!r}), not a "
-                           f"{what}: it is a system for another magsus command, "
-                           f"{COMMAND_OF_KIND[theirs]}", source=source, key="kind")
+        return ConfigError(
+            f"this file describes a {theirs} (kind = {theirs!r}), not a "
+            f"{what}: it is a system for another magsus command, "
+            f"{COMMAND_OF_KIND[theirs]}",
+            source=source,
+            key="kind",
+        )
     missing = [n for n, f in fields.items() if f.is_required() and n not in data]
     unknown = [k for k in data if k not in fields]
     if not missing or not unknown or len(missing) + len(unknown) < 3:
@@ -360,7 +400,9 @@ def wrong_kind(model: type[BaseModel], data: Any, source: str) -> ConfigError | 
         f"not a {kind} description: required top-level key(s) "
         f"{', '.join(repr(k) for k in missing)} missing and key(s) "
         f"{', '.join(repr(k) for k in unknown)} not used by this kind of file (is it a "
-        "system for another magsus command?)", source=source)
+        "system for another magsus command?)",
+        source=source,
+    )
 
 
 def validate(model: type[M], data: dict[str, Any], source: str) -> M:
@@ -371,11 +413,12 @@ def validate(model: type[M], data: dict[str, Any], source: str) -> M:
         if isinstance(data, dict) and not data:
             kind = getattr(model, "toml_kind", None) or model.__name__
             need = [n for n, f in model.model_fields.items() if f.is_required()]
-            raise ConfigError(f"the description is empty: a {kind} description needs the "
-                              f"key(s) {', '.join(repr(k) for k in need)}",
-                              source=source) from None
-        raise (wrong_kind(model, data, source)
-               or validation_error(exc, source, model)) from None
+            raise ConfigError(
+                f"the description is empty: a {kind} description needs the "
+                f"key(s) {', '.join(repr(k) for k in need)}",
+                source=source,
+            ) from None
+        raise (wrong_kind(model, data, source) or validation_error(exc, source, model)) from None
 
 
 def load_system(model: type[M], name_or_path: str | Path) -> M:

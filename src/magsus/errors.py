@@ -27,8 +27,13 @@ class ConfigError(MagsusError, ValueError):
         the CLI shows its options instead.
     """
 
-    def __init__(self, message: str, source: str | None = None, key: str | None = None,
-                 param: str | tuple[str, ...] | None = None):
+    def __init__(
+        self,
+        message: str,
+        source: str | None = None,
+        key: str | None = None,
+        param: str | tuple[str, ...] | None = None,
+    ):
         self.message = message
         self.source = source
         self.key = key

@@ -28,8 +28,10 @@ MEANINGS: dict[tuple[str, str], tuple[str, str]] = {
     ("LgmssSystem", "source"): ("", "where the numbers come from"),
     ("LgmssSystem", "core"): ("", "the suspended core (TP-3229 Table A1)"),
     ("LgmssSystem", "coils"): ("", "the coil array (Tables A2(a)-A5(a))"),
-    ("LgmssSystem", "published"): ("", "per-coil coefficients as printed (Tables A2-A5); "
-                                   "used by --fields published"),
+    ("LgmssSystem", "published"): (
+        "",
+        "per-coil coefficients as printed (Tables A2-A5); used by --fields published",
+    ),
     ("CoreConfig", "diameter"): ("m", "core diameter (informative)"),
     ("CoreConfig", "length"): ("m", "core length (informative)"),
     ("CoreConfig", "mass"): ("kg", "suspended-element mass m_c"),
@@ -37,51 +39,85 @@ MEANINGS: dict[tuple[str, str], tuple[str, str]] = {
     ("CoreConfig", "volume"): ("m^3", "core volume v"),
     ("CoreConfig", "magnetization"): ("A/m", "core magnetization M_x along its body x axis"),
     ("CoreConfig", "height"): ("m", "core centre above the top face of the coils, h"),
-    ("CoreConfig", "bxz_equilibrium"): ("T/m", "B_xz the equilibrium must produce (default: "
-                                        "eq 52, m_c g/(v M_x); 0.096 T/m for Table A1)"),
+    ("CoreConfig", "bxz_equilibrium"): (
+        "T/m",
+        "B_xz the equilibrium must produce (default: eq 52, m_c g/(v M_x); 0.096 T/m for Table A1)",
+    ),
     ("CoilsConfig", "count"): ("", "number of coils N (at least 5)"),
     ("CoilsConfig", "outer_radius"): ("m", "outer radius of each winding"),
     ("CoilsConfig", "inner_radius"): ("m", "inner radius of each winding"),
     ("CoilsConfig", "height"): ("m", "axial length of each winding"),
     ("CoilsConfig", "location_radius"): ("m", "array centre to each coil axis"),
-    ("CoilsConfig", "current_density_max"): ("A/m^2", "maximum winding current density "
-                                             "(the tables print A/cm^2)"),
-    ("CoilsConfig", "angles_deg"): ("deg", "azimuth of each coil from +x (default: equally "
-                                    "spaced, coil n at 360 (n-1)/N)"),
+    ("CoilsConfig", "current_density_max"): (
+        "A/m^2",
+        "maximum winding current density (the tables print A/cm^2)",
+    ),
+    ("CoilsConfig", "angles_deg"): (
+        "deg",
+        "azimuth of each coil from +x (default: equally spaced, coil n at 360 (n-1)/N)",
+    ),
     ("CoilsConfig", "turns"): ("", "turns per coil: currents in A (without: ampere-turns)"),
-    **{("PublishedConfig", k): ("T, T/m or T/m^2", f"{k} of each coil at maximum current")
-       for k in ("Bx", "By", "Bz", "Bxx", "Bxy", "Bxz", "Byy", "Byz", "Bzz", "Bxxx", "Bxyx",
-                 "Bxzx", "Bxyy", "Bxyz", "Bxzz")},
+    **{
+        ("PublishedConfig", k): ("T, T/m or T/m^2", f"{k} of each coil at maximum current")
+        for k in (
+            "Bx",
+            "By",
+            "Bz",
+            "Bxx",
+            "Bxy",
+            "Bxz",
+            "Byy",
+            "Byz",
+            "Bzz",
+            "Bxxx",
+            "Bxyx",
+            "Bxzx",
+            "Bxyy",
+            "Bxyz",
+            "Bxzz",
+        )
+    },
     # ----------------------------------------------------------------- radial bearing
     ("ReluctanceActuatorModel", "kind"): ("", 'the system kind, "radial-bearing"'),
     ("ReluctanceActuatorModel", "name"): ("", "label used in results"),
     ("ReluctanceActuatorModel", "description"): ("", "free text"),
     ("ReluctanceActuatorModel", "source"): ("", "where the numbers come from"),
-    ("ReluctanceActuatorModel", "units"): ("", '"SI", or "nondimensional" (App. A: mu0 = 1, '
-                                           "currents in g_o b_sat/(mu0 N))"),
+    ("ReluctanceActuatorModel", "units"): (
+        "",
+        '"SI", or "nondimensional" (App. A: mu0 = 1, currents in g_o b_sat/(mu0 N))',
+    ),
     ("ReluctanceActuatorModel", "directions"): ("", 'rotor coordinates (default ["x", "y"])'),
     ("ReluctanceActuatorModel", "area"): ("m^2", "pole-face area of every pole (default)"),
     ("ReluctanceActuatorModel", "turns"): ("", "turns of every pole's coil (default)"),
     ("ReluctanceActuatorModel", "gap"): ("m", "nominal air gap of every pole (default)"),
     ("ReluctanceActuatorModel", "poles"): ("", "one [[poles]] table per pole"),
-    ("ReluctanceActuatorModel", "operating_point"): ("", "bias, current law and b_sat of the "
-                                                     "operating point"),
+    ("ReluctanceActuatorModel", "operating_point"): (
+        "",
+        "bias, current law and b_sat of the operating point",
+    ),
     ("PoleModel", "angle_deg"): ("deg", "pole direction from +x (a radial bearing)"),
-    ("PoleModel", "gap_gradient"): ("m/m or m/rad", "dg/dx_q per rotor coordinate (any gap "
-                                    "map, eq. 3.27)"),
+    ("PoleModel", "gap_gradient"): (
+        "m/m or m/rad",
+        "dg/dx_q per rotor coordinate (any gap map, eq. 3.27)",
+    ),
     ("PoleModel", "area"): ("m^2", "this pole's face area"),
     ("PoleModel", "turns"): ("", "turns of this pole's coil"),
     ("PoleModel", "gap"): ("m", "this pole's nominal gap"),
     ("OperatingPointModel", "bias_currents"): ("A", "bias current of every coil"),
-    ("OperatingPointModel", "bias_flux"): ("T", "largest pole-face flux density of the bias "
-                                           "(with bias_pattern)"),
-    ("OperatingPointModel", "bias_pattern"): ("", 'N/S polarity per pole, repeated ("NSNS", '
-                                              '"NNSS")'),
-    ("OperatingPointModel", "wiring"): ("A/N or A/A", '"bias-linearization" (u in N) or a '
-                                        "matrix, one row per coil, one column per input"),
+    ("OperatingPointModel", "bias_flux"): (
+        "T",
+        "largest pole-face flux density of the bias (with bias_pattern)",
+    ),
+    ("OperatingPointModel", "bias_pattern"): (
+        "",
+        'N/S polarity per pole, repeated ("NSNS", "NNSS")',
+    ),
+    ("OperatingPointModel", "wiring"): (
+        "A/N or A/A",
+        '"bias-linearization" (u in N) or a matrix, one row per coil, one column per input',
+    ),
     ("OperatingPointModel", "b_sat"): ("T", "saturation flux density of the iron"),
-    ("OperatingPointModel", "coil_resistance"): ("ohm", "one value or one per coil (copper "
-                                                 "loss)"),
+    ("OperatingPointModel", "coil_resistance"): ("ohm", "one value or one per coil (copper loss)"),
     # ----------------------------------------------------------------- stereotaxis helmet
     ("MSSSystem", "kind"): ("", 'the system kind, "stereotaxis-helmet"'),
     ("MSSSystem", "name"): ("", "label used in results"),
@@ -98,12 +134,17 @@ MEANINGS: dict[tuple[str, str], tuple[str, str]] = {
     ("Pairs", "x"): ("", "the coil pair on the x axis"),
     ("Pairs", "y"): ("", "the coil pair on the y axis"),
     ("Pairs", "z"): ("", "the coil pair on the z axis"),
-    **{(c, k): v for c in ("CoilPair", "HelmetCoil") for k, v in {
-        "inner_diameter": ("m", "inner diameter of the winding"),
-        "outer_diameter": ("m", "outer diameter of the winding"),
-        "thickness": ("m", "axial length of the winding"),
-        "winding_density": ("turns/m^2", "turns per unit cross-section area"),
-        "max_current": ("A", "current limit (per turn)")}.items()},
+    **{
+        (c, k): v
+        for c in ("CoilPair", "HelmetCoil")
+        for k, v in {
+            "inner_diameter": ("m", "inner diameter of the winding"),
+            "outer_diameter": ("m", "outer diameter of the winding"),
+            "thickness": ("m", "axial length of the winding"),
+            "winding_density": ("turns/m^2", "turns per unit cross-section area"),
+            "max_current": ("A", "current limit (per turn)"),
+        }.items()
+    },
     ("CoilPair", "face_gap"): ("m", "distance between the inner faces of the pair"),
     ("HelmetCoil", "name"): ("", "label of the coil"),
     ("HelmetCoil", "centre"): ("m", "centre of the winding"),
@@ -115,8 +156,10 @@ MEANINGS: dict[tuple[str, str], tuple[str, str]] = {
     ("RotorSystem", "layout"): ("", '"single-magnet", "two-magnet" or "four-magnet"'),
     ("RotorSystem", "gravity"): ("m/s^2", "acceleration of gravity"),
     ("RotorSystem", "voltages"): ("V", "bias voltages E0 of the magnets (top first)"),
-    ("RotorSystem", "gap"): ("m", 'nominal gap, or "balance" (the gap where the bias lifts '
-                             "the weight)"),
+    ("RotorSystem", "gap"): (
+        "m",
+        'nominal gap, or "balance" (the gap where the bias lifts the weight)',
+    ),
     ("RotorSystem", "rotor"): ("", "the rotor"),
     ("RotorSystem", "magnet"): ("", "one electromagnet (all are identical)"),
     ("RotorSystem", "eddy"): ("", "eddy-current model settings (App. B)"),
@@ -139,15 +182,28 @@ MEANINGS: dict[tuple[str, str], tuple[str, str]] = {
     ("ControlSpec", "poles"): ("1/s", "design poles as [re, im] (per axis for four magnets)"),
     ("ControlSpec", "input_direction_y"): ("", "direction (dE_top, dE_bottom) of the y design"),
     ("ControlSpec", "input_direction_x"): ("", "direction (dE_right, dE_left) of the x design"),
-    ("ControlSpec", "published_gains"): ("V per state unit", "the printed gain matrix K "
-                                         "(E = E0 + K X)"),
+    ("ControlSpec", "published_gains"): (
+        "V per state unit",
+        "the printed gain matrix K (E = E0 + K X)",
+    ),
 }
 
 RANGES: dict[str, tuple[float, float]] = {
-    "m": (1e-7, 1e3), "m^2": (1e-14, 1e2), "m^3": (1e-18, 1e3), "kg": (1e-9, 1e6),
-    "kg m^2": (1e-18, 1e6), "A/m": (1e-3, 1e8), "A/m^2": (1.0, 1e11), "T": (1e-9, 10.0),
-    "T/m": (1e-9, 1e4), "A": (1e-9, 1e6), "ohm": (1e-9, 1e9), "S/m": (1e-3, 1e9),
-    "m/s^2": (1e-3, 1e3), "V": (1e-9, 1e5), "turns/m^2": (1.0, 1e10),
+    "m": (1e-7, 1e3),
+    "m^2": (1e-14, 1e2),
+    "m^3": (1e-18, 1e3),
+    "kg": (1e-9, 1e6),
+    "kg m^2": (1e-18, 1e6),
+    "A/m": (1e-3, 1e8),
+    "A/m^2": (1.0, 1e11),
+    "T": (1e-9, 10.0),
+    "T/m": (1e-9, 1e4),
+    "A": (1e-9, 1e6),
+    "ohm": (1e-9, 1e9),
+    "S/m": (1e-3, 1e9),
+    "m/s^2": (1e-3, 1e3),
+    "V": (1e-9, 1e5),
+    "turns/m^2": (1.0, 1e10),
 }
 """Physical range of the magnitude of a nonzero value, per unit (the unit column of
 :data:`MEANINGS`): a subnormal or near-overflow number, or one far outside any machine, is
@@ -166,8 +222,10 @@ def out_of_range(model: str, key: str, value: Any) -> str | None:
     lo, hi = rng
     for v in _numbers(value):
         if v != 0 and not lo <= abs(v) <= hi:
-            return (f"{v:g} {unit} is outside any physical range (magnitude between {lo:g} "
-                    f"and {hi:g} {unit}, or 0)")
+            return (
+                f"{v:g} {unit} is outside any physical range (magnitude between {lo:g} "
+                f"and {hi:g} {unit}, or 0)"
+            )
     return None
 
 
@@ -183,8 +241,11 @@ def _numbers(value: Any):
 
 KIND_MODELS = {
     "planar-array": ("magsus.systems.planar_array.schema", "LgmssSystem", "magsus lgmss"),
-    "radial-bearing": ("magsus.systems.radial_bearing.schema", "ReluctanceActuatorModel",
-                       "magsus bearing"),
+    "radial-bearing": (
+        "magsus.systems.radial_bearing.schema",
+        "ReluctanceActuatorModel",
+        "magsus bearing",
+    ),
     "stereotaxis-helmet": ("magsus.systems.stereotaxis.schema", "MSSSystem", "magsus mss"),
     "rotor": ("magsus.systems.rotor.schema", "RotorSystem", "magsus rotor"),
 }
@@ -224,7 +285,8 @@ def _type_name(tp: Any) -> str:
     if isinstance(tp, type) and issubclass(tp, BaseModel):
         return "table"
     return {float: "number", int: "integer", str: "text", bool: "true/false"}.get(
-        tp, getattr(tp, "__name__", str(tp)))
+        tp, getattr(tp, "__name__", str(tp))
+    )
 
 
 def rows(model: type[BaseModel], table: str = "") -> list[dict[str, str]]:
@@ -238,12 +300,23 @@ def rows(model: type[BaseModel], table: str = "") -> list[dict[str, str]]:
         elif default is None or default is PydanticUndefined:
             dflt = "optional"
         else:
-            dflt = repr(default).replace("'", '"') if not isinstance(default, BaseModel) \
+            dflt = (
+                repr(default).replace("'", '"')
+                if not isinstance(default, BaseModel)
                 else "see below"
+            )
         sub = _inner(f.annotation)
-        out.append({"table": table, "key": name, "model": model.__name__,
-                    "type": _type_name(f.annotation), "unit": unit, "default": dflt,
-                    "meaning": meaning})
+        out.append(
+            {
+                "table": table,
+                "key": name,
+                "model": model.__name__,
+                "type": _type_name(f.annotation),
+                "unit": unit,
+                "default": dflt,
+                "meaning": meaning,
+            }
+        )
         if sub is not None:
             prefix = f"{table}.{name}" if table else name
             subs.append((sub, prefix))
@@ -254,28 +327,42 @@ def rows(model: type[BaseModel], table: str = "") -> list[dict[str, str]]:
 
 def undocumented() -> list[str]:
     """Model fields of any kind without a meaning in :data:`MEANINGS`."""
-    return [f"{kind}: {r['model']}.{r['key']}" for kind in KIND_MODELS
-            for r in rows(model_of(kind)) if not r["meaning"]]
+    return [
+        f"{kind}: {r['model']}.{r['key']}"
+        for kind in KIND_MODELS
+        for r in rows(model_of(kind))
+        if not r["meaning"]
+    ]
 
 
 def markdown() -> str:
     """The text of docs/formats.md."""
-    out = ["# File formats", "",
-           "Every system is a TOML file of one kind, declared by `kind = \"...\"` at the top "
-           "(a file without it is read when its keys say which kind it is). Units are SI "
-           "unless the key says otherwise. `magsus template KIND` prints a commented starter "
-           "that runs as it is. An unknown key is an error that names the closest known key "
-           "of its table; every problem of a file is listed.", "",
-           "This page is generated from the configuration models (`python -m magsus.formats "
-           "> docs/formats.md`); a test fails when it is out of date.", ""]
+    out = [
+        "# File formats",
+        "",
+        'Every system is a TOML file of one kind, declared by `kind = "..."` at the top '
+        "(a file without it is read when its keys say which kind it is). Units are SI "
+        "unless the key says otherwise. `magsus template KIND` prints a commented starter "
+        "that runs as it is. An unknown key is an error that names the closest known key "
+        "of its table; every problem of a file is listed.",
+        "",
+        "This page is generated from the configuration models (`python -m magsus.formats "
+        "> docs/formats.md`); a test fails when it is out of date.",
+        "",
+    ]
     for kind, (_, _, command) in KIND_MODELS.items():
-        out += [f"## {kind} (`{command}`, `magsus template {kind}`)", "",
-                "| table | key | type | unit | default | meaning |",
-                "| --- | --- | --- | --- | --- | --- |"]
+        out += [
+            f"## {kind} (`{command}`, `magsus template {kind}`)",
+            "",
+            "| table | key | type | unit | default | meaning |",
+            "| --- | --- | --- | --- | --- | --- |",
+        ]
         for r in rows(model_of(kind)):
             table = f"[{r['table']}]" if r["table"] else "(top level)"
-            out.append(f"| {table} | `{r['key']}` | {r['type']} | {r['unit']} | "
-                       f"{r['default']} | {r['meaning']} |")
+            out.append(
+                f"| {table} | `{r['key']}` | {r['type']} | {r['unit']} | "
+                f"{r['default']} | {r['meaning']} |"
+            )
         out.append("")
     return "\n".join(out)
 
@@ -287,10 +374,10 @@ TEMPLATES = ("planar-array", "radial-bearing", "stereotaxis-helmet", "rotor")
 def template(kind: str) -> str:
     """The commented starter file of ``kind``."""
     if kind not in TEMPLATES:
-        raise ConfigError(f"no template for {kind!r}: one of {', '.join(TEMPLATES)}",
-                          param="kind")
+        raise ConfigError(f"no template for {kind!r}: one of {', '.join(TEMPLATES)}", param="kind")
     return (resources.files("magsus") / "data" / "templates" / f"{kind}.toml").read_text(
-        encoding="utf-8")
+        encoding="utf-8"
+    )
 
 
 if __name__ == "__main__":  # pragma: no cover

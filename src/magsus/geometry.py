@@ -90,20 +90,22 @@ class Coil(Serializable):
         ro = _positive(self.outer_radius, "outer_radius")
         if ri >= ro:
             raise ConfigError(
-                f"inner_radius ({ri:g} m) must be smaller than outer_radius ({ro:g} m)")
+                f"inner_radius ({ri:g} m) must be smaller than outer_radius ({ro:g} m)"
+            )
         h = _positive(self.height, "height")
         pos = _vec3(self.position, "position")
         ax = np.asarray(_vec3(self.axis, "axis"))
         big = float(np.max(np.abs(ax)))
         if big == 0.0:
             raise ConfigError("axis must be a nonzero vector (got (0, 0, 0))")
-        ax = ax / big                       # scale first: 1e200 or 1e-320 components are fine
+        ax = ax / big  # scale first: 1e200 or 1e-320 components are fine
         ax = ax / float(np.linalg.norm(ax))
         try:
             at = float(self.ampere_turns_max)
         except (TypeError, ValueError):
             raise ConfigError(
-                f"ampere_turns_max must be a number (got {self.ampere_turns_max!r})") from None
+                f"ampere_turns_max must be a number (got {self.ampere_turns_max!r})"
+            ) from None
         if not math.isfinite(at):
             raise ConfigError(f"ampere_turns_max must be finite (got {at!r})")
         object.__setattr__(self, "inner_radius", ri)
@@ -114,9 +116,15 @@ class Coil(Serializable):
         object.__setattr__(self, "ampere_turns_max", at)
 
     @classmethod
-    def from_current_density(cls, inner_radius: float, outer_radius: float, height: float,
-                             current_density: float, position=(0.0, 0.0, 0.0),
-                             axis=(0.0, 0.0, 1.0)) -> Coil:
+    def from_current_density(
+        cls,
+        inner_radius: float,
+        outer_radius: float,
+        height: float,
+        current_density: float,
+        position=(0.0, 0.0, 0.0),
+        axis=(0.0, 0.0, 1.0),
+    ) -> Coil:
         """Coil whose maximum ampere-turns follow from a winding current density.
 
         ``ampere_turns_max = J * (outer_radius - inner_radius) * height`` with J in A/m^2
@@ -129,7 +137,8 @@ class Coil(Serializable):
             j = float(current_density)
         except (TypeError, ValueError):
             raise ConfigError(
-                f"current_density must be a number (got {current_density!r})") from None
+                f"current_density must be a number (got {current_density!r})"
+            ) from None
         if not math.isfinite(j):
             raise ConfigError(f"current_density must be finite (got {current_density!r})")
         return cls(ri, ro, h, position, axis, j * max(ro - ri, 0.0) * h)
@@ -184,9 +193,15 @@ def as_coil_tuple(coils: Coil | CoilArray | Iterable[Coil]) -> tuple[Coil, ...]:
     return CoilArray(tuple(coils)).coils
 
 
-def planar_array(n: int, outer_radius: float, inner_radius: float, height: float,
-                 location_radius: float, current_density_max: float,
-                 top_face_z: float) -> CoilArray:
+def planar_array(
+    n: int,
+    outer_radius: float,
+    inner_radius: float,
+    height: float,
+    location_radius: float,
+    current_density_max: float,
+    top_face_z: float,
+) -> CoilArray:
     """The planar array of N identical coils of NASA TP-3229 (Groom & Britcher 1992).
 
     Coil k = 1..n is centred at ``(R cos phi_k, R sin phi_k, top_face_z - height/2)`` with
@@ -217,7 +232,14 @@ def planar_array(n: int, outer_radius: float, inner_radius: float, height: float
     coils = []
     for k in range(int(n)):
         phi = 2.0 * math.pi * k / int(n)
-        coils.append(Coil.from_current_density(
-            inner_radius, outer_radius, h, current_density_max,
-            position=(rloc * math.cos(phi), rloc * math.sin(phi), zc), axis=(0.0, 0.0, -1.0)))
+        coils.append(
+            Coil.from_current_density(
+                inner_radius,
+                outer_radius,
+                h,
+                current_density_max,
+                position=(rloc * math.cos(phi), rloc * math.sin(phi), zc),
+                axis=(0.0, 0.0, -1.0),
+            )
+        )
     return CoilArray(tuple(coils))

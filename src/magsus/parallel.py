@@ -81,9 +81,14 @@ def new_pool(workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=workers, initializer=_worker_init)
 
 
-def map_tasks(fn: Callable[[T], R], items: Iterable[T], *, workers: int | None = None,
-              executor: Executor | None = None,
-              progress: Callable[[int, int], None] | None = None) -> list[R]:
+def map_tasks(
+    fn: Callable[[T], R],
+    items: Iterable[T],
+    *,
+    workers: int | None = None,
+    executor: Executor | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> list[R]:
     """Apply ``fn`` to every item, in parallel where asked, keeping input order.
 
     Parameters
@@ -100,8 +105,9 @@ def map_tasks(fn: Callable[[T], R], items: Iterable[T], *, workers: int | None =
     progress : callable, optional
         ``progress(done, total)`` after each finished piece.
     """
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, Integral)
-                                or workers < 1):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, Integral) or workers < 1
+    ):
         from magsus.errors import ConfigError
 
         raise ConfigError(f"workers must be a positive integer, got {workers!r}")

@@ -23,6 +23,15 @@ from magsus.actuators.quadratic import (
     symmetrize,
 )
 
-__all__ = ["QuadraticActuator", "ReluctanceActuator", "asymmetric_six_pole",
-           "failed_coil_matrix", "gram_schmidt_rows", "radial_bearing",
-           "series_matrix", "symmetric_radial_bearing", "symmetrize", "three_dof_actuator"]
+__all__ = [
+    "QuadraticActuator",
+    "ReluctanceActuator",
+    "asymmetric_six_pole",
+    "failed_coil_matrix",
+    "gram_schmidt_rows",
+    "radial_bearing",
+    "series_matrix",
+    "symmetric_radial_bearing",
+    "symmetrize",
+    "three_dof_actuator",
+]

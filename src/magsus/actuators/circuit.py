@@ -73,20 +73,25 @@ class ReluctanceActuator(Serializable):
         if G.ndim == 1:
             G = G[:, None]
         if t.size != n or g.size != n or G.shape[0] != n:
-            raise ConfigError("area, turns, gap and gap_gradient must all have one entry "
-                              f"per pole (got {a.size}, {t.size}, {g.size}, {G.shape[0]})")
+            raise ConfigError(
+                "area, turns, gap and gap_gradient must all have one entry "
+                f"per pole (got {a.size}, {t.size}, {g.size}, {G.shape[0]})"
+            )
         k = G.shape[1]
         for arr, what in ((a, "pole-face area"), (g, "nominal gap")):
             bad = np.flatnonzero(~(arr > 0) | ~np.isfinite(arr))
             if bad.size:
-                raise ConfigError(f"{what} of pole {bad[0] + 1} must be positive and finite "
-                                  f"(got {arr[bad[0]]!r})")
+                raise ConfigError(
+                    f"{what} of pole {bad[0] + 1} must be positive and finite (got {arr[bad[0]]!r})"
+                )
         if not np.all(np.isfinite(t)) or not np.all(np.isfinite(G)):
             raise ConfigError("turns and gap_gradient must be finite")
         if n < k + 1:
-            raise ConfigError(f"{n} poles cannot produce all forces in {k} directions: a "
-                              f"Maxwell-force actuator needs at least k + 1 = {k + 1} poles "
-                              "(Meeker 1996, Corollary 5.1)")
+            raise ConfigError(
+                f"{n} poles cannot produce all forces in {k} directions: a "
+                f"Maxwell-force actuator needs at least k + 1 = {k + 1} poles "
+                "(Meeker 1996, Corollary 5.1)"
+            )
         if not self.mu0 > 0:
             raise ConfigError("mu0 must be positive")
         dirs = tuple(self.directions) or tuple(f"x{q + 1}" for q in range(k))
@@ -182,18 +187,18 @@ class ReluctanceActuator(Serializable):
         R = self.reluctance_matrix(x)
         V = self.V(x)
         U = self.upsilon()
-        dRdx = self.reluctance_derivatives()                      # (k, n, n)
+        dRdx = self.reluctance_derivatives()  # (k, n, n)
         AV = self.area[:, None] * V
         # dV/dx_q = -A^-1 R^-1 dR_q (A V)
-        rhs = np.einsum("qab,bc->qac", dRdx, AV)                  # (k, n, n)
+        rhs = np.einsum("qab,bc->qac", dRdx, AV)  # (k, n, n)
         sol = np.linalg.solve(R[None], rhs)
         dV = -sol / self.area[None, :, None]
-        T = np.einsum("qba,jb,bc->qjac", dV, U, V)       # dV_q' Upsilon_j V, per (q, j)
+        T = np.einsum("qba,jb,bc->qjac", dV, U, V)  # dV_q' Upsilon_j V, per (q, j)
         return -(T + np.swapaxes(T, 2, 3))
 
     def reluctance_derivatives(self) -> np.ndarray:
         """dR/dx_q of the loop matrix of eq. 3.4 (constant for a linear gap map), 1/(H m)."""
-        dr = self.gap_gradient / (self.mu0 * self.area[:, None])   # (n, k)
+        dr = self.gap_gradient / (self.mu0 * self.area[:, None])  # (n, k)
         out = np.stack([_loop_matrix(dr[:, q]) for q in range(self.k)])
         out[:, -1, :] = 0.0
         return out
@@ -203,12 +208,12 @@ class ReluctanceActuator(Serializable):
         x = np.asarray(x, dtype=float)
         return self.M() + np.einsum("q,qjab->jab", x, self.dM())
 
-    def actuator(self, x: np.ndarray | None = None, unit: str | None = None
-                 ) -> QuadraticActuator:
+    def actuator(self, x: np.ndarray | None = None, unit: str | None = None) -> QuadraticActuator:
         """The :class:`QuadraticActuator` of this circuit at rotor position x."""
         u = unit or ("1 (non-dimensional)" if self.mu0 == 1.0 else "N/A^2")
-        return QuadraticActuator(self.M(x), self.directions,
-                                 tuple(f"coil {j + 1}" for j in range(self.n)), u)
+        return QuadraticActuator(
+            self.M(x), self.directions, tuple(f"coil {j + 1}" for j in range(self.n)), u
+        )
 
 
 def _loop_matrix(d: np.ndarray) -> np.ndarray:
@@ -223,9 +228,14 @@ def _loop_matrix(d: np.ndarray) -> np.ndarray:
     return A
 
 
-def radial_bearing(angles_deg: Sequence[float], area: Sequence[float] | float,
-                   turns: Sequence[float] | float, gap: Sequence[float] | float,
-                   mu0: float = MU0, name: str = "") -> ReluctanceActuator:
+def radial_bearing(
+    angles_deg: Sequence[float],
+    area: Sequence[float] | float,
+    turns: Sequence[float] | float,
+    gap: Sequence[float] | float,
+    mu0: float = MU0,
+    name: str = "",
+) -> ReluctanceActuator:
     """Radial bearing with poles at angles Theta_j (deg from X): g_j = g_o - x cos - y sin.
 
     Meeker (1996) eqs. 3.16-3.17. Scalars for area (m^2), turns and gap (m) apply to all poles.
@@ -238,14 +248,27 @@ def radial_bearing(angles_deg: Sequence[float], area: Sequence[float] | float,
         return np.full(n, float(v)) if v.ndim == 0 else v
 
     G = np.column_stack([-np.cos(th), -np.sin(th)])
-    return ReluctanceActuator(full(area), full(turns), full(gap), G, ("x", "y"), mu0, name,
-                              tuple(float(a) for a in np.asarray(angles_deg, dtype=float)))
+    return ReluctanceActuator(
+        full(area),
+        full(turns),
+        full(gap),
+        G,
+        ("x", "y"),
+        mu0,
+        name,
+        tuple(float(a) for a in np.asarray(angles_deg, dtype=float)),
+    )
 
 
-def symmetric_radial_bearing(n: int, first_angle_deg: float | None = None,
-                             nondimensional: bool = True, area: float = 1.0,
-                             turns: float = 1.0, gap: float = 1.0,
-                             mu0: float = MU0) -> ReluctanceActuator:
+def symmetric_radial_bearing(
+    n: int,
+    first_angle_deg: float | None = None,
+    nondimensional: bool = True,
+    area: float = 1.0,
+    turns: float = 1.0,
+    gap: float = 1.0,
+    mu0: float = MU0,
+) -> ReluctanceActuator:
     """Symmetric n-pole radial bearing, pole j at first + 360 (j-1)/n degrees.
 
     With ``nondimensional`` (default) a = g_o = N = mu0 = 1 (Appendix A, eqs. A.1-A.4):
@@ -255,8 +278,10 @@ def symmetric_radial_bearing(n: int, first_angle_deg: float | None = None,
     reproduce the printed M matrices).
     """
     if n < 3:
-        raise ConfigError(f"{n} poles cannot produce all forces in 2 directions: a radial "
-                          "bearing needs at least k + 1 = 3 poles (Meeker 1996, Corollary 5.1)")
+        raise ConfigError(
+            f"{n} poles cannot produce all forces in 2 directions: a radial "
+            "bearing needs at least k + 1 = 3 poles (Meeker 1996, Corollary 5.1)"
+        )
     first = 180.0 / n if first_angle_deg is None else first_angle_deg
     ang = first + 360.0 * np.arange(n) / n
     if nondimensional:
@@ -269,30 +294,45 @@ def nondimensional_radial_bearing(angles_deg: Sequence[float]) -> ReluctanceActu
     return radial_bearing(angles_deg, 1.0, 1.0, 1.0, mu0=1.0, name="non-dimensional")
 
 
-def asymmetric_six_pole(area: float = 1e-4, gap: float = 1e-3, turns: float = 200.0,
-                        mu0: float = MU0) -> ReluctanceActuator:
+def asymmetric_six_pole(
+    area: float = 1e-4, gap: float = 1e-3, turns: float = 200.0, mu0: float = MU0
+) -> ReluctanceActuator:
     """The asymmetric 6-pole bearing of Table 3.1 (Meeker 1996 section 3.1), SI units.
 
     a = 1 cm^2, g_o = 1 mm, N = 200 by default.
     """
     ang = [0.0, 70.0, 125.0, 160.0, 240.0, 310.0]
-    return radial_bearing(ang, area * np.array([1, 2, 2, 1, 1, 2.0]),
-                          turns * np.array([1, 2, 3, 2, 1, 2.0]), gap, mu0=mu0,
-                          name="asymmetric 6-pole (Table 3.1)")
+    return radial_bearing(
+        ang,
+        area * np.array([1, 2, 2, 1, 1, 2.0]),
+        turns * np.array([1, 2, 3, 2, 1, 2.0]),
+        gap,
+        mu0=mu0,
+        name="asymmetric 6-pole (Table 3.1)",
+    )
 
 
-def three_dof_actuator(area: float = 1.0, gap: float = 1.0, turns: float = 1.0,
-                       d: float = 1.0, mu0: float = 1.0) -> ReluctanceActuator:
+def three_dof_actuator(
+    area: float = 1.0, gap: float = 1.0, turns: float = 1.0, d: float = 1.0, mu0: float = 1.0
+) -> ReluctanceActuator:
     """The 3-dof (x, y, beta) actuator of eq. 3.27 (Meeker 1996 section 3.2).
 
     Gaps: g1 = g_o - x, g2 = g_o - y - d beta, g3 = g_o - y + d beta, g4 = g_o + x,
     g5 = g_o + y - d beta, g6 = g_o + y + d beta. Defaults are non-dimensional (unit a, g_o,
     N, d, mu0); pass SI values for a dimensional device.
     """
-    G = np.array([[-1, 0, 0], [0, -1, -d], [0, -1, d], [1, 0, 0], [0, 1, -d], [0, 1, d]],
-                 dtype=float)
-    return ReluctanceActuator(np.full(6, area), np.full(6, turns), np.full(6, gap), G,
-                              ("x", "y", "beta"), mu0, "3-dof actuator (eq. 3.27)")
+    G = np.array(
+        [[-1, 0, 0], [0, -1, -d], [0, -1, d], [1, 0, 0], [0, 1, -d], [0, 1, d]], dtype=float
+    )
+    return ReluctanceActuator(
+        np.full(6, area),
+        np.full(6, turns),
+        np.full(6, gap),
+        G,
+        ("x", "y", "beta"),
+        mu0,
+        "3-dof actuator (eq. 3.27)",
+    )
 
 
 FORCE_SCALE_RANGE = (1e-15, 1e15)
@@ -310,8 +350,14 @@ def pole_force_scale(act: ReluctanceActuator) -> np.ndarray:
     """
     G = np.max(np.abs(act.gap_gradient), axis=1)
     with np.errstate(divide="ignore"):
-        return (np.log10(act.area) + np.log10(G) + np.log10(act.mu0) + 2 * np.log10(act.turns)
-                - 2 * np.log10(act.gap) - np.log10(2.0))
+        return (
+            np.log10(act.area)
+            + np.log10(G)
+            + np.log10(act.mu0)
+            + 2 * np.log10(act.turns)
+            - 2 * np.log10(act.gap)
+            - np.log10(2.0)
+        )
 
 
 def force_scale_problem(act: ReluctanceActuator, M: np.ndarray | None = None) -> str | None:
@@ -325,26 +371,34 @@ def force_scale_problem(act: ReluctanceActuator, M: np.ndarray | None = None) ->
       poles of one series loop whose gaps change by opposite amounts).
     """
     if not np.any(act.gap_gradient):
-        return ("every pole's gap_gradient is zero: no gap depends on the rotor position, so "
-                "no current produces a force (M_j = 0, eqs. 3.14, 3.17)")
+        return (
+            "every pole's gap_gradient is zero: no gap depends on the rotor position, so "
+            "no current produces a force (M_j = 0, eqs. 3.14, 3.17)"
+        )
     ls = pole_force_scale(act)
     j = int(np.argmax(ls))
     lo, hi = FORCE_SCALE_RANGE
     si = act.mu0 != 1.0
     unit = "N/A^2" if si else "in the units of App. A"
-    what = (f"pole {j + 1}: area {act.area[j]:g}, turns {act.turns[j]:g}, gap "
-            f"{act.gap[j]:g}, |gap_gradient| {np.max(np.abs(act.gap_gradient[j])):g}")
+    what = (
+        f"pole {j + 1}: area {act.area[j]:g}, turns {act.turns[j]:g}, gap "
+        f"{act.gap[j]:g}, |gap_gradient| {np.max(np.abs(act.gap_gradient[j])):g}"
+    )
     if not np.log10(lo) <= ls[j] <= np.log10(hi):
         flow = "underflow" if ls[j] < np.log10(lo) else "overflow"
-        return (f"the force matrices M_j (eq. 3.14) would be of order 1e{ls[j]:+.0f} {unit} "
-                f"(a mu0 N^2 |dg/dx| / (2 g^2) of the strongest pole, {what}): outside any "
-                f"physical range ({lo:g} to {hi:g}); the computation would {flow}"
-                + (" (SI units: m^2, turns, m)" if si else ""))
+        return (
+            f"the force matrices M_j (eq. 3.14) would be of order 1e{ls[j]:+.0f} {unit} "
+            f"(a mu0 N^2 |dg/dx| / (2 g^2) of the strongest pole, {what}): outside any "
+            f"physical range ({lo:g} to {hi:g}); the computation would {flow}"
+            + (" (SI units: m^2, turns, m)" if si else "")
+        )
     if M is None:
         with np.errstate(all="ignore"):
             M = act.M()
     if not np.max(np.abs(M)) > 1e-10 * 10.0 ** ls[j]:
-        return ("the force matrices M_j (eq. 3.14) are all zero: no current produces a force "
-                "(the gap_gradient rows cancel: e.g. the poles of one series flux loop whose "
-                "gaps change by opposite amounts)")
+        return (
+            "the force matrices M_j (eq. 3.14) are all zero: no current produces a force "
+            "(the gap_gradient rows cancel: e.g. the poles of one series flux loop whose "
+            "gaps change by opposite amounts)"
+        )
     return None

@@ -44,6 +44,7 @@ from magsus.results import Serializable
 # inverse)
 # --------------------------------------------------------------------------------------
 
+
 def seed_field(B: np.ndarray, i: np.ndarray) -> np.ndarray:
     """Flux density at the seed, ``b = B i`` (Meeker 1996 eq. 4.5), T.
 
@@ -58,8 +59,7 @@ def seed_field(B: np.ndarray, i: np.ndarray) -> np.ndarray:
     -------
     array (..., 3), T
     """
-    return np.einsum("...kc,...c->...k", np.asarray(B, dtype=float),
-                     np.asarray(i, dtype=float))
+    return np.einsum("...kc,...c->...k", np.asarray(B, dtype=float), np.asarray(i, dtype=float))
 
 
 def force_rows(D: np.ndarray, m: np.ndarray) -> np.ndarray:
@@ -77,8 +77,7 @@ def force_rows(D: np.ndarray, m: np.ndarray) -> np.ndarray:
     array (..., 3, n)
         ``F[..., j, c]``, N/A: ``f = F i`` is the force on the dipole (eq. 4.9).
     """
-    return np.einsum("...k,...jkc->...jc", np.asarray(m, dtype=float),
-                     np.asarray(D, dtype=float))
+    return np.einsum("...k,...jkc->...jc", np.asarray(m, dtype=float), np.asarray(D, dtype=float))
 
 
 def force_on(D: np.ndarray, m: np.ndarray, i: np.ndarray) -> np.ndarray:
@@ -116,8 +115,7 @@ def dipole_M(B: np.ndarray, D: np.ndarray) -> np.ndarray:
     With these the force on an aligned seed in the transformed currents iota of eq. 4.13 is
     the quadratic form ``f_j = iota' M_j iota`` (eq. 4.16).
     """
-    BtD = np.einsum("...kc,...jkd->...jcd", np.asarray(B, dtype=float),
-                    np.asarray(D, dtype=float))
+    BtD = np.einsum("...kc,...jkd->...jcd", np.asarray(B, dtype=float), np.asarray(D, dtype=float))
     return symmetrize(BtD)
 
 
@@ -189,23 +187,25 @@ class DipoleActuator(Serializable):
 
     # ----------------------------------------------------------- constructors
     @classmethod
-    def from_tensors(cls, B: np.ndarray, grad: np.ndarray, moment: float = 1.0,
-                     hess: np.ndarray | None = None) -> DipoleActuator:
+    def from_tensors(
+        cls, B: np.ndarray, grad: np.ndarray, moment: float = 1.0, hess: np.ndarray | None = None
+    ) -> DipoleActuator:
         """From per-coil tensors at one point: ``B`` (n, 3), ``grad`` (n, 3, 3) with
         ``grad[c, i, j] = dB_i/dx_j`` and optionally ``hess`` (n, 3, 3, 3)."""
         B = np.asarray(B, dtype=float)
         grad = np.asarray(grad, dtype=float)
-        Bm = B.T                                        # (3, n)
-        D = np.transpose(grad, (2, 1, 0))               # D[j, i, c] = dB_i/dx_j of coil c
+        Bm = B.T  # (3, n)
+        D = np.transpose(grad, (2, 1, 0))  # D[j, i, c] = dB_i/dx_j of coil c
         dD = None
         if hess is not None:
-            h = np.asarray(hess, dtype=float)           # h[c, i, j, q]
-            dD = np.transpose(h, (2, 3, 1, 0))          # dD[j, q, i, c]
+            h = np.asarray(hess, dtype=float)  # h[c, i, j, q]
+            dD = np.transpose(h, (2, 3, 1, 0))  # dD[j, q, i, c]
         return cls(Bm, D, moment, dD)
 
     @classmethod
-    def from_field_engine(cls, coils: Any, point: Iterable[float], moment: float,
-                          turns: Iterable[float] | None = None) -> DipoleActuator:
+    def from_field_engine(
+        cls, coils: Any, point: Iterable[float], moment: float, turns: Iterable[float] | None = None
+    ) -> DipoleActuator:
         """Adaptor from :func:`magsus.fields.field_tensors` (fields per ampere-turn).
 
         Parameters
@@ -223,8 +223,7 @@ class DipoleActuator(Serializable):
         B, grad, hess = ft.B[:, 0], ft.grad[:, 0], ft.hess[:, 0]
         if turns is not None:
             t = np.asarray(list(turns), dtype=float)
-            B, grad, hess = B * t[:, None], grad * t[:, None, None], hess * t[:, None, None,
-                                                                                None]
+            B, grad, hess = B * t[:, None], grad * t[:, None, None], hess * t[:, None, None, None]
         return cls.from_tensors(B, grad, moment, hess)
 
     # --------------------------------------------------------------- physics
@@ -255,8 +254,9 @@ class DipoleActuator(Serializable):
 
     def quadratic(self) -> QuadraticActuator:
         """f_j = iota' M_j iota in the transformed currents iota (eq. 4.16)."""
-        return QuadraticActuator(self.M, ("fx", "fy", "fz"),
-                                 tuple(f"coil {c + 1}" for c in range(self.n)), "T^2/m")
+        return QuadraticActuator(
+            self.M, ("fx", "fy", "fz"), tuple(f"coil {c + 1}" for c in range(self.n)), "T^2/m"
+        )
 
     def physical_current(self, iota: np.ndarray) -> np.ndarray:
         """i = iota |B iota| / gamma: coil currents from the quadratic variables (eq. 4.13)."""

@@ -79,8 +79,9 @@ class BiasMagnitude(Serializable):
     sigma_max_L: float
 
 
-def minimum_bias_magnitude(M: np.ndarray, i_o: np.ndarray, L: np.ndarray, v_o: float,
-                           dfdt_max: float) -> BiasMagnitude:
+def minimum_bias_magnitude(
+    M: np.ndarray, i_o: np.ndarray, L: np.ndarray, v_o: float, dfdt_max: float
+) -> BiasMagnitude:
     """Smallest bias scale c so that the worst-direction slew at f = 0 obeys eq. B.4 (eq. 9.11).
 
     At i = c u (u = i_o/|i_o|), df/dt = 2 c H[u] di/dt; the min-norm di/dt has
@@ -109,8 +110,10 @@ def minimum_bias_magnitude(M: np.ndarray, i_o: np.ndarray, L: np.ndarray, v_o: f
     H = np.einsum("a,jab->jb", u, M)
     sH = float(np.linalg.svd(H, compute_uv=False)[-1])
     if sH <= 1e-12 * max(float(np.max(np.abs(M))), 1e-300):
-        raise InfeasibleError("H[i_o] is rank deficient: this bias direction cannot move the "
-                              "force away from zero with a finite slew rate (Theorem 5.2)")
+        raise InfeasibleError(
+            "H[i_o] is rank deficient: this bias direction cannot move the "
+            "force away from zero with a finite slew rate (Theorem 5.2)"
+        )
     sL = float(np.linalg.svd(np.asarray(L, dtype=float), compute_uv=False)[0])
     if not v_o > 0:
         raise ConfigError(f"amplifier voltage v_o must be positive (got {v_o})")

@@ -71,8 +71,10 @@ class QuadraticActuator(Serializable):
         scale = max(float(np.max(np.abs(M))), 1e-300)
         asym = float(np.max(np.abs(M - np.swapaxes(M, 1, 2))))
         if asym > 1e-9 * scale:
-            raise ConfigError(f"M_j must be symmetric (max |M - M'| = {asym:.3g}); use "
-                              "symmetrize() if only the quadratic form matters")
+            raise ConfigError(
+                f"M_j must be symmetric (max |M - M'| = {asym:.3g}); use "
+                "symmetrize() if only the quadratic form matters"
+            )
         object.__setattr__(self, "M", _readonly(symmetrize(M)))
         k, n = M.shape[0], M.shape[1]
         dirs = tuple(self.directions) or tuple(f"f{j + 1}" for j in range(k))
@@ -118,8 +120,9 @@ class QuadraticActuator(Serializable):
     def _check_currents(self, i: np.ndarray) -> np.ndarray:
         i = np.asarray(i, dtype=float)
         if i.shape[-1:] != (self.n,):
-            raise ConfigError(f"current vectors must have last dimension n = {self.n}; "
-                              f"got shape {i.shape}")
+            raise ConfigError(
+                f"current vectors must have last dimension n = {self.n}; got shape {i.shape}"
+            )
         return i
 
     # ------------------------------------------------------------- reductions
@@ -138,8 +141,9 @@ class QuadraticActuator(Serializable):
         if K.ndim != 2 or K.shape[0] != self.n or K.shape[1] < 1:
             raise ConfigError(f"K must have shape (n = {self.n}, m >= 1); got {K.shape}")
         Mr = np.einsum("am,jab,bp->jmp", K, self.M, K)
-        return QuadraticActuator(Mr, self.directions,
-                                 tuple(currents) if currents else (), self.unit)
+        return QuadraticActuator(
+            Mr, self.directions, tuple(currents) if currents else (), self.unit
+        )
 
     def without_coils(self, failed: Sequence[int]) -> tuple[QuadraticActuator, np.ndarray]:
         """Reduce by failed (zero-current) coils, 0-based indices (eq. 3.18).
@@ -155,8 +159,9 @@ class QuadraticActuator(Serializable):
         stacked = self.M.reshape(self.k * self.n, self.n)
         return null_space(stacked, rtol)
 
-    def without_common_null_space(self, rtol: float = 1e-10) -> tuple[QuadraticActuator,
-                                                                       np.ndarray]:
+    def without_common_null_space(
+        self, rtol: float = 1e-10
+    ) -> tuple[QuadraticActuator, np.ndarray]:
         """Reduce by an orthonormal K spanning the complement of the common null space.
 
         For a reluctance actuator with a coil on every pole this removes the one current
@@ -167,8 +172,7 @@ class QuadraticActuator(Serializable):
         K = row_space(stacked, rtol)
         return self.reduce(K), K
 
-    def in_frame(self, T: np.ndarray, directions: Sequence[str] | None = None
-                 ) -> QuadraticActuator:
+    def in_frame(self, T: np.ndarray, directions: Sequence[str] | None = None) -> QuadraticActuator:
         """Forces in frame B, f_B = T f_A (eq. 6.13): M_B,j = sum_l T[j, l] M_A,l.
 
         Parameters
@@ -181,9 +185,12 @@ class QuadraticActuator(Serializable):
             raise ConfigError(f"T must be {self.k} x {self.k}; got {T.shape}")
         if not np.allclose(T @ T.T, np.eye(self.k), atol=1e-9):
             raise ConfigError("the frame change T must be orthonormal (eq. 6.13)")
-        return QuadraticActuator(np.einsum("jl,lab->jab", T, self.M),
-                                 tuple(directions) if directions else (), self.currents,
-                                 self.unit)
+        return QuadraticActuator(
+            np.einsum("jl,lab->jab", T, self.M),
+            tuple(directions) if directions else (),
+            self.currents,
+            self.unit,
+        )
 
 
 # ------------------------------------------------------------------- helpers
@@ -232,8 +239,9 @@ def failed_coil_matrix(n: int, failed: Sequence[int]) -> np.ndarray:
     failed = sorted(set(int(f) for f in failed))
     bad = [f for f in failed if f < 0 or f >= n]
     if bad:
-        raise ConfigError(f"failed coil numbers out of range 1..{n}: "
-                          f"{', '.join(str(b + 1) for b in bad)}")
+        raise ConfigError(
+            f"failed coil numbers out of range 1..{n}: {', '.join(str(b + 1) for b in bad)}"
+        )
     keep = [j for j in range(n) if j not in failed]
     if not keep:
         raise ConfigError("every coil has failed: no current is left")

@@ -34,8 +34,11 @@ __all__ = ["StatorFluxMap", "section_flux_matrix", "stator_flux_map"]
 
 
 def _widths(value: float | Sequence[float], n: int, name: str) -> np.ndarray:
-    w = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy() \
-        if np.ndim(value) == 0 else np.asarray(value, dtype=float)
+    w = (
+        np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+        if np.ndim(value) == 0
+        else np.asarray(value, dtype=float)
+    )
     if w.shape != (n,):
         raise ConfigError(f"{name} must be a number or {n} numbers; got shape {w.shape}")
     if not np.all(np.isfinite(w)) or np.any(w <= 0):
@@ -43,10 +46,14 @@ def _widths(value: float | Sequence[float], n: int, name: str) -> np.ndarray:
     return w
 
 
-def section_flux_matrix(n: int, section_width: float | Sequence[float] = 0.5,
-                        pole_width: float | Sequence[float] = 1.0, *,
-                        method: str = "pinv",
-                        section_length: float | Sequence[float] = 1.0) -> np.ndarray:
+def section_flux_matrix(
+    n: int,
+    section_width: float | Sequence[float] = 0.5,
+    pole_width: float | Sequence[float] = 1.0,
+    *,
+    method: str = "pinv",
+    section_length: float | Sequence[float] = 1.0,
+) -> np.ndarray:
     """Map from pole flux densities to ring-section flux densities, b_b = V_b^+ V_p b_p.
 
     Meeker (1996) eqs. 8.11-8.14. Rows are the n ring sections (back iron, or journal with
@@ -78,15 +85,15 @@ def section_flux_matrix(n: int, section_width: float | Sequence[float] = 0.5,
     ap = _widths(pole_width, n, "pole_width")
     Vb = np.zeros((n - 1, n))
     Vp = np.zeros((n - 1, n))
-    for j in range(n - 1):            # node at pole j: section j in, pole j down, j+1 out
+    for j in range(n - 1):  # node at pole j: section j in, pole j down, j+1 out
         Vb[j, j] = ab[j]
         Vb[j, j + 1] = -ab[j + 1]
         Vp[j, j] = ap[j]
     if method == "pinv":
-        return np.linalg.pinv(Vb) @ Vp                          # eq. 8.14
+        return np.linalg.pinv(Vb) @ Vp  # eq. 8.14
     if method == "ampere":
         lengths = _widths(section_length, n, "section_length")
-        A = np.vstack([Vb, lengths])                            # eqs. 8.11 + 8.12
+        A = np.vstack([Vb, lengths])  # eqs. 8.11 + 8.12
         rhs = np.vstack([Vp, np.zeros((1, n))])
         return np.linalg.solve(A, rhs)
     raise ConfigError(f"method must be 'pinv' or 'ampere'; got {method!r}")
@@ -120,8 +127,9 @@ class StatorFluxMap(Serializable):
         """Flux densities b_s = V_s i (eq. 8.15) for currents of shape (..., n_currents)."""
         i = np.asarray(i, dtype=float)
         if i.shape[-1:] != (self.Vs.shape[1],):
-            raise ConfigError(f"current vectors must have last dimension "
-                              f"{self.Vs.shape[1]}; got shape {i.shape}")
+            raise ConfigError(
+                f"current vectors must have last dimension {self.Vs.shape[1]}; got shape {i.shape}"
+            )
         return np.einsum("sa,...a->...s", self.Vs, i)
 
     def peak(self, i: np.ndarray) -> np.ndarray:
@@ -141,17 +149,23 @@ class StatorFluxMap(Serializable):
         for r in self.Vs:
             if np.max(np.abs(r)) <= rtol * scale:
                 continue
-            if any(np.max(np.abs(r - k)) <= rtol * scale or np.max(np.abs(r + k)) <= rtol * scale
-                   for k in keep):
+            if any(
+                np.max(np.abs(r - k)) <= rtol * scale or np.max(np.abs(r + k)) <= rtol * scale
+                for k in keep
+            ):
                 continue
             keep.append(r)
         return np.array(keep)
 
 
-def stator_flux_map(V: np.ndarray, back_iron_width: float | Sequence[float] = 0.5,
-                    journal_width: float | Sequence[float] | None = 0.5, *,
-                    pole_width: float | Sequence[float] = 1.0,
-                    method: str = "pinv") -> StatorFluxMap:
+def stator_flux_map(
+    V: np.ndarray,
+    back_iron_width: float | Sequence[float] = 0.5,
+    journal_width: float | Sequence[float] | None = 0.5,
+    *,
+    pole_width: float | Sequence[float] = 1.0,
+    method: str = "pinv",
+) -> StatorFluxMap:
     """Build V_s of eq. 8.16 from the gap-flux map V of a radial bearing.
 
     Meeker (1996) eqs. 8.10-8.16: pole flux = gap flux (equal areas, eq. 8.10), back iron
@@ -173,8 +187,9 @@ def stator_flux_map(V: np.ndarray, back_iron_width: float | Sequence[float] = 0.
     """
     V = np.asarray(V, dtype=float)
     if V.ndim != 2 or V.shape[0] < 2 or not np.all(np.isfinite(V)):
-        raise ConfigError(f"V must be a finite (n_poles >= 2, n_currents) matrix; "
-                          f"got shape {V.shape}")
+        raise ConfigError(
+            f"V must be a finite (n_poles >= 2, n_currents) matrix; got shape {V.shape}"
+        )
     n = V.shape[0]
     blocks = [np.eye(n)]
     labels = [f"pole {j + 1}" for j in range(n)]
@@ -190,5 +205,6 @@ def stator_flux_map(V: np.ndarray, back_iron_width: float | Sequence[float] = 0.
     def _t(w):
         return float(w) if np.ndim(w) == 0 else tuple(float(x) for x in w)
 
-    return StatorFluxMap(Vs, tuple(labels), _t(back_iron_width),
-                         None if journal_width is None else _t(journal_width))
+    return StatorFluxMap(
+        Vs, tuple(labels), _t(back_iron_width), None if journal_width is None else _t(journal_width)
+    )

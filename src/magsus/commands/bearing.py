@@ -79,18 +79,26 @@ def discover_modes() -> list[tuple[AddArgs, Handler]]:
 def register(sub: argparse._SubParsersAction) -> None:
     discover_modes()
     p = sub.add_parser(
-        "bearing", help="reluctance bearings (Meeker 1996): force matrices, realizability, "
+        "bearing",
+        help="reluctance bearings (Meeker 1996): force matrices, realizability, "
         "bias linearization; --faults: fault-tolerant W; --direct-optimal: power-optimal law",
         description="Magnetic-circuit force matrices M_j, realizability verdicts "
         "(Prop 5.3, Theorems 5.1, 5.2, 6.1) and a bias-linearization W of a radial bearing "
-        "or multi-dof reluctance actuator.")
+        "or multi-dof reluctance actuator.",
+    )
     add_system_arguments(p)
     add_output_arguments(p)
     for add_args, _ in MODES:
         add_args(p)
     track_given(p, {d for opts in MODE_OPTIONS.values() for d in opts} | {"failed"})
-    p.set_defaults(func=run, _flags=FLAGS, _given_options=(), _mode_defaults={
-        dest: p.get_default(dest) for opts in MODE_OPTIONS.values() for dest in opts})
+    p.set_defaults(
+        func=run,
+        _flags=FLAGS,
+        _given_options=(),
+        _mode_defaults={
+            dest: p.get_default(dest) for opts in MODE_OPTIONS.values() for dest in opts
+        },
+    )
 
 
 _TRACKED: dict[type, type] = {}
@@ -100,9 +108,10 @@ def _tracked_class(base: type) -> type:
     """A subclass of the argparse action class ``base`` that records its dest in
     ``namespace._given_options`` when the option appears on the command line."""
     if base not in _TRACKED:
+
         def __call__(self, parser, namespace, values, option_string=None):
             given = tuple(getattr(namespace, "_given_options", ()) or ())
-            setattr(namespace, "_given_options", given + (self.dest,))
+            namespace._given_options = given + (self.dest,)
             base.__call__(self, parser, namespace, values, option_string)
 
         _TRACKED[base] = type(f"Given{base.__name__}", (base,), {"__call__": __call__})
@@ -118,11 +127,23 @@ def track_given(p: argparse.ArgumentParser, dests: set[str]) -> None:
             action.__class__ = _tracked_class(type(action))
 
 
-FLAGS = {"b_sat": "--b-sat", "bias_currents": "--bias-currents", "bias_flux": "--bias-flux",
-         "bias_pattern": "--bias-pattern", "wiring": "--wiring",
-         "coil_resistance": "--coil-resistance", "iron_width": "--iron-width", "max_failed": "--max-failed", "workers": "--fault-workers",
-         "polish": "--fault-starts", "bias": "--bias", "bias_level": "--bias",
-         "back_iron": "--back-iron", "saturation": "--saturation", "failed": "--failed"}
+FLAGS = {
+    "b_sat": "--b-sat",
+    "bias_currents": "--bias-currents",
+    "bias_flux": "--bias-flux",
+    "bias_pattern": "--bias-pattern",
+    "wiring": "--wiring",
+    "coil_resistance": "--coil-resistance",
+    "iron_width": "--iron-width",
+    "max_failed": "--max-failed",
+    "workers": "--fault-workers",
+    "polish": "--fault-starts",
+    "bias": "--bias",
+    "bias_level": "--bias",
+    "back_iron": "--back-iron",
+    "saturation": "--saturation",
+    "failed": "--failed",
+}
 """The Python parameters of :mod:`magsus.systems.radial_bearing` and the options that set
 them (for :func:`magsus.cli.cli_message`)."""
 
@@ -142,44 +163,80 @@ def check_mode_options(args: argparse.Namespace) -> None:
     explicit = set(getattr(args, "_given_options", ()) or ())
     on = [m for m in MODE_OPTIONS if getattr(args, m, False)]
     if len(on) > 1:
-        raise ConfigError(f"choose one mode: {' and '.join('--' + m.replace('_', '-') for m in on)}"
-                          " cannot be combined")
+        raise ConfigError(
+            f"choose one mode: {' and '.join('--' + m.replace('_', '-') for m in on)}"
+            " cannot be combined"
+        )
     for mode, dests in MODE_OPTIONS.items():
         if mode in on:
             continue
-        given = [d for d in dests if d in explicit or (d in defaults and hasattr(args, d)
-                                                       and getattr(args, d) != defaults[d])]
+        given = [
+            d
+            for d in dests
+            if d in explicit
+            or (d in defaults and hasattr(args, d) and getattr(args, d) != defaults[d])
+        ]
         if given:
             opts = ", ".join("--" + d.replace("_", "-") for d in given)
-            raise ConfigError(f"{opts} only appl{'ies' if len(given) == 1 else 'y'} with "
-                              f"--{mode.replace('_', '-')}")
+            raise ConfigError(
+                f"{opts} only appl{'ies' if len(given) == 1 else 'y'} with "
+                f"--{mode.replace('_', '-')}"
+            )
 
 
 def add_system_arguments(p: argparse.ArgumentParser) -> None:
     """--system and --failed (shared by every bearing mode)."""
-    p.add_argument("--system", default="sym8", metavar="NAME|FILE",
-                   help="built-in system (sym8, asym6, sym4, 3dof) or a TOML file "
-                   "(default: sym8)")
-    p.add_argument("--failed", default="", metavar="LIST",
-                   help="failed coils, 1-based and comma separated, e.g. 1,3")
-    p.add_argument("--seed", type=seed_value, default=0,
-                   help="seed of the random Newton starts, an integer >= 0 (default 0)")
+    p.add_argument(
+        "--system",
+        default="sym8",
+        metavar="NAME|FILE",
+        help="built-in system (sym8, asym6, sym4, 3dof) or a TOML file (default: sym8)",
+    )
+    p.add_argument(
+        "--failed",
+        default="",
+        metavar="LIST",
+        help="failed coils, 1-based and comma separated, e.g. 1,3",
+    )
+    p.add_argument(
+        "--seed",
+        type=seed_value,
+        default=0,
+        help="seed of the random Newton starts, an integer >= 0 (default 0)",
+    )
     g = p.add_argument_group("operating point (overrides [operating_point] of the file)")
-    g.add_argument("--bias-currents", metavar="A,A,...",
-                   help="bias current of every coil, A")
-    g.add_argument("--bias-flux", type=float, metavar="T",
-                   help="largest pole-face flux density of the bias, T (with --bias-pattern)")
-    g.add_argument("--bias-pattern", metavar="NSNS",
-                   help="bias polarity per pole, N/S letters repeated over the poles")
-    g.add_argument("--wiring", metavar="W",
-                   help="bias-linearization (u in N) or a JSON matrix, one row per coil "
-                   "(A per A of control input)")
-    g.add_argument("--coil-resistance", metavar="OHM[,OHM...]",
-                   help="coil resistance, ohm (one value or one per coil): copper loss")
-    p.add_argument("--b-sat", type=float, default=None, metavar="T",
-                   help="saturation flux density, T (default: [operating_point] b_sat of the "
-                   "file); an SI bearing needs it for --faults and --direct-optimal, which "
-                   "work in the non-dimensional form of App. A and report SI values too")
+    g.add_argument("--bias-currents", metavar="A,A,...", help="bias current of every coil, A")
+    g.add_argument(
+        "--bias-flux",
+        type=float,
+        metavar="T",
+        help="largest pole-face flux density of the bias, T (with --bias-pattern)",
+    )
+    g.add_argument(
+        "--bias-pattern",
+        metavar="NSNS",
+        help="bias polarity per pole, N/S letters repeated over the poles",
+    )
+    g.add_argument(
+        "--wiring",
+        metavar="W",
+        help="bias-linearization (u in N) or a JSON matrix, one row per coil "
+        "(A per A of control input)",
+    )
+    g.add_argument(
+        "--coil-resistance",
+        metavar="OHM[,OHM...]",
+        help="coil resistance, ohm (one value or one per coil): copper loss",
+    )
+    p.add_argument(
+        "--b-sat",
+        type=float,
+        default=None,
+        metavar="T",
+        help="saturation flux density, T (default: [operating_point] b_sat of the "
+        "file); an SI bearing needs it for --faults and --direct-optimal, which "
+        "work in the non-dimensional form of App. A and report SI values too",
+    )
 
 
 def seed_value(text: str) -> int:
@@ -218,8 +275,10 @@ def check_failed_given(args: argparse.Namespace) -> None:
     given = "failed" in (getattr(args, "_given_options", ()) or ())
     text = getattr(args, "failed", "")
     if given and not (text or "").replace(",", "").strip():
-        raise ConfigError(f"--failed {text!r} names no coil: give the failed coils, 1-based and "
-                          "comma separated (e.g. --failed 1,3), or leave the option out")
+        raise ConfigError(
+            f"--failed {text!r} names no coil: give the failed coils, 1-based and "
+            "comma separated (e.g. --failed 1,3), or leave the option out"
+        )
 
 
 def check_direct_system(args: argparse.Namespace) -> None:
@@ -244,12 +303,14 @@ def failed_list(args: argparse.Namespace) -> list[int]:
     try:
         coils = [int(t) for t in text.split(",")]
     except ValueError:
-        raise ConfigError(f"--failed expects comma-separated coil numbers, e.g. 1,3; got "
-                          f"{args.failed!r}") from None
+        raise ConfigError(
+            f"--failed expects comma-separated coil numbers, e.g. 1,3; got {args.failed!r}"
+        ) from None
     dup = sorted({c for c in coils if coils.count(c) > 1})
     if dup:
-        raise ConfigError(f"--failed lists coil {', '.join(map(str, dup))} more than once "
-                          f"({args.failed!r})")
+        raise ConfigError(
+            f"--failed lists coil {', '.join(map(str, dup))} more than once ({args.failed!r})"
+        )
     return coils
 
 
@@ -258,8 +319,7 @@ def run_single(args: argparse.Namespace, console) -> int:
     from magsus.results import to_json
     from magsus.systems.radial_bearing import analyze_bearing
 
-    res = analyze_bearing(args.system, failed_list(args), seed=args.seed,
-                          **operating_options(args))
+    res = analyze_bearing(args.system, failed_list(args), seed=args.seed, **operating_options(args))
     d = res.to_dict()
     if args.json:
         print(to_json(d))
@@ -283,8 +343,9 @@ def operating_options(args: argparse.Namespace) -> dict[str, Any]:
             try:
                 vals = [float(v) for v in text.split(",")]
             except ValueError:
-                raise ConfigError(f"{dest} expects comma-separated numbers, got {text!r}",
-                                  param=dest) from None
+                raise ConfigError(
+                    f"{dest} expects comma-separated numbers, got {text!r}", param=dest
+                ) from None
             out[dest] = vals if dest == "bias_currents" or len(vals) > 1 else vals[0]
     for dest in ("bias_flux", "bias_pattern", "b_sat"):
         if getattr(args, dest, None) is not None:
@@ -294,10 +355,13 @@ def operating_options(args: argparse.Namespace) -> dict[str, Any]:
         try:
             out["wiring"] = w if w == "bias-linearization" else json.loads(w)
         except ValueError:
-            raise ConfigError("wiring is bias-linearization or a matrix written as JSON, e.g. "
-                              f"[[1,0],[-1,0],...] (got {w!r})", param="wiring") from None
+            raise ConfigError(
+                "wiring is bias-linearization or a matrix written as JSON, e.g. "
+                f"[[1,0],[-1,0],...] (got {w!r})",
+                param="wiring",
+            ) from None
     if out and set(out) == {"b_sat"}:
-        return {}                     # b_sat alone serves the other modes too
+        return {}  # b_sat alone serves the other modes too
     return out
 
 
@@ -327,12 +391,15 @@ def print_analysis(d: dict, console) -> None:
     """Rich tables of a :meth:`BearingAnalysis.to_dict` result."""
     n = d["n_coils"]
     coils = [f"{j + 1}" for j in range(n)]
-    console.print(f"[bold]{d['system']}[/bold]: {n} coils, directions "
-                  f"{', '.join(d['directions'])}, units {d['units']}"
-                  + (f", failed coils {d['failed']}" if d["failed"] else ""))
+    console.print(
+        f"[bold]{d['system']}[/bold]: {n} coils, directions "
+        f"{', '.join(d['directions'])}, units {d['units']}"
+        + (f", failed coils {d['failed']}" if d["failed"] else "")
+    )
     for name, M in zip(d["directions"], d["M"]):
-        console.print(_matrix_table(f"M_{name} ({d['M_unit']}, eq. 3.14)", np.array(M),
-                                    coils, coils))
+        console.print(
+            _matrix_table(f"M_{name} ({d['M_unit']}, eq. 3.14)", np.array(M), coils, coils)
+        )
     from rich.markup import escape
 
     from magsus.commands import Table
@@ -343,24 +410,34 @@ def print_analysis(d: dict, console) -> None:
     t.add_column("reason")
     for v in d["realizable"]["conditions"]:
         h = {True: "yes", False: "NO", None: "n/a"}[v["holds"]]
-        t.add_row(v["condition"], h + ("" if v["exact"] else " (numerical)"),
-                  escape(v["reason"]))
+        t.add_row(v["condition"], h + ("" if v["exact"] else " (numerical)"), escape(v["reason"]))
     console.print(t)
     console.print(f"all forces realizable: {'yes' if d['realizable']['verdict'] else 'no'}")
     if d["bias_vector"] is not None:
-        console.print("bias vector i_o (Theorem 5.2): "
-                      + ", ".join(f"{v:.5g}" for v in d["bias_vector"]))
+        console.print(
+            "bias vector i_o (Theorem 5.2): " + ", ".join(f"{v:.5g}" for v in d["bias_vector"])
+        )
     if d["W"] is not None:
         cols = ["bias"] + [f"ctrl {x}" for x in d["directions"]]
-        console.print(_matrix_table(f"W ({d['W_method']}, eq. 6.11)", np.array(d["W"]),
-                                    coils, cols))
+        console.print(
+            _matrix_table(f"W ({d['W_method']}, eq. 6.11)", np.array(d["W"]), coils, cols)
+        )
         console.print(f"W residual max|W'M_jW - M_hat_j| = {d['W_residual']:.3e}")
     if d["W_analytic"] is not None:
         cols = ["bias"] + [f"ctrl {x}" for x in d["directions"]]
-        console.print(_matrix_table("W analytic (Theorem 6.2, P of eq. 8.1)",
-                                    np.array(d["W_analytic"]), coils, cols))
+        console.print(
+            _matrix_table(
+                "W analytic (Theorem 6.2, P of eq. 8.1)", np.array(d["W_analytic"]), coils, cols
+            )
+        )
         console.print(f"analytic W residual = {d['W_analytic_residual']:.3e}")
-    console.print(_matrix_table(f"inductance L ({d['inductance_unit']}, eq. 3.7)",
-                                np.array(d["inductance"]), coils, coils))
+    console.print(
+        _matrix_table(
+            f"inductance L ({d['inductance_unit']}, eq. 3.7)",
+            np.array(d["inductance"]),
+            coils,
+            coils,
+        )
+    )
     for note in d["notes"]:
         console.print(f"note: {escape(note)}")

@@ -15,17 +15,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "lgmss",
         help="planar-array suspension of a permanent-magnet core (NASA TP-3229): "
-             "equilibrium currents, modes, controllability, B_x null",
+        "equilibrium currents, modes, controllability, B_x null",
         description="Open-loop analysis of a Large-Gap Magnetic Suspension System: a "
-                    "permanent-magnet core over a planar array of N air-core coils "
-                    "(Groom & Britcher 1992, NASA TP-3229).")
-    p.add_argument("--system", default="lgmss-5coil",
-                   help="built-in system (lgmss-5coil, lgmss-6coil, lgmss-7coil, "
-                        "lgmss-8coil) or a TOML file (default: lgmss-5coil)")
-    p.add_argument("--fields", choices=("published", "geometry"), default=None,
-                   help="per-coil coefficients: as printed in the paper (published, the "
-                        "default when the file has a [published] table) or "
-                        "computed from the coil geometry (geometry)")
+        "permanent-magnet core over a planar array of N air-core coils "
+        "(Groom & Britcher 1992, NASA TP-3229).",
+    )
+    p.add_argument(
+        "--system",
+        default="lgmss-5coil",
+        help="built-in system (lgmss-5coil, lgmss-6coil, lgmss-7coil, "
+        "lgmss-8coil) or a TOML file (default: lgmss-5coil)",
+    )
+    p.add_argument(
+        "--fields",
+        choices=("published", "geometry"),
+        default=None,
+        help="per-coil coefficients: as printed in the paper (published, the "
+        "default when the file has a [published] table) or "
+        "computed from the coil geometry (geometry)",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -36,8 +44,6 @@ def _fmt_complex(z: complex) -> str:
     if abs(z.real) < 1e-12:
         return f"{z.imag:+.4f}i"
     return f"{z.real:+.4f}{z.imag:+.4f}i"
-
-
 
 
 def run(args: argparse.Namespace, console) -> int:
@@ -59,8 +65,11 @@ def run(args: argparse.Namespace, console) -> int:
     if args.fields is None:
         args.fields = "published" if system.published is not None else "geometry"
     if args.fields == "published" and system.published is None:
-        raise ConfigError("this system has no [published] coefficient table; use "
-                          "--fields geometry", source=str(args.system), key="published")
+        raise ConfigError(
+            "this system has no [published] coefficient table; use --fields geometry",
+            source=str(args.system),
+            key="published",
+        )
     try:
         res = analyze(system, args.fields)
     except ConfigError as exc:  # name the file the user gave rather than the system name
@@ -77,19 +86,25 @@ def run(args: argparse.Namespace, console) -> int:
         return 0
 
     console.print(f"[bold]{escape(system.name)}[/bold]: {escape(system.description)}")
-    console.print(f"coefficients: {res.fields_source}; {res.n_coils} coils; "
-                  f"I_max = {res.ampere_turns_max:.6g} ampere-turns; "
-                  f"source: {escape(system.source)}")
+    console.print(
+        f"coefficients: {res.fields_source}; {res.n_coils} coils; "
+        f"I_max = {res.ampere_turns_max:.6g} ampere-turns; "
+        f"source: {escape(system.source)}"
+    )
     if check is not None:
-        msg = (f"the [published] table and the coil geometry agree within "
-               f"{100 * check['difference']:.1f} % of each field's scale (worst "
-               f"{check['worst_field']}, coil {check['worst_coil']})")
+        msg = (
+            f"the [published] table and the coil geometry agree within "
+            f"{100 * check['difference']:.1f} % of each field's scale (worst "
+            f"{check['worst_field']}, coil {check['worst_coil']})"
+        )
         if not check["consistent"]:
-            msg = (f"warning: the [published] table does not describe this coil "
-                   f"geometry: {check['worst_field']} of coil {check['worst_coil']} differs by "
-                   f"{100 * check['difference']:.0f} % of that field's scale (the tables of "
-                   f"TP-3229 agree within 2-5 %); the results below use the printed table, "
-                   f"not these coils (--fields geometry computes them)")
+            msg = (
+                f"warning: the [published] table does not describe this coil "
+                f"geometry: {check['worst_field']} of coil {check['worst_coil']} differs by "
+                f"{100 * check['difference']:.0f} % of that field's scale (the tables of "
+                f"TP-3229 agree within 2-5 %); the results below use the printed table, "
+                f"not these coils (--fields geometry computes them)"
+            )
         console.print(escape(msg), style=None if check["consistent"] else "bold red")
 
     t = Table(title="Equilibrium currents I/I_max (eqs 54, 59-64)")
@@ -99,27 +114,42 @@ def run(args: argparse.Namespace, console) -> int:
     t.add_column("B_x null (eqs 61-65)", justify="right")
     bxn = res.bx_null
     for n in range(res.n_coils):
-        t.add_row(str(n + 1), f"{res.equilibrium.currents[n]:+.4f}",
-                  f"{res.equilibrium.inf_norm.currents[n]:+.4f}",
-                  "-" if bxn.currents is None else f"{bxn.currents[n]:+.4f}")
+        t.add_row(
+            str(n + 1),
+            f"{res.equilibrium.currents[n]:+.4f}",
+            f"{res.equilibrium.inf_norm.currents[n]:+.4f}",
+            "-" if bxn.currents is None else f"{bxn.currents[n]:+.4f}",
+        )
     console.print(t)
     console.print(f"2-norm solution: {res.equilibrium.method}")
     inf = res.equilibrium.inf_norm
-    console.print(f"largest current: {inf.two_norm_max_current:.4f} (2-norm) vs "
-                  f"{inf.max_current:.4f} (inf-norm): {100 * inf.reduction:.1f} % lower")
-    console.print(("" if limit["feasible"] else "[bold red]") + escape(limit["verdict"])
-                  + ("" if limit["feasible"] else "[/bold red]"))
+    console.print(
+        f"largest current: {inf.two_norm_max_current:.4f} (2-norm) vs "
+        f"{inf.max_current:.4f} (inf-norm): {100 * inf.reduction:.1f} % lower"
+    )
+    console.print(
+        ("" if limit["feasible"] else "[bold red]")
+        + escape(limit["verdict"])
+        + ("" if limit["feasible"] else "[/bold red]")
+    )
     bz = res.bxz
-    console.print(f"B_xz required for suspension (eq 52): {bz.value:.5g} T/m ({bz.origin}: "
-                  f"{escape(bz.reason)}); the vertical force carries {bz.weight_fraction:.5f} "
-                  "of the weight")
-    console.print(f"B_x null: rank {bxn.rank}/{bxn.rows} at the data precision (singular "
-                  f"values < {bxn.tolerance:.2e} count as 0), machine-precision rank "
-                  f"{bxn.exact_rank}, condition number {bxn.condition_number:.4g}: "
-                  f"[bold]{bxn.verdict}[/bold]"
-                  + ("" if bxn.currents is None else
-                     f"; the solution of the printed system is ill-conditioned and exceeds "
-                     f"the coil limit by a factor of {bxn.max_current:.1f}"))
+    console.print(
+        f"B_xz required for suspension (eq 52): {bz.value:.5g} T/m ({bz.origin}: "
+        f"{escape(bz.reason)}); the vertical force carries {bz.weight_fraction:.5f} "
+        "of the weight"
+    )
+    console.print(
+        f"B_x null: rank {bxn.rank}/{bxn.rows} at the data precision (singular "
+        f"values < {bxn.tolerance:.2e} count as 0), machine-precision rank "
+        f"{bxn.exact_rank}, condition number {bxn.condition_number:.4g}: "
+        f"[bold]{bxn.verdict}[/bold]"
+        + (
+            ""
+            if bxn.currents is None
+            else f"; the solution of the printed system is ill-conditioned and exceeds "
+            f"the coil limit by a factor of {bxn.max_current:.1f}"
+        )
+    )
 
     u = Table(title="Uncontrolled fields and gradients at equilibrium (Tables 2, 5, 7, 9)")
     u.add_column("field")
@@ -130,8 +160,11 @@ def run(args: argparse.Namespace, console) -> int:
         u.add_row(k, f"{res.uncontrolled[k]:+.5f}", unit)
     console.print(u)
 
-    plus = [md for md in res.modes
-            if md.eigenvalue.real > 0 or (md.eigenvalue.real == 0 and md.eigenvalue.imag > 0)]
+    plus = [
+        md
+        for md in res.modes
+        if md.eigenvalue.real > 0 or (md.eigenvalue.real == 0 and md.eigenvalue.imag > 0)
+    ]
     lt = Table(title="Open-loop modes of eq 40 (Tables 4, 6, 8, 10)")
     lt.add_column("mode", justify="right")
     lt.add_column("eigenvalues, rad/s", justify="right")
@@ -160,7 +193,9 @@ def run(args: argparse.Namespace, console) -> int:
     if nzero:
         console.print(f"({nzero} zero eigenvalues: neutral states)")
     c, o = res.controllability, res.observability
-    console.print(f"controllable from currents: {res.controllable} (rank {c.rank}/{c.full}, "
-                  f"tol {c.tol:.2e}); observable from positions: {res.observable} "
-                  f"(rank {o.rank}/{o.full}, tol {o.tol:.2e})")
+    console.print(
+        f"controllable from currents: {res.controllable} (rank {c.rank}/{c.full}, "
+        f"tol {c.tol:.2e}); observable from positions: {res.observable} "
+        f"(rank {o.rank}/{o.full}, tol {o.tol:.2e})"
+    )
     return 0

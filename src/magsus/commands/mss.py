@@ -18,31 +18,60 @@ import numpy as np
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
-        "mss", help="Magnetic Stereotaxis System: currents per newton for a seed force "
+        "mss",
+        help="Magnetic Stereotaxis System: currents per newton for a seed force "
         "with no, limited or unlimited skid (Meeker 1996, ch 10)",
         description="Coil currents (A per newton; MSS coil order -X +X -Y +Y -Z +Z, or the "
         "[[coil]] order of a general helmet) that pull the seed in a direction, with the seed "
         "held anti-parallel to the force (no skid), within a cone (limited:ANGLE degrees) or "
-        "free (unlimited).")
-    p.add_argument("--point", nargs=3, type=float, metavar=("X", "Y", "Z"),
-                   help="seed position, cm (as in the text)")
-    p.add_argument("--direction", nargs=3, type=float, metavar=("FX", "FY", "FZ"),
-                   help="force direction (normalised to 1 N)")
-    p.add_argument("--skid", default="none",
-                   help="none | limited:ANGLE | unlimited (default: none)")
-    p.add_argument("--cone", choices=("true", "disc"), default="true",
-                   help="limited skid: limit the angle between the seed and the force (true, "
-                   "default) or eps1^2 + eps2^2 as eq 10.24 does (disc)")
-    p.add_argument("--alpha-min", type=float, default=None, metavar="T/N",
-                   help="smallest field at the seed per newton of force, which holds the seed "
-                   "in its orientation (default: the helmet file's alpha_min)")
-    p.add_argument("--system", default="mss",
-                   help="built-in system name (mss, mss-corners) or TOML file (default: mss)")
-    p.add_argument("--table", action="store_true",
-                   help="reproduce Tables 10.3-10.5 beside the published values")
+        "free (unlimited).",
+    )
+    p.add_argument(
+        "--point",
+        nargs=3,
+        type=float,
+        metavar=("X", "Y", "Z"),
+        help="seed position, cm (as in the text)",
+    )
+    p.add_argument(
+        "--direction",
+        nargs=3,
+        type=float,
+        metavar=("FX", "FY", "FZ"),
+        help="force direction (normalised to 1 N)",
+    )
+    p.add_argument(
+        "--skid", default="none", help="none | limited:ANGLE | unlimited (default: none)"
+    )
+    p.add_argument(
+        "--cone",
+        choices=("true", "disc"),
+        default="true",
+        help="limited skid: limit the angle between the seed and the force (true, "
+        "default) or eps1^2 + eps2^2 as eq 10.24 does (disc)",
+    )
+    p.add_argument(
+        "--alpha-min",
+        type=float,
+        default=None,
+        metavar="T/N",
+        help="smallest field at the seed per newton of force, which holds the seed "
+        "in its orientation (default: the helmet file's alpha_min)",
+    )
+    p.add_argument(
+        "--system",
+        default="mss",
+        help="built-in system name (mss, mss-corners) or TOML file (default: mss)",
+    )
+    p.add_argument(
+        "--table",
+        action="store_true",
+        help="reproduce Tables 10.3-10.5 beside the published values",
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(func=run, _flags={"alpha_min": "--alpha-min", "cone": "--cone",
-                                     "point": "--point"})
+    p.set_defaults(
+        func=run, _flags={"alpha_min": "--alpha-min", "cone": "--cone", "point": "--point"}
+    )
 
 
 def run(args: argparse.Namespace, console) -> int:
@@ -51,15 +80,18 @@ def run(args: argparse.Namespace, console) -> int:
     from magsus.systems import stereotaxis as mw
 
     system = mw.load_mss(args.system)
-    if args.table and (args.point is not None or args.direction is not None
-                       or args.skid != "none"):
-        raise ConfigError("--table reproduces the fixed cases of Table 10.2 in all three skid "
-                          "modes: it takes no --point, --direction or --skid")
+    if args.table and (args.point is not None or args.direction is not None or args.skid != "none"):
+        raise ConfigError(
+            "--table reproduces the fixed cases of Table 10.2 in all three skid "
+            "modes: it takes no --point, --direction or --skid"
+        )
     if args.table:
         if system.pairs is None:
-            raise ConfigError(f"--table reproduces Meeker's Tables 10.3-10.5, which belong to the "
-                              f"six-coil MSS ([pairs] form, e.g. --system mss); '{args.system}' "
-                              f"is a [[coil]] helmet of {system.n_coils} coils")
+            raise ConfigError(
+                f"--table reproduces Meeker's Tables 10.3-10.5, which belong to the "
+                f"six-coil MSS ([pairs] form, e.g. --system mss); '{args.system}' "
+                f"is a [[coil]] helmet of {system.n_coils} coils"
+            )
         data = mw.table_data(system)
         if args.json:
             print(to_json(data))
@@ -69,8 +101,14 @@ def run(args: argparse.Namespace, console) -> int:
     if args.point is None or args.direction is None:
         raise ConfigError("give --point X Y Z and --direction FX FY FZ (or --table)")
     try:
-        sol = mw.solve(args.point, args.direction, args.skid, system=system,
-                       alpha_min=args.alpha_min, cone=args.cone)
+        sol = mw.solve(
+            args.point,
+            args.direction,
+            args.skid,
+            system=system,
+            alpha_min=args.alpha_min,
+            cone=args.cone,
+        )
     except ConfigError as exc:  # name the file the user gave rather than the system name
         if exc.source != system.name:
             raise
@@ -85,10 +123,10 @@ def run(args: argparse.Namespace, console) -> int:
         "skid_angle_deg": sol.skid_angle_deg,
         "status": sol.status,
         "reason": sol.reason,
-        "worst_current_per_newton": (float(np.max(np.abs(sol.currents)))
-                                     if sol.ok else None),
-        "max_force_N": (float(np.min(system.max_current / np.abs(sol.currents)))
-                        if sol.ok else None),
+        "worst_current_per_newton": (float(np.max(np.abs(sol.currents))) if sol.ok else None),
+        "max_force_N": (
+            float(np.min(system.max_current / np.abs(sol.currents))) if sol.ok else None
+        ),
         "eps_deg": None if sol.eps_deg is None else list(sol.eps_deg),
         "n_minima": sol.n_minima,
         "ok": sol.ok,
@@ -108,14 +146,16 @@ def run(args: argparse.Namespace, console) -> int:
         t.add_column(c, justify="right")
     t.add_row(*[("-" if not np.isfinite(c) else f"{c:.1f}") for c in sol.currents])
     console.print(t)
-    console.print(f"currents in A per newton; alpha = {_num(sol.alpha, '.4g')} T/N; "
-                  f"skid angle = {_num(sol.skid_angle_deg, '.3f')} deg; status: {sol.status}")
+    console.print(
+        f"currents in A per newton; alpha = {_num(sol.alpha, '.4g')} T/N; "
+        f"skid angle = {_num(sol.skid_angle_deg, '.3f')} deg; status: {sol.status}"
+    )
     for w in sol.warnings:
         console.print(f"[yellow]warning:[/yellow] {w}", highlight=False)
     console.print(f"reason: {sol.reason}", highlight=False)
     if sol.ok:
         lim = np.unique(system.max_current)
-        what = (f"the {lim[0]:g} A limit" if lim.size == 1 else "the coil current limits")
+        what = f"the {lim[0]:g} A limit" if lim.size == 1 else "the coil current limits"
         console.print(f"largest force within {what}: {out['max_force_N']:.4g} N")
     return 0
 
@@ -125,8 +165,6 @@ def _num(v, spec: str) -> str:
     if v is None or not np.isfinite(v):
         return "-"
     return format(float(v), spec)
-
-
 
 
 def _fmt(v) -> str:
@@ -140,9 +178,11 @@ def print_tables(data: dict, console) -> None:
     from magsus.commands import Table
 
     order = data["coil_order"]
-    for key, title in (("10.3", "Table 10.3: no skid (A/N)"),
-                       ("10.4", "Table 10.4: limited skid, 20 deg (A/N)"),
-                       ("10.5", "Table 10.5: unlimited skid (A/N)")):
+    for key, title in (
+        ("10.3", "Table 10.3: no skid (A/N)"),
+        ("10.4", "Table 10.4: limited skid, 20 deg (A/N)"),
+        ("10.5", "Table 10.5: unlimited skid (A/N)"),
+    ):
         t = Table(title=title)
         t.add_column("#")
         t.add_column("")
@@ -154,8 +194,11 @@ def print_tables(data: dict, console) -> None:
         notes = []
         for r in data["tables"][key]:
             ours = [_fmt(float(x)) for x in r["ours"]]
-            pub = ([_fmt(float(x)) for x in r["published"]] if r["published"] is not None
-                   else ["-"] * 6)
+            pub = (
+                [_fmt(float(x)) for x in r["published"]]
+                if r["published"] is not None
+                else ["-"] * 6
+            )
             if key == "10.5" and r["example"] == "3.2":
                 pub[5] += "*"
             extra_o = [f"{r['alpha']:.3g}"]
@@ -166,12 +209,13 @@ def print_tables(data: dict, console) -> None:
             if key == "10.3":
                 notes.append(f"{r['example']}: {r['status']}")
             elif key == "10.4":
-                notes.append(f"{r['example']}: i'i {r['cost']:.4g} vs published "
-                             f"{r['cost_published']:.4g} ({r['cheaper_by_pct']:.1f}% cheaper), "
-                             f"{r['status']}")
+                notes.append(
+                    f"{r['example']}: i'i {r['cost']:.4g} vs published "
+                    f"{r['cost_published']:.4g} ({r['cheaper_by_pct']:.1f}% cheaper), "
+                    f"{r['status']}"
+                )
             else:
-                notes.append(f"{r['example']}: {r['n_minima']} distinct local minima "
-                             "(up to sign)")
+                notes.append(f"{r['example']}: {r['n_minima']} distinct local minima (up to sign)")
             t.add_row(r["example"], "ours", *ours, *extra_o)
             t.add_row("", "paper", *pub, *extra_p, end_section=True)
         console.print(t)

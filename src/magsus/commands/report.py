@@ -9,11 +9,16 @@ from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeEl
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("report", help="run every built-in study; write index.html, "
-                       "results.json and figures")
-    p.add_argument("--out", type=Path, default=Path("magsus-report"),
-                   help="output folder (default: ./magsus-report); an earlier report there "
-                   "is replaced in one step, any other file in it is kept")
+    p = sub.add_parser(
+        "report", help="run every built-in study; write index.html, results.json and figures"
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("magsus-report"),
+        help="output folder (default: ./magsus-report); an earlier report there "
+        "is replaced in one step, any other file in it is kept",
+    )
     p.set_defaults(func=run, _flags={"out": "--out"})
 
 
@@ -22,9 +27,15 @@ def run(args: argparse.Namespace, console) -> int:
     from magsus.report.output import check_destination
 
     out = check_destination(args.out)
-    with Progress(SpinnerColumn(), TextColumn("{task.description}"), BarColumn(),
-                  TextColumn("{task.completed}/{task.total}"), TimeElapsedColumn(),
-                  console=console, transient=False) as prog:
+    with Progress(
+        SpinnerColumn(),
+        TextColumn("{task.description}"),
+        BarColumn(),
+        TextColumn("{task.completed}/{task.total}"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=False,
+    ) as prog:
         task = prog.add_task("studies", total=None)
 
         def on_start(title: str, k: int, n: int) -> None:

@@ -8,9 +8,12 @@ from magsus.formats import TEMPLATES
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("template", help="print a commented starter file of a system kind",
-                       description="Print a commented starter file (SI units) of one system "
-                       "kind; every key is described in docs/formats.md.")
+    p = sub.add_parser(
+        "template",
+        help="print a commented starter file of a system kind",
+        description="Print a commented starter file (SI units) of one system "
+        "kind; every key is described in docs/formats.md.",
+    )
     p.add_argument("kind", choices=TEMPLATES, help="the system kind")
     p.set_defaults(func=run)
 

@@ -30,8 +30,9 @@ from magsus.results import Result, Serializable
 Field = Callable[[np.ndarray, float], np.ndarray]
 
 
-def jacobian_fd(f: Field, x, p: float, scale=None, h: float = 1e-6,
-                vectorized: bool = True) -> np.ndarray:
+def jacobian_fd(
+    f: Field, x, p: float, scale=None, h: float = 1e-6, vectorized: bool = True
+) -> np.ndarray:
     """Central-difference Jacobian ``df/dx`` at ``(x, p)``.
 
     The step in component j is ``h * scale[j]`` (default scale 1). With ``vectorized`` all
@@ -46,8 +47,10 @@ def jacobian_fd(f: Field, x, p: float, scale=None, h: float = 1e-6,
         xs = np.concatenate([x[:, None] + d, x[:, None] - d], axis=1)
         fx = np.asarray(f(xs, p))
         return (fx[:, :n] - fx[:, n:]) / (2 * steps[None, :])
-    cols = [(np.asarray(f(x + d[:, j], p)) - np.asarray(f(x - d[:, j], p))) / (2 * steps[j])
-            for j in range(n)]
+    cols = [
+        (np.asarray(f(x + d[:, j], p)) - np.asarray(f(x - d[:, j], p))) / (2 * steps[j])
+        for j in range(n)
+    ]
     return np.stack(cols, axis=1)
 
 
@@ -75,9 +78,11 @@ class NewtonResult(Result):
         The outcome, iterations and residual in a sentence.
     """
 
-    STATUSES = {"converged": "the scaled Newton step fell below the tolerance",
-                "not-converged": "no convergence (singular Jacobian, non-finite iterate or "
-                                 "iteration limit)"}
+    STATUSES = {
+        "converged": "the scaled Newton step fell below the tolerance",
+        "not-converged": "no convergence (singular Jacobian, non-finite iterate or "
+        "iteration limit)",
+    }
     OK = frozenset({"converged"})
 
     x: np.ndarray
@@ -97,8 +102,15 @@ class NewtonResult(Result):
         return f"Newton {what} in {self.iterations} iterations (|f| = {self.residual:.3g})"
 
 
-def solve_equilibrium(f: Field, x0, p: float, jac: Callable | None = None, scale=None,
-                      tol: float = 1e-10, maxiter: int = 40) -> NewtonResult:
+def solve_equilibrium(
+    f: Field,
+    x0,
+    p: float,
+    jac: Callable | None = None,
+    scale=None,
+    tol: float = 1e-10,
+    maxiter: int = 40,
+) -> NewtonResult:
     """Newton's method for ``f(x, p) = 0`` with convergence judged on the scaled step."""
     x = np.array(x0, dtype=float)
     sc = np.ones(x.size) if scale is None else np.asarray(scale, dtype=float)
@@ -190,14 +202,20 @@ class Branch(Result):
         The stop reason in a sentence.
     """
 
-    STATUSES = {"parameter-bound": "the branch reached the end of the parameter range",
-                "left-domain": "the branch left the admissible domain (``inside`` false)",
-                "max-steps": "the step limit was reached before the end of the range",
-                "step-underflow": "the corrector failed down to the smallest step"}
+    STATUSES = {
+        "parameter-bound": "the branch reached the end of the parameter range",
+        "left-domain": "the branch left the admissible domain (``inside`` false)",
+        "max-steps": "the step limit was reached before the end of the range",
+        "step-underflow": "the corrector failed down to the smallest step",
+    }
     OK = frozenset({"parameter-bound", "left-domain"})
     _json_extra = ("stable",)
-    _STOP = {"parameter bound": "parameter-bound", "left domain": "left-domain",
-             "max_steps": "max-steps", "step size underflow": "step-underflow"}
+    _STOP = {
+        "parameter bound": "parameter-bound",
+        "left domain": "left-domain",
+        "max_steps": "max-steps",
+        "step size underflow": "step-underflow",
+    }
 
     x: np.ndarray
     p: np.ndarray
@@ -219,8 +237,12 @@ class Branch(Result):
     def message(self) -> str:
         """Why the continuation stopped, and where."""
         what = self.STATUSES.get(self.status, self.stop_reason)
-        return (f"{what} (stop reason: {self.stop_reason}; {len(self.p)} points, last "
-                f"p = {float(self.p[-1]):.6g})" if len(self.p) else what)
+        return (
+            f"{what} (stop reason: {self.stop_reason}; {len(self.p)} points, last "
+            f"p = {float(self.p[-1]):.6g})"
+            if len(self.p)
+            else what
+        )
 
 
 class _Arclength:
@@ -230,15 +252,13 @@ class _Arclength:
         self.f, self.jac, self.scale, self.pscale, self.dp = f, jac, scale, pscale, dp
 
     def jx(self, x, p):
-        return self.jac(x, p) if self.jac is not None else jacobian_fd(self.f, x, p,
-                                                                       self.scale)
+        return self.jac(x, p) if self.jac is not None else jacobian_fd(self.f, x, p, self.scale)
 
     def extended_jac(self, x, p):
         """[df/dz_x, df/dz_p] in scaled variables z = (x/scale, p/pscale)."""
         jx = self.jx(x, p)
         fp = param_derivative(self.f, x, p, self.dp)
-        return np.concatenate([jx * self.scale[None, :], (fp * self.pscale)[:, None]],
-                              axis=1), jx
+        return np.concatenate([jx * self.scale[None, :], (fp * self.pscale)[:, None]], axis=1), jx
 
     def tangent(self, x, p, t_prev):
         je, _ = self.extended_jac(x, p)
@@ -269,8 +289,9 @@ class _Arclength:
         return z, False, maxiter
 
 
-def lyapunov_coefficient(f: Field, x, p: float, jac: np.ndarray | None = None, scale=None,
-                         h: float = 1e-2) -> tuple[float, float]:
+def lyapunov_coefficient(
+    f: Field, x, p: float, jac: np.ndarray | None = None, scale=None, h: float = 1e-2
+) -> tuple[float, float]:
     """First Lyapunov coefficient ``l1`` and frequency ``w`` (rad/s) at a Hopf point
     (Kuznetsov eq 3.20; see module notes). Derivatives of ``f`` are taken by central finite
     differences in the scaled state ``x / scale`` (second and third directional derivatives,
@@ -317,18 +338,31 @@ def lyapunov_coefficient(f: Field, x, p: float, jac: np.ndarray | None = None, s
     b_qq = bc(q, q)
     s1 = np.linalg.solve(a, b_qqb)
     s2 = np.linalg.solve(2j * w * np.eye(n) - a, b_qq)
-    val = (np.conj(pv) @ c_qqqb - 2 * np.conj(pv) @ bc(q, s1)
-           + np.conj(pv) @ bc(np.conj(q), s2))
+    val = np.conj(pv) @ c_qqqb - 2 * np.conj(pv) @ bc(q, s1) + np.conj(pv) @ bc(np.conj(q), s2)
     return float(val.real / (2 * w)), w
 
 
-def continue_equilibria(f: Field, x0, p0: float, p_max: float, *, p_min: float | None = None,
-                        direction: float = 1.0, jac: Callable | None = None, scale=None,
-                        pscale: float = 1.0, ds: float = 0.05, ds_min: float = 1e-5,
-                        ds_max: float = 0.5, max_steps: int = 2000,
-                        inside: Callable[[np.ndarray], bool] | None = None,
-                        locate: bool = True, p_tol: float = 1e-3,
-                        lyapunov: bool = True, progress: Callable | None = None) -> Branch:
+def continue_equilibria(
+    f: Field,
+    x0,
+    p0: float,
+    p_max: float,
+    *,
+    p_min: float | None = None,
+    direction: float = 1.0,
+    jac: Callable | None = None,
+    scale=None,
+    pscale: float = 1.0,
+    ds: float = 0.05,
+    ds_min: float = 1e-5,
+    ds_max: float = 0.5,
+    max_steps: int = 2000,
+    inside: Callable[[np.ndarray], bool] | None = None,
+    locate: bool = True,
+    p_tol: float = 1e-3,
+    lyapunov: bool = True,
+    progress: Callable | None = None,
+) -> Branch:
     """Pseudo-arclength continuation of equilibria of ``f(x, p) = 0`` from ``(x0, p0)``.
 
     Steps are taken in the scaled unknowns ``(x/scale, p/pscale)`` with a tangent predictor
@@ -361,8 +395,7 @@ def continue_equilibria(f: Field, x0, p0: float, p_max: float, *, p_min: float |
     t = arc.tangent(res.x, p0, t0)
     if t[-1] * direction < 0:
         t = -t
-    pts_x, pts_p, pts_ev, pts_tp = [res.x], [p0], [np.linalg.eigvals(arc.jx(res.x, p0))], \
-        [t[-1]]
+    pts_x, pts_p, pts_ev, pts_tp = [res.x], [p0], [np.linalg.eigvals(arc.jx(res.x, p0))], [t[-1]]
     events: list[Bifurcation] = []
     lo = -np.inf if p_min is None else p_min
     reason = "max_steps"
@@ -406,8 +439,9 @@ def continue_equilibria(f: Field, x0, p0: float, p_max: float, *, p_min: float |
             reason = "parameter bound"
             break
         h = min(ds_max, h * 1.5) if its <= 3 else max(ds_min, h * 0.7)
-    return Branch(np.array(pts_x), np.array(pts_p), np.array(pts_ev), np.array(pts_tp),
-                  tuple(events), reason)
+    return Branch(
+        np.array(pts_x), np.array(pts_p), np.array(pts_ev), np.array(pts_tp), tuple(events), reason
+    )
 
 
 def _locate(arc: _Arclength, z, t, h, kind: str, p_tol: float) -> Bifurcation | None:
@@ -444,8 +478,9 @@ def _locate(arc: _Arclength, z, t, h, kind: str, p_tol: float) -> Bifurcation | 
     return Bifurcation("fold", float(p), x, 0.0, None, ev)
 
 
-def locate_hopf_in_p(f: Field, x_guess, p_lo: float, p_hi: float, *, jac=None, scale=None,
-                     p_tol: float = 1e-3) -> Bifurcation:
+def locate_hopf_in_p(
+    f: Field, x_guess, p_lo: float, p_hi: float, *, jac=None, scale=None, p_tol: float = 1e-3
+) -> Bifurcation:
     """Hopf point on a branch parameterised by p (no fold in ``[p_lo, p_hi]``): Brent's
     method on :func:`hopf_test` of the Newton-corrected equilibrium, to ``p_tol``."""
     sc = None if scale is None else np.asarray(scale, dtype=float)
@@ -472,8 +507,9 @@ def locate_hopf_in_p(f: Field, x_guess, p_lo: float, p_hi: float, *, jac=None, s
     return Bifurcation("hopf", float(pc), x, w, l1, np.linalg.eigvals(jm))
 
 
-def hopf_cycle_prediction(f: Field, hopf: Bifurcation, p: float, x_eq, scale=None,
-                          complex_vector: bool = False) -> np.ndarray:
+def hopf_cycle_prediction(
+    f: Field, hopf: Bifurcation, p: float, x_eq, scale=None, complex_vector: bool = False
+) -> np.ndarray:
     """Predicted amplitude (per state component, same units as x) of the small limit cycle
     at parameter ``p`` near a Hopf point, from the normal form
     ``dz/dt = (mu(p) + i w) z + w l1 z |z|^2``: ``|z| = sqrt(-mu(p) / (w l1))`` and

@@ -35,8 +35,10 @@ class RankResult(Result):
         The rank, the rank needed and the tolerance, in words.
     """
 
-    STATUSES = {"full-rank": "the rank equals the number of states",
-                "rank-deficient": "the rank is below the number of states"}
+    STATUSES = {
+        "full-rank": "the rank equals the number of states",
+        "rank-deficient": "the rank is below the number of states",
+    }
     OK = frozenset({"full-rank"})
     _json_extra = ("is_full",)
 
@@ -57,8 +59,10 @@ class RankResult(Result):
     @property
     def message(self) -> str:
         """The rank found and needed, and the singular-value threshold."""
-        return (f"rank {self.rank} of {self.full} needed (singular values above "
-                f"{self.tol:.3g} count as nonzero)")
+        return (
+            f"rank {self.rank} of {self.full} needed (singular values above "
+            f"{self.tol:.3g} count as nonzero)"
+        )
 
 
 def numerical_rank(mat: np.ndarray, full: int, rtol: float | None = None) -> RankResult:
@@ -74,8 +78,10 @@ def numerical_rank(mat: np.ndarray, full: int, rtol: float | None = None) -> Ran
     if not np.all(np.isfinite(mat)):
         from magsus.errors import InfeasibleError
 
-        raise InfeasibleError("rank test impossible: the matrix has non-finite entries "
-                              "(overflow; the system's values are outside any physical range)")
+        raise InfeasibleError(
+            "rank test impossible: the matrix has non-finite entries "
+            "(overflow; the system's values are outside any physical range)"
+        )
     s = np.linalg.svd(mat, compute_uv=False)
     if rtol is None:
         rtol = max(mat.shape) * np.finfo(float).eps * 10
@@ -122,8 +128,10 @@ def _check_controllable(a: np.ndarray, b: np.ndarray) -> None:
     if not rk.is_full:
         from magsus.errors import InfeasibleError
 
-        raise InfeasibleError(f"the pair (A, B) is not controllable (rank {rk.rank} of "
-                              f"{rk.full}); pole placement impossible")
+        raise InfeasibleError(
+            f"the pair (A, B) is not controllable (rank {rk.rank} of "
+            f"{rk.full}); pole placement impossible"
+        )
 
 
 def place(a: np.ndarray, b: np.ndarray, poles) -> np.ndarray:
@@ -157,16 +165,18 @@ def place(a: np.ndarray, b: np.ndarray, poles) -> np.ndarray:
     return np.asarray(control.place(a, b, poles), dtype=float)
 
 
-def lqr(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray
-        ) -> tuple[np.ndarray, np.ndarray]:
+def lqr(
+    a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """LQR gain ``K`` (``u = -K x``) and the closed-loop poles for weights ``Q``, ``R``
     (``control.lqr``)."""
     k, _, ev = control.lqr(a, b, q, r)
     return np.asarray(k, dtype=float), np.asarray(ev)
 
 
-def closed_loop_poles(a: np.ndarray, b: np.ndarray, k: np.ndarray, sign: float = -1.0
-                      ) -> np.ndarray:
+def closed_loop_poles(
+    a: np.ndarray, b: np.ndarray, k: np.ndarray, sign: float = -1.0
+) -> np.ndarray:
     """Eigenvalues of ``A + sign B K`` (``sign = -1`` for ``u = -K x``), sorted by real
     part then imaginary part."""
     ev = np.linalg.eigvals(np.asarray(a) + sign * (np.asarray(b) @ np.asarray(k)))

@@ -39,10 +39,12 @@ class Transient(Result):
         The outcome in a sentence.
     """
 
-    STATUSES = {"converged": "the state reached the target equilibrium",
-                "diverged": "the state left the admissible region",
-                "undecided": "the run reached its end time without either event",
-                "integrator-failed": "solve_ivp stopped (not a statement about the physics)"}
+    STATUSES = {
+        "converged": "the state reached the target equilibrium",
+        "diverged": "the state left the admissible region",
+        "undecided": "the run reached its end time without either event",
+        "integrator-failed": "solve_ivp stopped (not a statement about the physics)",
+    }
     OK = frozenset({"converged"})
 
     t: np.ndarray
@@ -67,11 +69,24 @@ class Transient(Result):
         return f"{what} (t = {end}, {self.nfev} evaluations)"
 
 
-def simulate(f: Callable, x0, t_end: float, p: float = 0.0, *, jac: Callable | None = None,
-             method: str = "Radau", target=None, scale=None, converge_tol: float = 1e-3,
-             inside: Callable[[np.ndarray], float] | None = None, rtol: float = 1e-6,
-             atol=None, max_step: float = np.inf, t_eval=None,
-             vectorized: bool = True) -> Transient:
+def simulate(
+    f: Callable,
+    x0,
+    t_end: float,
+    p: float = 0.0,
+    *,
+    jac: Callable | None = None,
+    method: str = "Radau",
+    target=None,
+    scale=None,
+    converge_tol: float = 1e-3,
+    inside: Callable[[np.ndarray], float] | None = None,
+    rtol: float = 1e-6,
+    atol=None,
+    max_step: float = np.inf,
+    t_eval=None,
+    vectorized: bool = True,
+) -> Transient:
     """Integrate ``dx/dt = f(x, p)`` from ``x0`` over ``[0, t_end]``.
 
     A thin wrapper of ``scipy.integrate.solve_ivp`` with two optional terminal events
@@ -134,23 +149,33 @@ def simulate(f: Callable, x0, t_end: float, p: float = 0.0, *, jac: Callable | N
 
         def conv(t, x):
             return np.max(np.abs(x - tgt) / sc) - converge_tol
+
         conv.terminal = True
         conv.direction = -1
         events.append(conv)
     if inside is not None:
-        if not inside(x0) > 0:          # the event only sees a downward crossing
+        if not inside(x0) > 0:  # the event only sees a downward crossing
             return Transient(np.array([0.0]), x0[:, None], "diverged", 0)
 
         def out(t, x):
             return inside(x)
+
         out.terminal = True
         out.direction = -1
         events.append(out)
-    sol = solve_ivp(lambda t, x: f(x, p), (0.0, t_end), x0, method=method,
-                    jac=(lambda t, x: jac(x, p)) if jac is not None else None,
-                    vectorized=vectorized, rtol=rtol,
-                    atol=(1e-8 * sc) if atol is None else atol, max_step=max_step,
-                    events=events or None, t_eval=t_eval)
+    sol = solve_ivp(
+        lambda t, x: f(x, p),
+        (0.0, t_end),
+        x0,
+        method=method,
+        jac=(lambda t, x: jac(x, p)) if jac is not None else None,
+        vectorized=vectorized,
+        rtol=rtol,
+        atol=(1e-8 * sc) if atol is None else atol,
+        max_step=max_step,
+        events=events or None,
+        t_eval=t_eval,
+    )
     outcome = "undecided"
     if sol.status == 1:
         k = 0
@@ -160,7 +185,7 @@ def simulate(f: Callable, x0, t_end: float, p: float = 0.0, *, jac: Callable | N
             k = 1 if target is not None else 0
             if sol.t_events[k].size:
                 outcome = "diverged"
-    elif sol.status < 0:     # the integrator stopped: not a statement about the physics
+    elif sol.status < 0:  # the integrator stopped: not a statement about the physics
         outcome = f"integrator failed ({sol.message})"
     return Transient(sol.t, sol.y, outcome, int(sol.nfev))
 
@@ -195,9 +220,15 @@ class BasinGrid(Serializable):
         return float(np.mean(self.outcome == "converged"))
 
 
-def basin_grid(task: Callable[[tuple[float, float]], str], u: Sequence[float],
-               v: Sequence[float], *, workers: int | None = None, executor=None,
-               progress: Callable[[int, int], None] | None = None) -> BasinGrid:
+def basin_grid(
+    task: Callable[[tuple[float, float]], str],
+    u: Sequence[float],
+    v: Sequence[float],
+    *,
+    workers: int | None = None,
+    executor=None,
+    progress: Callable[[int, int], None] | None = None,
+) -> BasinGrid:
     """Run ``task((u_i, v_j)) -> outcome`` over the grid through
     :func:`magsus.parallel.map_tasks` (``task`` must be picklable for a process pool)."""
     u = np.asarray(u, dtype=float)

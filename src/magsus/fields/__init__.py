@@ -40,5 +40,13 @@ gradients and second gradients at the core, computed there with OPERA).
 from magsus.fields.base import FIELD_NAMES, FieldMap, FieldTensors, on_axis_field
 from magsus.fields.dispatch import METHODS, coil_coefficients, field_map, field_tensors
 
-__all__ = ["FieldTensors", "FieldMap", "field_tensors", "field_map", "coil_coefficients",
-           "FIELD_NAMES", "METHODS", "on_axis_field"]
+__all__ = [
+    "FieldTensors",
+    "FieldMap",
+    "field_tensors",
+    "field_map",
+    "coil_coefficients",
+    "FIELD_NAMES",
+    "METHODS",
+    "on_axis_field",
+]

@@ -57,7 +57,7 @@ AXIAL_NOISE = 1e-12
 """Relative rounding floor of the axial series' error estimates (centre-to-centre agreement
 of independent expansions is ~2e-13 for the gradient and ~2e-12 for the second gradient)."""
 
-_Q_BIN = 0.01                      # q resolution of the precomputed term counts
+_Q_BIN = 0.01  # q resolution of the precomputed term counts
 
 
 def _centre_radius(ri: float, half_height: float, zc: np.ndarray) -> np.ndarray:
@@ -81,8 +81,8 @@ class _AxialShape:
         t = np.array(t[1:])
         self.zc = np.concatenate((-hh - t[::-1], bore, hh + t))
         self.rc = _centre_radius(ri, hh, self.zc)
-        self.coef: dict[int, np.ndarray] = {}      # centre index -> (3, nmax + 1)
-        self.nterms: dict[int, np.ndarray] = {}    # centre index -> (nbins, 3)
+        self.coef: dict[int, np.ndarray] = {}  # centre index -> (3, nmax + 1)
+        self.nterms: dict[int, np.ndarray] = {}  # centre index -> (nbins, 3)
 
     def ensure(self, idx: np.ndarray) -> None:
         """Compute the coefficients of the centres ``idx`` not yet cached (one batch)."""
@@ -98,10 +98,16 @@ class _AxialShape:
         vals = _on_axis_complex(self.ri, self.ro, self.height, w)
         n = np.arange(nmax + 3)
         # Taylor coefficients of B_z(zc + rc u) in u (scaled, T per ampere-turn)
-        b = (np.fft.fft(vals, axis=1)[:, :nmax + 3] / m).real / kappa ** n
+        b = (np.fft.fft(vals, axis=1)[:, : nmax + 3] / m).real / kappa**n
         nn = np.arange(nmax + 1)
-        c = np.stack((b[:, :nmax + 1], (nn + 1) * b[:, 1:nmax + 2],
-                      (nn + 1) * (nn + 2) * b[:, 2:nmax + 3]), axis=1)   # (k, 3, nmax+1)
+        c = np.stack(
+            (
+                b[:, : nmax + 1],
+                (nn + 1) * b[:, 1 : nmax + 2],
+                (nn + 1) * (nn + 2) * b[:, 2 : nmax + 3],
+            ),
+            axis=1,
+        )  # (k, 3, nmax+1)
         qb = _Q_BIN * np.arange(1, int(round(AXIAL_MAX_RATIO / _Q_BIN)) + 1)
         with np.errstate(divide="ignore"):
             logq = np.log(qb)
@@ -114,7 +120,7 @@ class _AxialShape:
                     lw = np.log(np.abs(c[kk, j])) + (j + 1) * np.log(nn + 1.0)
                 lt = lw[None, :] + nn[None, :] * logq[:, None]
                 big = lt > np.max(lt, axis=1, keepdims=True) + math.log(AXIAL_TOL)
-                last = nmax - np.argmax(big[:, ::-1], axis=1)      # index of last big term
+                last = nmax - np.argmax(big[:, ::-1], axis=1)  # index of last big term
                 # not converged within the cap: more terms than allowed
                 counts[:, j] = np.where(last >= nmax - 2, nmax + 1, last + 1)
             self.nterms[int(i)] = np.maximum.accumulate(counts, axis=1)
@@ -146,17 +152,19 @@ def _axial_plan(coil: Coil, ul: np.ndarray, rho: np.ndarray, order: int, chunk: 
     ok = q <= AXIAL_MAX_RATIO
     if np.any(ok):
         shape.ensure(kidx[ok])
-        qbin = np.minimum(np.ceil(q[ok] / _Q_BIN - 1e-9).astype(int) - 1,
-                          int(round(AXIAL_MAX_RATIO / _Q_BIN)) - 1)
+        qbin = np.minimum(
+            np.ceil(q[ok] / _Q_BIN - 1e-9).astype(int) - 1, int(round(AXIAL_MAX_RATIO / _Q_BIN)) - 1
+        )
         qbin = np.maximum(qbin, 0)
         used, inv = np.unique(kidx[ok], return_inverse=True)
-        table = np.stack([shape.nterms[int(k)][:, order] for k in used])   # (K, nbins)
+        table = np.stack([shape.nterms[int(k)][:, order] for k in used])  # (K, nbins)
         nterms[ok] = table[inv.ravel(), qbin]
     return shape, kidx, q, nterms
 
 
-def _axial_sums(x: np.ndarray, y: np.ndarray, z: np.ndarray, C: np.ndarray, nterms: int,
-                order: int) -> dict[str, np.ndarray]:
+def _axial_sums(
+    x: np.ndarray, y: np.ndarray, z: np.ndarray, C: np.ndarray, nterms: int, order: int
+) -> dict[str, np.ndarray]:
     """Partial derivatives of the axisymmetric potential ``V`` (``B = grad V``) in scaled
     coordinates, from the Taylor coefficients ``C[j, n, p]`` of the on-axis field's j-th
     derivative (j = 0..order) at each point's centre.
@@ -212,8 +220,15 @@ def _axial_sums(x: np.ndarray, y: np.ndarray, z: np.ndarray, C: np.ndarray, nter
     return out
 
 
-def _axial_tensors(coil: Coil, ul: np.ndarray, shape: _AxialShape, kidx: np.ndarray,
-                   nterms: np.ndarray, order: int, chunk: int = 2048):
+def _axial_tensors(
+    coil: Coil,
+    ul: np.ndarray,
+    shape: _AxialShape,
+    kidx: np.ndarray,
+    nterms: np.ndarray,
+    order: int,
+    chunk: int = 2048,
+):
     """Field and analytic derivatives from interior zonal series about centres on the axis.
 
     For a centre ``c`` on the axis the field is source-free in the ball of radius
@@ -243,7 +258,7 @@ def _axial_tensors(coil: Coil, ul: np.ndarray, shape: _AxialShape, kidx: np.ndar
     herr = np.empty(npts) if order >= 2 else None
     used, kl = np.unique(kidx, return_inverse=True)
     kl = kl.ravel()
-    table = np.stack([shape.coef[int(k)] for k in used])       # (K, 3, nmax+1)
+    table = np.stack([shape.coef[int(k)] for k in used])  # (K, 3, nmax+1)
     rc = shape.rc[kidx]
     xs = ul[:, 0] / rc
     ys = ul[:, 1] / rc
@@ -252,24 +267,27 @@ def _axial_tensors(coil: Coil, ul: np.ndarray, shape: _AxialShape, kidx: np.ndar
     srt = np.argsort(nterms, kind="stable")
     P = np.eye(3) - np.outer(e, e)
     for s0 in range(0, npts, chunk):
-        sl = srt[s0:s0 + chunk]
+        sl = srt[s0 : s0 + chunk]
         nt = int(np.max(nterms[sl]))
-        C = np.ascontiguousarray(table[kl[sl], :order + 1, :nt].transpose(1, 2, 0))
+        C = np.ascontiguousarray(table[kl[sl], : order + 1, :nt].transpose(1, 2, 0))
         f = _axial_sums(xs[sl], ys[sl], zs[sl], C, nt, order)
-        p = xs[sl, None] * R[:, 0] + ys[sl, None] * R[:, 1]     # transverse offset (scaled)
+        p = xs[sl, None] * R[:, 0] + ys[sl, None] * R[:, 1]  # transverse offset (scaled)
         B[sl] = f["s"][:, None] * p + f["z"][:, None] * e
         if order < 1:
             continue
         r1 = rc[sl]
         pe = p[:, :, None] * e[None, None, :]
         pp = p[:, :, None] * p[:, None, :]
-        Gs = (f["s"][:, None, None] * P + f["ss"][:, None, None] * pp
-              + f["sz"][:, None, None] * (pe + pe.transpose(0, 2, 1))
-              + f["zz"][:, None, None] * np.outer(e, e))
+        Gs = (
+            f["s"][:, None, None] * P
+            + f["ss"][:, None, None] * pp
+            + f["sz"][:, None, None] * (pe + pe.transpose(0, 2, 1))
+            + f["zz"][:, None, None] * np.outer(e, e)
+        )
         G[sl] = Gs / r1[:, None, None]
         # truncation estimate: bound of the last terms kept, plus a rounding floor
         qq = np.minimum(q[sl], AXIAL_MAX_RATIO)
-        cl = np.abs(C[:, max(nt - 4, 0):nt]).max(axis=1)        # (order+1, m)
+        cl = np.abs(C[:, max(nt - 4, 0) : nt]).max(axis=1)  # (order+1, m)
 
         def tail(j, cl=cl, qq=qq, nt=nt):
             return cl[j] * nt ** (j + 1) * qq ** max(nt - 4, 0)
@@ -279,21 +297,33 @@ def _axial_tensors(coil: Coil, ul: np.ndarray, shape: _AxialShape, kidx: np.ndar
         if order < 2:
             continue
         ee = np.outer(e, e)
-        sPp = (P[None, :, :, None] * p[:, None, None, :] + P[None, :, None, :] * p[:, None, :, None]
-               + P[None, None, :, :] * p[:, :, None, None])
-        sPe = (P[:, :, None] * e[None, None, :] + P[:, None, :] * e[None, :, None]
-               + P[None, :, :] * e[:, None, None])
+        sPp = (
+            P[None, :, :, None] * p[:, None, None, :]
+            + P[None, :, None, :] * p[:, None, :, None]
+            + P[None, None, :, :] * p[:, :, None, None]
+        )
+        sPe = (
+            P[:, :, None] * e[None, None, :]
+            + P[:, None, :] * e[None, :, None]
+            + P[None, :, :] * e[:, None, None]
+        )
         ppp = pp[:, :, :, None] * p[:, None, None, :]
         ppe = pp[:, :, :, None] * e[None, None, None, :]
         sppe = ppe + ppe.transpose(0, 1, 3, 2) + ppe.transpose(0, 3, 2, 1)
         pee = p[:, :, None, None] * ee[None, None, :, :]
         spee = pee + pee.transpose(0, 2, 1, 3) + pee.transpose(0, 3, 2, 1)
         eee = ee[:, :, None] * e[None, None, :]
-        Hs = (f["ss"][:, None, None, None] * sPp + f["sss"][:, None, None, None] * ppp
-              + f["sz"][:, None, None, None] * sPe[None] + f["ssz"][:, None, None, None] * sppe
-              + f["szz"][:, None, None, None] * spee + f["zzz"][:, None, None, None] * eee[None])
-        H[sl] = Hs / (r1 ** 2)[:, None, None, None]
+        Hs = (
+            f["ss"][:, None, None, None] * sPp
+            + f["sss"][:, None, None, None] * ppp
+            + f["sz"][:, None, None, None] * sPe[None]
+            + f["ssz"][:, None, None, None] * sppe
+            + f["szz"][:, None, None, None] * spee
+            + f["zzz"][:, None, None, None] * eee[None]
+        )
+        H[sl] = Hs / (r1**2)[:, None, None, None]
         hmax = np.max(np.abs(H[sl]), axis=(1, 2, 3))
-        herr[sl] = np.maximum(np.maximum(np.maximum(tail(0), tail(1)), tail(2)) / r1 ** 2,
-                              AXIAL_NOISE * hmax)
+        herr[sl] = np.maximum(
+            np.maximum(np.maximum(tail(0), tail(1)), tail(2)) / r1**2, AXIAL_NOISE * hmax
+        )
     return B, G, H, gerr, herr

@@ -17,10 +17,21 @@ from magsus.results import Serializable
 #: The 15 per-coil field names of NASA TP-3229 Tables A2-A5 and their tensor indices.
 #: ``B_ij = dB_i/dx_j``; ``B_(ij)k = d2B_i/dx_j dx_k`` (Bxyx = d2Bx/dy dx, ...).
 FIELD_NAMES: dict[str, tuple[int, ...]] = {
-    "Bx": (0,), "By": (1,), "Bz": (2,),
-    "Bxx": (0, 0), "Bxy": (0, 1), "Bxz": (0, 2), "Byy": (1, 1), "Byz": (1, 2), "Bzz": (2, 2),
-    "Bxxx": (0, 0, 0), "Bxyx": (0, 1, 0), "Bxzx": (0, 2, 0), "Bxyy": (0, 1, 1),
-    "Bxyz": (0, 1, 2), "Bxzz": (0, 2, 2),
+    "Bx": (0,),
+    "By": (1,),
+    "Bz": (2,),
+    "Bxx": (0, 0),
+    "Bxy": (0, 1),
+    "Bxz": (0, 2),
+    "Byy": (1, 1),
+    "Byz": (1, 2),
+    "Bzz": (2, 2),
+    "Bxxx": (0, 0, 0),
+    "Bxyx": (0, 1, 0),
+    "Bxzx": (0, 2, 0),
+    "Bxyy": (0, 1, 1),
+    "Bxyz": (0, 1, 2),
+    "Bxzz": (0, 2, 2),
 }
 
 
@@ -86,7 +97,9 @@ def _as_points(points) -> np.ndarray:
     try:
         p = np.asarray(points, dtype=float)
     except (TypeError, ValueError):
-        raise ConfigError(f"points must be numbers, shape (3,) or (n, 3) (got {points!r})") from None
+        raise ConfigError(
+            f"points must be numbers, shape (3,) or (n, 3) (got {points!r})"
+        ) from None
     if p.ndim == 1:
         p = p.reshape(1, -1)
     if p.ndim != 2 or p.shape[1] != 3:

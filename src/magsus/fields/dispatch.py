@@ -38,18 +38,24 @@ METHOD_ALIASES = {"harmonic": "exterior", "direct": "quadrature"}
 
 
 def _check_order(order) -> int:
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) \
-            or int(order) not in (0, 1, 2):
-        raise ConfigError("order must be 0 (B only), 1 (B and gradient) or 2 (B, gradient and "
-                          f"second gradient) (got {order!r})")
+    if (
+        isinstance(order, bool)
+        or not isinstance(order, (int, np.integer))
+        or int(order) not in (0, 1, 2)
+    ):
+        raise ConfigError(
+            "order must be 0 (B only), 1 (B and gradient) or 2 (B, gradient and "
+            f"second gradient) (got {order!r})"
+        )
     return int(order)
 
 
 def _evaluate(coils, points, order: int, method: str) -> FieldTensors:
     method = METHOD_ALIASES.get(method, method) if isinstance(method, str) else method
     if method not in METHODS:
-        raise ConfigError("method must be 'auto', 'exterior', 'axial', 'ends' or 'quadrature' "
-                          f"(got {method!r})")
+        raise ConfigError(
+            f"method must be 'auto', 'exterior', 'axial', 'ends' or 'quadrature' (got {method!r})"
+        )
     order = _check_order(order)
     cs = as_coil_tuple(coils)
     pts = _as_points(points)
@@ -70,8 +76,10 @@ def _evaluate(coils, points, order: int, method: str) -> FieldTensors:
         dist = np.linalg.norm(pts - np.asarray(coil.position), axis=1) / coil.bounding_radius
         if method == "exterior":
             if np.any(dist <= 1.0 + 1e-9):
-                raise ConfigError("exterior method needs points outside the sphere enclosing "
-                                  f"coil {ic + 1}'s winding (radius {coil.bounding_radius:g} m)")
+                raise ConfigError(
+                    "exterior method needs points outside the sphere enclosing "
+                    f"coil {ic + 1}'s winding (radius {coil.bounding_radius:g} m)"
+                )
             far = np.ones(npts, dtype=bool)
         elif method in ("quadrature", "axial", "ends"):
             far = np.zeros(npts, dtype=bool)
@@ -92,7 +100,8 @@ def _evaluate(coils, points, order: int, method: str) -> FieldTensors:
                     f"axial method: {int(np.sum(~ok))} point(s) too close to the winding of "
                     f"coil {ic + 1} (e.g. {tuple(np.round(pts[near[bad]], 6).tolist())} m, "
                     f"best convergence ratio {q[bad]:.3g} > {AXIAL_MAX_RATIO}); use "
-                    "method='auto'")
+                    "method='auto'"
+                )
             if np.any(ok):
                 res = _axial_tensors(coil, ul[ok], shape, kidx[ok], nt[ok], order)
                 store(ic, near[ok], res, "axial")
@@ -107,7 +116,8 @@ def _evaluate(coils, points, order: int, method: str) -> FieldTensors:
                     f"ends method: {int(np.sum(~ok))} point(s) too close to an end face of "
                     f"coil {ic + 1} (e.g. {tuple(np.round(pts[near[bad]], 6).tolist())} m, "
                     f"outer radius / distance to the face centre {qe[bad]:.3g} > "
-                    f"{ENDS_MAX_RATIO:.3g}); use method='auto'")
+                    f"{ENDS_MAX_RATIO:.3g}); use method='auto'"
+                )
             if np.any(ok):
                 store(ic, near[ok], _ends_tensors(coil, ul[ok], order), "ends")
                 near = near[~ok]
@@ -120,19 +130,22 @@ def _evaluate(coils, points, order: int, method: str) -> FieldTensors:
                 raise ConfigError(
                     f"{int(np.sum(inside))} point(s) lie inside or on the winding of coil "
                     f"{ic + 1} (e.g. {tuple(np.round(first, 6).tolist())} m); the source-free "
-                    "field and its derivatives are defined outside the windings only")
+                    "field and its derivatives are defined outside the windings only"
+                )
             store(ic, near, _direct_tensors(coil, pts[near], order), "quadrature")
     for members in groups.values():
-        res = _harmonic_tensors_group([cs[i] for i in members],
-                                      [pts[exterior[i]] for i in members], order)
+        res = _harmonic_tensors_group(
+            [cs[i] for i in members], [pts[exterior[i]] for i in members], order
+        )
         for ic, r in zip(members, res):
             store(ic, exterior[ic], r, "exterior")
     B, G, H, gerr, herr = out
     return FieldTensors(B, G, H, gerr, herr, meth != "quadrature", meth, order)
 
 
-def field_tensors(coils: Coil | CoilArray | Iterable[Coil], points, *,
-                  method: str = "auto", order: int = 2) -> FieldTensors:
+def field_tensors(
+    coils: Coil | CoilArray | Iterable[Coil], points, *, method: str = "auto", order: int = 2
+) -> FieldTensors:
     """Field, gradient and second gradient of each coil per ampere-turn at points.
 
     Parameters
@@ -165,8 +178,9 @@ def field_tensors(coils: Coil | CoilArray | Iterable[Coil], points, *,
     return _evaluate(coils, points, order=order, method=method)
 
 
-def coil_coefficients(array: Coil | CoilArray | Iterable[Coil], point=(0.0, 0.0, 0.0), *,
-                      method: str = "auto") -> dict[str, np.ndarray]:
+def coil_coefficients(
+    array: Coil | CoilArray | Iterable[Coil], point=(0.0, 0.0, 0.0), *, method: str = "auto"
+) -> dict[str, np.ndarray]:
     """Per-coil field coefficients at maximum current at one point (NASA TP-3229 Tables A2-A5).
 
     Returns a dict mapping each name of :data:`FIELD_NAMES` ("Bx", ..., "Bxzz") to an array
@@ -191,8 +205,9 @@ def coil_coefficients(array: Coil | CoilArray | Iterable[Coil], point=(0.0, 0.0,
     return out
 
 
-def field_map(coils: Coil | CoilArray | Iterable[Coil], points, currents=None, *,
-              method: str = "auto") -> FieldMap:
+def field_map(
+    coils: Coil | CoilArray | Iterable[Coil], points, currents=None, *, method: str = "auto"
+) -> FieldMap:
     """Total field and gradient of several coils at many points (e.g. 10,000).
 
     Parameters
@@ -214,8 +229,7 @@ def field_map(coils: Coil | CoilArray | Iterable[Coil], points, currents=None, *
     else:
         cur = np.asarray(currents, dtype=float).reshape(-1)
         if cur.shape != (len(cs),):
-            raise ConfigError(f"currents must have one value per coil ({len(cs)}), "
-                              f"got {cur.size}")
+            raise ConfigError(f"currents must have one value per coil ({len(cs)}), got {cur.size}")
         if not np.all(np.isfinite(cur)):
             raise ConfigError("currents must be finite")
     pts = _as_points(points)

@@ -78,7 +78,7 @@ def _ends_tensors(coil: Coil, ul: np.ndarray, order: int):
     nmax = _choose_nmax(rmin) + 1
     beta = _disc_coefficients(ri, ro, coil.height, nmax)
     acc, err = _harmonic_local(beta, u, order, parity=0)
-    d = {k: v[:m] - v[m:] for k, v in acc.items()}               # top minus bottom
+    d = {k: v[:m] - v[m:] for k, v in acc.items()}  # top minus bottom
     e = {k: v[:m] + v[m:] for k, v in err.items()}
     idx = np.eye(3, dtype=int)
     Bl = np.stack([-d[tuple(idx[i])] for i in range(3)], axis=1)

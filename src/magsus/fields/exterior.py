@@ -48,8 +48,8 @@ def _zonal_coefficients(ri: float, ro: float, height: float, nmax: int) -> np.nd
     ``beta_{m+1} = Mhat_m / (m+2)``.
     """
     L = math.hypot(ro, 0.5 * height)
-    deg = nmax + 2                       # polynomial degree in a (and >= degree in c)
-    nq = deg // 2 + 2                    # Gauss-Legendre exact for degree 2 nq - 1
+    deg = nmax + 2  # polynomial degree in a (and >= degree in c)
+    nq = deg // 2 + 2  # Gauss-Legendre exact for degree 2 nq - 1
     x, w = _gauss(nq)
     a = (0.5 * (ro + ri) + 0.5 * (ro - ri) * x) / L
     wa = 0.5 * (ro - ri) * w / L
@@ -58,11 +58,11 @@ def _zonal_coefficients(ri: float, ro: float, height: float, nmax: int) -> np.nd
     A, C = np.meshgrid(a, c, indexing="ij")
     W = np.outer(wa, wc)
     r02 = A * A + C * C
-    j_unit = 1.0 / ((ro - ri) * height)           # A/m^2 per ampere-turn
-    pref = 0.5 * MU0 * j_unit * L                 # Mhat_m = M_m L^-(m+3), weights scaled
+    j_unit = 1.0 / ((ro - ri) * height)  # A/m^2 per ampere-turn
+    pref = 0.5 * MU0 * j_unit * L  # Mhat_m = M_m L^-(m+3), weights scaled
     beta = np.zeros(nmax + 1)
-    q_prev = np.ones_like(A)                      # Q_0
-    q = 3.0 * C                                   # Q_1
+    q_prev = np.ones_like(A)  # Q_0
+    q = 3.0 * C  # Q_1
     for m in range(0, nmax):
         if m == 0:
             qm = q_prev
@@ -82,7 +82,7 @@ def _choose_nmax(rmin_scaled: float) -> int:
     # the truncation error of B, grad and hess after n terms is ~ (3..20) q^n for the
     # winding shapes tried (calibrated against 181-term sums; see docs/fields.md)
     n = 3
-    while n < _NMAX_CAP and n * q ** n > HARMONIC_TOL:
+    while n < _NMAX_CAP and n * q**n > HARMONIC_TOL:
         n += 2
     return n
 
@@ -100,10 +100,9 @@ def _harmonic_local(beta: np.ndarray, u: np.ndarray, order: int, parity: int = 1
     x, y, z = u[:, 0], u[:, 1], u[:, 2]
     r2 = x * x + y * y + z * z
     inv_r2 = 1.0 / r2
-    top = order + 1                                 # highest derivative order needed
+    top = order + 1  # highest derivative order needed
     ab = [(a_, b_) for s in range(top + 1) for a_ in range(s, -1, -1) for b_ in [s - a_]]
-    targets = [(a_, b_, g) for (a_, b_) in ab for g in range(top + 1 - a_ - b_)
-               if a_ + b_ + g >= 1]
+    targets = [(a_, b_, g) for (a_, b_) in ab for g in range(top + 1 - a_ - b_) if a_ + b_ + g >= 1]
     acc = {t: np.zeros_like(x) for t in targets}
     err = {s: np.zeros_like(x) for s in range(1, top + 1)}
     fact = [math.factorial(i) for i in range(8)]
@@ -113,7 +112,7 @@ def _harmonic_local(beta: np.ndarray, u: np.ndarray, order: int, parity: int = 1
     inv_r = np.sqrt(inv_r2)
     for g in range(0, nmax + top + 1):
         cur: dict = {}
-        for (a_, b_) in ab:
+        for a_, b_ in ab:
             k = a_ + b_ + g
             if k == 0:
                 cur[(0, 0)] = inv_r
@@ -125,7 +124,7 @@ def _harmonic_local(beta: np.ndarray, u: np.ndarray, order: int, parity: int = 1
                 s += y * cur[(a_, b_ - 1)]
             if g >= 1:
                 s += z * lev_m1[(a_, b_)]
-            s *= (2 * k - 1)
+            s *= 2 * k - 1
             if k >= 2:
                 t = np.zeros_like(x)
                 if a_ >= 2:
@@ -137,7 +136,7 @@ def _harmonic_local(beta: np.ndarray, u: np.ndarray, order: int, parity: int = 1
                 s += (k - 1) * t
             cur[(a_, b_)] = -s * inv_r2 / k
         # accumulate d^{(a,b,gt)} I_n = (-1)^n a! b! (gt+n)!/n! a_(a,b,gt+n), n = g - gt
-        for (a_, b_, gt) in targets:
+        for a_, b_, gt in targets:
             n = g - gt
             if n < 0 or n > nmax or n % 2 != parity or beta[n] == 0.0:
                 continue
@@ -195,7 +194,6 @@ def _harmonic_tensors_group(coils: list[Coil], pts_list: list[np.ndarray], order
             gerr = np.maximum(err[2][sl] / L, 1e-14 * np.max(np.abs(G), axis=(1, 2)))
         if order >= 2:
             H = np.einsum("ia,jb,kc,pabc->pijk", R, R, R, Hl[sl])
-            herr = np.maximum(err[3][sl] / (L * L),
-                              1e-14 * np.max(np.abs(H), axis=(1, 2, 3)))
+            herr = np.maximum(err[3][sl] / (L * L), 1e-14 * np.max(np.abs(H), axis=(1, 2, 3)))
         out.append((B, G, H, gerr, herr))
     return out

@@ -53,8 +53,8 @@ def _graded_rule(lo: float, hi: float, xc: np.ndarray, delta: np.ndarray):
     shape (m, q); empty sides get zero weights.
     """
     d = np.maximum(delta, 1e-9 * (hi - lo))
-    lengths = np.stack((xc - lo, hi - xc), axis=1)            # (m, 2)
-    T = np.log1p(lengths / d[:, None])                        # (m, 2)
+    lengths = np.stack((xc - lo, hi - xc), axis=1)  # (m, 2)
+    T = np.log1p(lengths / d[:, None])  # (m, 2)
     npan = max(1, int(math.ceil(float(np.max(T)))))
     x, w = _gauss(_DIRECT_NODES)
     k = np.arange(npan)[:, None]
@@ -66,7 +66,7 @@ def _graded_rule(lo: float, hi: float, xc: np.ndarray, delta: np.ndarray):
     r = xc[:, None, None, None] + sign * sval
     m = xc.shape[0]
     r, ds = r.reshape(m, -1), ds.reshape(m, -1)
-    keep = np.any(ds > 0, axis=0)                             # drop sides empty everywhere
+    keep = np.any(ds > 0, axis=0)  # drop sides empty everywhere
     return r[:, keep], ds[:, keep]
 
 
@@ -85,11 +85,15 @@ def _direct_B_loops(coil: Coil, ul: np.ndarray, R: np.ndarray, rn, rw, zn, zw):
     shape = (m, s, qr, qz)
     a = np.broadcast_to(rn.astype(ld)[:, None, :, None], shape).ravel()
     rr = np.broadcast_to(rho[:, :, None, None], shape).ravel()
-    zz = np.broadcast_to(ul[..., 2][:, :, None, None] - zn.astype(ld)[:, None, None, :],
-                         shape).ravel()
+    zz = np.broadcast_to(
+        ul[..., 2][:, :, None, None] - zn.astype(ld)[:, None, None, :], shape
+    ).ravel()
     j_unit = 1.0 / ((coil.outer_radius - coil.inner_radius) * coil.height)
-    ww = np.broadcast_to((rw[:, :, None] * zw[:, None, :] * j_unit)[:, None],
-                         shape).ravel().astype(ld)
+    ww = (
+        np.broadcast_to((rw[:, :, None] * zw[:, None, :] * j_unit)[:, None], shape)
+        .ravel()
+        .astype(ld)
+    )
     H = current_circle_Hfield(r0=a, r=rr, z=zz, i0=ww)
     Br = MU0 * H[0].reshape(shape).sum(axis=(2, 3))
     Bz = MU0 * H[2].reshape(shape).sum(axis=(2, 3))
@@ -104,20 +108,20 @@ def _to_global(Br, Bz, ul, rho, R):
     return Bl @ R.T
 
 
-def _direct_B(coil: Coil, ul: np.ndarray, R: np.ndarray, nodes: np.ndarray,
-              weights: np.ndarray):
+def _direct_B(coil: Coil, ul: np.ndarray, R: np.ndarray, nodes: np.ndarray, weights: np.ndarray):
     """B (global frame, T/A-turn) at local coordinates ul (m, s, 3) from a radial rule (m, q)
     of magpylib axially magnetized cylinders (current sheets)."""
     ld = DIRECT_DTYPE
     rho = np.hypot(ul[..., 0], ul[..., 1])
     hh = 0.5 * coil.height
-    a = nodes.astype(ld)[:, None, :]                          # (m, 1, q)
+    a = nodes.astype(ld)[:, None, :]  # (m, 1, q)
     shape = np.broadcast_shapes(rho[..., None].shape, a.shape)
     aa = np.broadcast_to(a, shape).ravel()
     out = magnet_cylinder_axial_Bfield(
         z0=ld(hh) / aa,
         r=np.broadcast_to(rho[..., None], shape).ravel() / aa,
-        z=np.broadcast_to(ul[..., 2][..., None], shape).ravel() / aa)
+        z=np.broadcast_to(ul[..., 2][..., None], shape).ravel() / aa,
+    )
     br = out[0].reshape(shape)
     bz = out[2].reshape(shape)
     # a sheet of surface current K = J dr has the B of a cylinder of polarization mu0*K:
@@ -204,7 +208,7 @@ def _richardson(seq: list[np.ndarray]):
     prev = list(seq)
     last_two = (prev[-1], prev[-1])
     for k in range(1, len(seq)):
-        cur = [(4 ** k * prev[i] - prev[i - 1]) / (4 ** k - 1) for i in range(1, len(prev))]
+        cur = [(4**k * prev[i] - prev[i - 1]) / (4**k - 1) for i in range(1, len(prev))]
         last_two = (prev[-1], cur[-1])
         prev = cur
     return prev[-1], np.abs(last_two[1] - last_two[0])
@@ -229,11 +233,13 @@ def _direct_tensors(coil: Coil, pts: np.ndarray, order: int):
 
 def _empty_result(m: int, order: int) -> list:
     """Uninitialised ``[B, G, H, gerr, herr]`` for m points (None above ``order``)."""
-    return [np.empty((m, 3)),
-            np.empty((m, 3, 3)) if order >= 1 else None,
-            np.empty((m, 3, 3, 3)) if order >= 2 else None,
-            np.empty(m) if order >= 1 else None,
-            np.empty(m) if order >= 2 else None]
+    return [
+        np.empty((m, 3)),
+        np.empty((m, 3, 3)) if order >= 1 else None,
+        np.empty((m, 3, 3, 3)) if order >= 2 else None,
+        np.empty(m) if order >= 1 else None,
+        np.empty(m) if order >= 2 else None,
+    ]
 
 
 def _direct_tensors_kernel(coil: Coil, pts: np.ndarray, order: int, kernel: str):
@@ -243,7 +249,7 @@ def _direct_tensors_kernel(coil: Coil, pts: np.ndarray, order: int, kernel: str)
     offs = _stencil(order) if order >= 1 else np.zeros((1, 3))
     levels = FD_LEVELS if order >= 1 else 1
     for s0 in range(0, m, chunk):
-        p = pts[s0:s0 + chunk]
+        p = pts[s0 : s0 + chunk]
         Rm, ul, rho = _local_cyl(coil, p)
         ld = DIRECT_DTYPE
         uc = ul.astype(ld)
@@ -261,7 +267,7 @@ def _direct_tensors_kernel(coil: Coil, pts: np.ndarray, order: int, kernel: str)
         h0 = np.minimum(FD_STEP * scale, FD_STEP_FAR * np.maximum(rc_dist, scale))
         Gs, Hs = [], []
         for lvl in range(levels):
-            h = h0 / (2 ** lvl)
+            h = h0 / (2**lvl)
             # stencil built in the coil frame in DIRECT_DTYPE, so that the offsets (not the
             # absolute coordinates) carry the full precision into magpylib's kernels
             sp = uc[:, None, :] + (h.astype(ld)[:, None, None] * offs_local[None])
@@ -270,7 +276,7 @@ def _direct_tensors_kernel(coil: Coil, pts: np.ndarray, order: int, kernel: str)
             else:
                 vals = _direct_B(coil, sp, Rm, nodes, weights)
             if lvl == 0:
-                B[s0:s0 + chunk] = vals[:, 0]
+                B[s0 : s0 + chunk] = vals[:, 0]
             if order < 1:
                 break
             g_, h_ = _fd_from_values(vals, h, order)
@@ -282,10 +288,10 @@ def _direct_tensors_kernel(coil: Coil, pts: np.ndarray, order: int, kernel: str)
         # (relative noise FD_NOISE of B divided by the smallest step, and its square)
         bmax = np.max(np.abs(vals), axis=(1, 2))
         g, ge = _richardson(Gs)
-        G[s0:s0 + chunk] = g
-        gerr[s0:s0 + chunk] = np.max(ge, axis=(1, 2)) + FD_NOISE * bmax / h
+        G[s0 : s0 + chunk] = g
+        gerr[s0 : s0 + chunk] = np.max(ge, axis=(1, 2)) + FD_NOISE * bmax / h
         if order >= 2:
             hs_, he = _richardson(Hs)
-            H[s0:s0 + chunk] = hs_
-            herr[s0:s0 + chunk] = np.max(he, axis=(1, 2, 3)) + 4 * FD_NOISE * bmax / h**2
+            H[s0 : s0 + chunk] = hs_
+            herr[s0 : s0 + chunk] = np.max(he, axis=(1, 2, 3)) + 4 * FD_NOISE * bmax / h**2
     return B, G, H, gerr, herr

@@ -21,8 +21,17 @@ import numpy as np
 from magsus.errors import ConfigError
 
 
-def statespace(a, b, c=None, d=None, *, states: Sequence[str], inputs: Sequence[str],
-               outputs: Sequence[str] | None = None, name: str | None = None):
+def statespace(
+    a,
+    b,
+    c=None,
+    d=None,
+    *,
+    states: Sequence[str],
+    inputs: Sequence[str],
+    outputs: Sequence[str] | None = None,
+    name: str | None = None,
+):
     """``control.StateSpace(a, b, c, d)`` with the given signal names.
 
     ``c`` defaults to the identity (all states measured) and ``d`` to zero.
@@ -33,14 +42,16 @@ def statespace(a, b, c=None, d=None, *, states: Sequence[str], inputs: Sequence[
     b = np.asarray(b, dtype=float)
     n = a.shape[0]
     if a.shape != (n, n) or b.ndim != 2 or b.shape[0] != n:
-        raise ConfigError(f"a must be square and b have as many rows (got {a.shape}, "
-                          f"{b.shape})")
+        raise ConfigError(f"a must be square and b have as many rows (got {a.shape}, {b.shape})")
     c = np.eye(n) if c is None else np.asarray(c, dtype=float)
     d = np.zeros((c.shape[0], b.shape[1])) if d is None else np.asarray(d, dtype=float)
     outputs = list(states) if outputs is None else list(outputs)
     if len(states) != n or len(inputs) != b.shape[1] or len(outputs) != c.shape[0]:
-        raise ConfigError("one name per state, input and output is needed (got "
-                          f"{len(states)}/{n}, {len(inputs)}/{b.shape[1]}, "
-                          f"{len(outputs)}/{c.shape[0]})")
-    return control.ss(a, b, c, d, states=list(states), inputs=list(inputs),
-                      outputs=outputs, name=name)
+        raise ConfigError(
+            "one name per state, input and output is needed (got "
+            f"{len(states)}/{n}, {len(inputs)}/{b.shape[1]}, "
+            f"{len(outputs)}/{c.shape[0]})"
+        )
+    return control.ss(
+        a, b, c, d, states=list(states), inputs=list(inputs), outputs=outputs, name=name
+    )

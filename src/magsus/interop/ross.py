@@ -70,14 +70,15 @@ def import_ross():
 def _operating_point(result: Any):
     op = getattr(result, "operating_point", result)
     if op is None or not hasattr(op, "position_stiffness_N_per_m"):
-        raise ConfigError("to_ross needs a bearing analysis with an operating point (the "
-                          "[operating_point] table or its keywords)", param="result")
+        raise ConfigError(
+            "to_ross needs a bearing analysis with an operating point (the "
+            "[operating_point] table or its keywords)",
+            param="result",
+        )
     if op.units != "SI":
-        raise ConfigError("to_ross needs an SI bearing (ROSS works in SI units)",
-                          param="result")
+        raise ConfigError("to_ross needs an SI bearing (ROSS works in SI units)", param="result")
     if op.position_stiffness_N_per_m.shape != (2, 2):
-        raise ConfigError("to_ross needs a radial bearing (directions x and y)",
-                          param="result")
+        raise ConfigError("to_ross needs a radial bearing (directions x and y)", param="result")
     return op
 
 
@@ -90,20 +91,32 @@ def ross_parameters(bearing, op) -> dict[str, float] | None:
         return None
     alpha = float(np.mod(ang[0], 90.0))
     alpha = min(alpha, 90.0 - alpha)
-    want = np.sort(np.mod(np.r_[[a + alpha for a in (0, 90, 180, 270)],
-                               [a - alpha for a in (0, 90, 180, 270)]], 360.0))
-    equal = all(np.ptp(np.asarray(getattr(c, k), float)) <= 1e-12 * np.max(getattr(c, k))
-                for k in ("area", "gap", "turns"))
+    want = np.sort(
+        np.mod(
+            np.r_[[a + alpha for a in (0, 90, 180, 270)], [a - alpha for a in (0, 90, 180, 270)]],
+            360.0,
+        )
+    )
+    equal = all(
+        np.ptp(np.asarray(getattr(c, k), float)) <= 1e-12 * np.max(getattr(c, k))
+        for k in ("area", "gap", "turns")
+    )
     i0 = np.abs(op.bias_currents_A)
-    if not (alpha > 0 and np.allclose(ang, want, atol=1e-9) and equal
-            and np.ptp(i0) <= 1e-12 * i0.max()):
+    if not (
+        alpha > 0 and np.allclose(ang, want, atol=1e-9) and equal and np.ptp(i0) <= 1e-12 * i0.max()
+    ):
         return None
-    p = {"g0": float(c.gap[0]), "i0": float(i0[0]), "ag": float(c.area[0]),
-         "nw": 2.0 * float(c.turns[0]), "alpha": float(np.deg2rad(alpha))}
+    p = {
+        "g0": float(c.gap[0]),
+        "i0": float(i0[0]),
+        "ag": float(c.area[0]),
+        "nw": 2.0 * float(c.turns[0]),
+        "alpha": float(np.deg2rad(alpha)),
+    }
     ki = MU0 * p["nw"] ** 2 * p["ag"] * p["i0"] * np.cos(p["alpha"]) / p["g0"] ** 2
     gain = op.current_gain_N_per_A
     if not np.allclose(gain, ki * np.eye(2), rtol=1e-9, atol=1e-9 * ki):
-        return None          # not driven differentially per axis
+        return None  # not driven differentially per axis
     return p
 
 
@@ -112,14 +125,18 @@ def bearing_coefficients(op, controller, frequencies) -> dict[str, np.ndarray]:
     (rad/s) of the operating point ``op`` under ``u = -C(s) x`` (module docstring)."""
     w = np.asarray(frequencies, dtype=float)
     if w.ndim != 1 or not np.all(np.isfinite(w)) or np.any(w <= 0):
-        raise ConfigError("frequencies must be positive angular frequencies, rad/s",
-                          param="frequencies")
+        raise ConfigError(
+            "frequencies must be positive angular frequencies, rad/s", param="frequencies"
+        )
     Kx, Ki = op.position_stiffness_N_per_m, op.current_gain_N_per_A
     if Ki.shape[1] != 2:
-        raise ConfigError("a bearing element needs one control input per axis (a wiring with "
-                          "two columns, or the bias linearization)", param="result")
-    C = np.asarray(controller(1j * w), dtype=complex).reshape(-1)   # (n_w,)
-    G = Ki[None, :, :] * C[:, None, None]                       # K_i C(jw) per axis, (n_w,2,2)
+        raise ConfigError(
+            "a bearing element needs one control input per axis (a wiring with "
+            "two columns, or the bias linearization)",
+            param="result",
+        )
+    C = np.asarray(controller(1j * w), dtype=complex).reshape(-1)  # (n_w,)
+    G = Ki[None, :, :] * C[:, None, None]  # K_i C(jw) per axis, (n_w,2,2)
     k = G.real - Kx[None]
     c = G.imag / w[:, None, None]
     out = {}
@@ -157,8 +174,13 @@ def to_ross(result: Any, n: int, controller: Any, *, frequencies=None, **element
 
         params = ross_parameters(RadialBearing(circuit), op)
     if params is not None:
-        return ross.MagneticBearingElement(n=n, frequency=list(w),
-                                           controller_transfer_function=controller,
-                                           sensors_axis_rotation=0.0, **params, **element)
+        return ross.MagneticBearingElement(
+            n=n,
+            frequency=list(w),
+            controller_transfer_function=controller,
+            sensors_axis_rotation=0.0,
+            **params,
+            **element,
+        )
     co = bearing_coefficients(op, controller, w)
     return ross.BearingElement(n=n, frequency=w, **co, **element)

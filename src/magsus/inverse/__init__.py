@@ -24,7 +24,20 @@ from magsus.inverse.realizability import (
     pencil_test,
 )
 
-__all__ = ["BiasLinearization", "CurrentLaw", "M_hat", "RealizabilityReport", "Verdict",
-           "analytic_W", "assess", "bias_residual", "bias_vector_test", "diagonal_test",
-           "find_W", "isotropic_dimension_test", "opposed_pole_P", "pencil_test",
-           "solve_newton"]
+__all__ = [
+    "BiasLinearization",
+    "CurrentLaw",
+    "M_hat",
+    "RealizabilityReport",
+    "Verdict",
+    "analytic_W",
+    "assess",
+    "bias_residual",
+    "bias_vector_test",
+    "diagonal_test",
+    "find_W",
+    "isotropic_dimension_test",
+    "opposed_pole_P",
+    "pencil_test",
+    "solve_newton",
+]

@@ -37,18 +37,37 @@ import numpy as np
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.results import Result, Serializable
 
-_ANALYTIC = ("antisymmetric_A", "IsotropicDecomposition", "isotropic_decomposition",
-             "analytic_W", "opposed_pole_P", "is_symmetric_bearing")
+_ANALYTIC = (
+    "antisymmetric_A",
+    "IsotropicDecomposition",
+    "isotropic_decomposition",
+    "analytic_W",
+    "opposed_pole_P",
+    "is_symmetric_bearing",
+)
 """Public names of :mod:`magsus.inverse.bias_analytic` that this module still serves."""
 
 __all__ = [
-    "M_hat", "bias_residual", "BiasLinearization", "CurrentLaw", "change_frame",
-    "rescale_bias", "constraints", "constraint_jacobian", "solve_newton",
-    "find_isotropic_space", "find_W", "Solver",
+    "M_hat",
+    "bias_residual",
+    "BiasLinearization",
+    "CurrentLaw",
+    "change_frame",
+    "rescale_bias",
+    "constraints",
+    "constraint_jacobian",
+    "solve_newton",
+    "find_isotropic_space",
+    "find_W",
+    "Solver",
 ]
 __all__ += [  # noqa: F822 (served by __getattr__ from magsus.inverse.bias_analytic)
-    "antisymmetric_A", "IsotropicDecomposition", "isotropic_decomposition", "analytic_W",
-    "opposed_pole_P", "is_symmetric_bearing",
+    "antisymmetric_A",
+    "IsotropicDecomposition",
+    "isotropic_decomposition",
+    "analytic_W",
+    "opposed_pole_P",
+    "is_symmetric_bearing",
 ]
 
 
@@ -102,9 +121,11 @@ class BiasLinearization(Result):
         What happened.
     """
 
-    STATUSES = {"converged": "the residual max |W'M_jW - M_hat_j| reached the tolerance",
-                "not-converged": "the residual stayed above the tolerance (W is not a bias "
-                                 "linearization to that accuracy)"}
+    STATUSES = {
+        "converged": "the residual max |W'M_jW - M_hat_j| reached the tolerance",
+        "not-converged": "the residual stayed above the tolerance (W is not a bias "
+        "linearization to that accuracy)",
+    }
     OK = frozenset({"converged"})
     _json_exclude = ("extra",)
 
@@ -174,8 +195,7 @@ def rescale_bias(W: np.ndarray, s: float) -> np.ndarray:
 
 
 # --------------------------------------------------------------- Newton (6.3)
-def constraints(w: np.ndarray, M: np.ndarray, target: np.ndarray | None = None
-                ) -> np.ndarray:
+def constraints(w: np.ndarray, M: np.ndarray, target: np.ndarray | None = None) -> np.ndarray:
     """F[w] of eqs. 6.20-6.21: W_a' M_j W_b - M_hat_j[a, b] for j and a <= b.
 
     ``w`` is the stacked columns of W (length (k+1) n). The k (k+1)(k+2)/2 entries are the
@@ -192,14 +212,15 @@ def constraints(w: np.ndarray, M: np.ndarray, target: np.ndarray | None = None
     return Q[:, a, b].ravel()
 
 
-def constraint_jacobian(w: np.ndarray, M: np.ndarray, target: np.ndarray | None = None
-                        ) -> np.ndarray:
+def constraint_jacobian(
+    w: np.ndarray, M: np.ndarray, target: np.ndarray | None = None
+) -> np.ndarray:
     """dF/dw of :func:`constraints` (the 2H[w] of eq. 6.22), shape (m, c n)."""
     m = M.shape[0]
     c = m + 1 if target is None else target.shape[1]
     n = M.shape[1]
     W = w.reshape(c, n).T
-    MW = np.einsum("jab,bc->jca", M, W)           # MW[j, c] = (M_j W_c)'  (row vectors)
+    MW = np.einsum("jab,bc->jca", M, W)  # MW[j, c] = (M_j W_c)'  (row vectors)
     a, b = np.triu_indices(c)
     npair = a.size
     J = np.zeros((m, npair, c, n))
@@ -210,11 +231,17 @@ def constraint_jacobian(w: np.ndarray, M: np.ndarray, target: np.ndarray | None 
     return J.reshape(m * npair, c * n)
 
 
-def solve_newton(M: np.ndarray, W0: np.ndarray | None = None,
-                 rng: np.random.Generator | int | None = None, tol: float = 1e-12,
-                 max_iter: int = 200, step: float = 1.0, cond_limit: float = 1e12,
-                 fallback: bool = True, target: np.ndarray | None = None
-                 ) -> BiasLinearization:
+def solve_newton(
+    M: np.ndarray,
+    W0: np.ndarray | None = None,
+    rng: np.random.Generator | int | None = None,
+    tol: float = 1e-12,
+    max_iter: int = 200,
+    step: float = 1.0,
+    cond_limit: float = 1e12,
+    fallback: bool = True,
+    target: np.ndarray | None = None,
+) -> BiasLinearization:
     """One run of the minimum-norm Newton-Raphson for W (eqs. 6.19-6.24), any k.
 
     Parameters
@@ -239,8 +266,10 @@ def solve_newton(M: np.ndarray, W0: np.ndarray | None = None,
     M = np.asarray(M, dtype=float)
     k, n = M.shape[0], M.shape[1]
     if target is None and n < k + 1:
-        raise ConfigError(f"{n} currents cannot bias-linearize {k} directions: W needs "
-                          f"n >= k + 1 = {k + 1} (eq. 6.11)")
+        raise ConfigError(
+            f"{n} currents cannot bias-linearize {k} directions: W needs "
+            f"n >= k + 1 = {k + 1} (eq. 6.11)"
+        )
     T = M_hat(k) if target is None else np.asarray(target, dtype=float)
     ncol = T.shape[1]
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
@@ -268,7 +297,7 @@ def solve_newton(M: np.ndarray, W0: np.ndarray | None = None,
         # H H' (eq. 6.23) effectively singular: flag it; the pseudo-inverse step below
         # is still the minimum-norm step on the numerically nonsingular part
         singular = bool(s[-1] <= s[0] / np.sqrt(cond_limit))
-        dw = -np.linalg.lstsq(J, F, rcond=1e-12)[0]       # min-norm step (eq. 6.23)
+        dw = -np.linalg.lstsq(J, F, rcond=1e-12)[0]  # min-norm step (eq. 6.23)
         # step Delta <= 1 of eq. 6.24, halved while it does not reduce |F|
         nF = np.linalg.norm(F)
         t = step
@@ -281,13 +310,13 @@ def solve_newton(M: np.ndarray, W0: np.ndarray | None = None,
                 break
             t *= 0.5
         if not ok:
-            break                                          # stalled
+            break  # stalled
         w, F = w_try, F_try
         hist.append(np.linalg.norm(F))
         if np.max(np.abs(w)) > 1e12:
             break
         if len(hist) > 25 and hist[-1] > 0.5 * hist[-26]:
-            break                                          # slow (linear) crawl: give up
+            break  # slow (linear) crawl: give up
     res = float(np.max(np.abs(F))) if np.all(np.isfinite(F)) else np.inf
     method = "newton"
     msg = "converged" if res < tol else "did not converge"
@@ -295,28 +324,42 @@ def solve_newton(M: np.ndarray, W0: np.ndarray | None = None,
         w, res, nfev = _minimize_J(w, M, tol, T)
         it += nfev
         method = "newton+J-minimization"
-        msg = (("H H' became singular; " if singular else "Newton stalled; ")
-               + "finished by minimizing J(W) of eq. 6.17"
-               + ("" if res < tol else " without reaching the tolerance"))
+        msg = (
+            ("H H' became singular; " if singular else "Newton stalled; ")
+            + "finished by minimizing J(W) of eq. 6.17"
+            + ("" if res < tol else " without reaching the tolerance")
+        )
     Wout = w.reshape(ncol, n).T.copy()
     return BiasLinearization(Wout, res, method, it, bool(res < tol), msg)
 
 
-def _minimize_J(w: np.ndarray, M: np.ndarray, tol: float, T: np.ndarray | None = None
-                ) -> tuple[np.ndarray, float, int]:
+def _minimize_J(
+    w: np.ndarray, M: np.ndarray, tol: float, T: np.ndarray | None = None
+) -> tuple[np.ndarray, float, int]:
     """Minimize J(W) = sum_j ||W'M_jW - M_hat_j||_F^2 (eq. 6.17; Frobenius norm)."""
     from scipy.optimize import least_squares
 
-    sol = least_squares(lambda v: constraints(v, M, T), w,
-                        jac=lambda v: constraint_jacobian(v, M, T), method="trf",
-                        xtol=1e-15, ftol=1e-15, gtol=1e-15, max_nfev=300)
+    sol = least_squares(
+        lambda v: constraints(v, M, T),
+        w,
+        jac=lambda v: constraint_jacobian(v, M, T),
+        method="trf",
+        xtol=1e-15,
+        ftol=1e-15,
+        gtol=1e-15,
+        max_nfev=300,
+    )
     F = constraints(sol.x, M, T)
     return sol.x, float(np.max(np.abs(F))), int(sol.nfev)
 
 
-def find_isotropic_space(M: np.ndarray, dim: int, starts: int = 20,
-                         rng: np.random.Generator | int | None = 0, tol: float = 1e-12
-                         ) -> np.ndarray:
+def find_isotropic_space(
+    M: np.ndarray,
+    dim: int,
+    starts: int = 20,
+    rng: np.random.Generator | int | None = 0,
+    tol: float = 1e-12,
+) -> np.ndarray:
     """An orthonormal basis P (n x dim) of a common totally isotropic space (eq. 6.37).
 
     Solves P'M_jP = 0 (all j) and P'P = I by the same minimum-norm Newton iteration as W
@@ -363,18 +406,27 @@ def find_isotropic_space(M: np.ndarray, dim: int, starts: int = 20,
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     best = np.inf
     for _ in range(starts):
-        r = solve_newton(S, W0=gen.standard_normal((n, dim)) / np.sqrt(n), tol=tol,
-                         fallback=False, target=T)
+        r = solve_newton(
+            S, W0=gen.standard_normal((n, dim)) / np.sqrt(n), tol=tol, fallback=False, target=T
+        )
         if r.converged:
             P, _ = np.linalg.qr(r.W)
             return P
         best = min(best, r.residual)
-    raise InfeasibleError(f"no {dim}-dimensional common totally isotropic space found from "
-                          f"{starts} starts (eq. 6.37); best residual {best:.3g}")
+    raise InfeasibleError(
+        f"no {dim}-dimensional common totally isotropic space found from "
+        f"{starts} starts (eq. 6.37); best residual {best:.3g}"
+    )
 
 
-def find_W(M: np.ndarray, starts: int = 20, rng: np.random.Generator | int | None = 0,
-           tol: float = 1e-12, use_fallback: bool = True, **kw: Any) -> BiasLinearization:
+def find_W(
+    M: np.ndarray,
+    starts: int = 20,
+    rng: np.random.Generator | int | None = 0,
+    tol: float = 1e-12,
+    use_fallback: bool = True,
+    **kw: Any,
+) -> BiasLinearization:
     """Newton W (eqs. 6.19-6.24) from several random starts; the first converged one.
 
     Plain Newton runs from every start first; only if none converges are (up to three) runs
@@ -419,19 +471,25 @@ def find_W(M: np.ndarray, starts: int = 20, rng: np.random.Generator | int | Non
     W0 = kw.pop("W0", None)
     best: BiasLinearization | None = None
     # plain Newton from every start first; the slower eq. 6.17 fallback only if none converge
-    for fallback in ((False, True) if use_fallback else (False,)):
+    for fallback in (False, True) if use_fallback else (False,):
         for s in range(starts if not fallback else min(starts, 3)):
-            r = solve_newton(M, W0 if s == 0 else None, rng=gen, tol=tol, fallback=fallback,
-                             **kw)
+            r = solve_newton(M, W0 if s == 0 else None, rng=gen, tol=tol, fallback=fallback, **kw)
             if r.converged:
-                return BiasLinearization(r.W, r.residual, r.method, r.iterations, True,
-                                         f"{r.message} (start {s + 1} of {starts})")
+                return BiasLinearization(
+                    r.W,
+                    r.residual,
+                    r.method,
+                    r.iterations,
+                    True,
+                    f"{r.message} (start {s + 1} of {starts})",
+                )
             if best is None or r.residual < best.residual:
                 best = r
     raise InfeasibleError(
         f"no bias-linearization W found from {starts} random starts of the Newton iteration "
         f"(eqs. 6.19-6.24); best residual max|W'M_jW - M_hat_j| = "
-        f"{best.residual if best else float('nan'):.3g}")
+        f"{best.residual if best else float('nan'):.3g}"
+    )
 
 
 Solver = Callable[..., BiasLinearization]

@@ -76,8 +76,9 @@ class IsotropicDecomposition(Serializable):
         return np.vstack(rows)
 
 
-def isotropic_decomposition(M: np.ndarray, P: np.ndarray, rtol: float = 1e-10
-                            ) -> IsotropicDecomposition:
+def isotropic_decomposition(
+    M: np.ndarray, P: np.ndarray, rtol: float = 1e-10
+) -> IsotropicDecomposition:
     """Decompose M_j + A_j = B'D_j from a common totally isotropic P (Theorem 6.2).
 
     Meeker (1996) section 6.4: the anti-symmetric A_j of eq. 6.31
@@ -119,18 +120,22 @@ def isotropic_decomposition(M: np.ndarray, P: np.ndarray, rtol: float = 1e-10
     if P.ndim != 2 or P.shape[0] != M.shape[1]:
         raise ConfigError(f"P must have n = {M.shape[1]} rows; got shape {P.shape}")
     if not np.all(np.isfinite(P)) or np.linalg.matrix_rank(P) == 0:
-        raise ConfigError("P must be finite and span at least one direction (its columns are "
-                          "a basis of the isotropic space)")
+        raise ConfigError(
+            "P must be finite and span at least one direction (its columns are "
+            "a basis of the isotropic space)"
+        )
     scale = max(float(np.max(np.abs(M))), 1e-300)
     iso = np.einsum("ai,jab,bk->jik", P, M, P)
     bad = float(np.max(np.abs(iso))) / (scale * max(1.0, float(np.max(np.abs(P))) ** 2))
     if bad > 1e-9:
-        raise InfeasibleError(f"P is not a common totally isotropic space: max |P'M_jP| "
-                              f"relative to M is {bad:.3g} (Theorem 6.2 needs P'M_jP = 0)")
+        raise InfeasibleError(
+            f"P is not a common totally isotropic space: max |P'M_jP| "
+            f"relative to M is {bad:.3g} (Theorem 6.2 needs P'M_jP = 0)"
+        )
     A = antisymmetric_A(M, P)
     S = M + A
     k, n = M.shape[0], M.shape[1]
-    G = np.concatenate(list(S), axis=1)                       # n x kn (eq. 6.33)
+    G = np.concatenate(list(S), axis=1)  # n x kn (eq. 6.33)
     u, s, vt = np.linalg.svd(G, full_matrices=False)
     r = int(np.sum(s > rtol * s[0])) if s.size and s[0] > 0 else 0
     B = u[:, :r].T
@@ -140,13 +145,14 @@ def isotropic_decomposition(M: np.ndarray, P: np.ndarray, rtol: float = 1e-10
         if idx.size and B[t, idx[0]] < 0:
             B[t] *= -1
             vt[t] *= -1
-    LV = s[:r, None] * vt[:r]                                  # r x kn
-    D = np.stack([LV[:, j * n:(j + 1) * n] for j in range(k)])
+    LV = s[:r, None] * vt[:r]  # r x kn
+    D = np.stack([LV[:, j * n : (j + 1) * n] for j in range(k)])
     return IsotropicDecomposition(P, A, G, B, D)
 
 
-def analytic_W(M: np.ndarray, P: np.ndarray, q: np.ndarray | None = None,
-               failed: Sequence[int] = ()) -> BiasLinearization:
+def analytic_W(
+    M: np.ndarray, P: np.ndarray, q: np.ndarray | None = None, failed: Sequence[int] = ()
+) -> BiasLinearization:
     """W from a common totally isotropic space P (Theorem 6.2, eqs. 6.29-6.36, 8.1.1).
 
     With G[q] (eq. 6.30), optionally augmented by e_c' rows forcing zero current in failed
@@ -186,16 +192,22 @@ def analytic_W(M: np.ndarray, P: np.ndarray, q: np.ndarray | None = None,
         raise InfeasibleError(
             f"G[q] of eq. 6.30 ({rows} x {n}, with {len(failed)} failed-coil rows) does not "
             f"have full row rank: this isotropic space (dimension {np.linalg.matrix_rank(P)})"
-            f" cannot carry {len(failed)} failed coils, or q is singular")
+            f" cannot carry {len(failed)} failed coils, or q is singular"
+        )
     rhs = np.zeros((rows, k + 1))
     rhs[:r, 0] = qv
-    rhs[r:r + k, 1:] = np.eye(k)
+    rhs[r : r + k, 1:] = np.eye(k)
     W = np.linalg.pinv(Gq) @ rhs
     res = bias_residual(W, M)
-    return BiasLinearization(W, res, "analytic", 0, bool(res < 1e-9),
-                             f"Theorem 6.2 with P of rank {np.linalg.matrix_rank(P)}, "
-                             f"{len(failed)} failed coil(s)",
-                             extra={"decomposition": dec, "q": qv})
+    return BiasLinearization(
+        W,
+        res,
+        "analytic",
+        0,
+        bool(res < 1e-9),
+        f"Theorem 6.2 with P of rank {np.linalg.matrix_rank(P)}, {len(failed)} failed coil(s)",
+        extra={"decomposition": dec, "q": qv},
+    )
 
 
 def opposed_pole_P(n: int, scheme: str = "opposed") -> np.ndarray:
@@ -210,8 +222,9 @@ def opposed_pole_P(n: int, scheme: str = "opposed") -> np.ndarray:
         (case 2) and the ones vector (the last P of eq. 8.2 for n = 8 uses these).
     """
     if n < 4 or n % 2:
-        raise ConfigError(f"ready-made isotropic spaces need an even pole count >= 4 "
-                          f"(got {n}, section 8.1)")
+        raise ConfigError(
+            f"ready-made isotropic spaces need an even pole count >= 4 (got {n}, section 8.1)"
+        )
     h = n // 2
     cols = []
     if scheme == "opposed":
@@ -233,15 +246,18 @@ def opposed_pole_P(n: int, scheme: str = "opposed") -> np.ndarray:
     return np.column_stack(cols)
 
 
-def is_symmetric_bearing(angles_deg: Sequence[float] | None, area: np.ndarray,
-                         turns: np.ndarray, gap: np.ndarray) -> bool:
+def is_symmetric_bearing(
+    angles_deg: Sequence[float] | None, area: np.ndarray, turns: np.ndarray, gap: np.ndarray
+) -> bool:
     """True for equal poles at equally spaced angles (the bearings of section 8.1)."""
     if angles_deg is None:
         return False
     a = np.sort(np.mod(np.asarray(angles_deg, dtype=float), 360.0))
     n = a.size
     d = np.diff(np.concatenate([a, [a[0] + 360.0]]))
-    same = (np.allclose(area, area[0]) and np.allclose(turns, turns[0])
-            and np.allclose(gap, gap[0]))
-    return bool(same and np.allclose(d, 360.0 / n, atol=1e-9)
-                and np.all(np.diff(np.mod(np.asarray(angles_deg), 360.0)) > 0))
+    same = np.allclose(area, area[0]) and np.allclose(turns, turns[0]) and np.allclose(gap, gap[0])
+    return bool(
+        same
+        and np.allclose(d, 360.0 / n, atol=1e-9)
+        and np.all(np.diff(np.mod(np.asarray(angles_deg), 360.0)) > 0)
+    )

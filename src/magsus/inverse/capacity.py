@@ -26,9 +26,17 @@ import numpy as np
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.results import Serializable
 
-__all__ = ["LoadCapacity", "flux_coefficients", "peak_flux", "optimal_bias_ratio",
-           "rule_search", "load_capacity", "load_capacity_vs_direction", "normalize_bias",
-           "as_flux_matrix"]
+__all__ = [
+    "LoadCapacity",
+    "flux_coefficients",
+    "peak_flux",
+    "optimal_bias_ratio",
+    "rule_search",
+    "load_capacity",
+    "load_capacity_vs_direction",
+    "normalize_bias",
+    "as_flux_matrix",
+]
 
 
 def as_flux_matrix(stator) -> np.ndarray:
@@ -43,8 +51,7 @@ def as_flux_matrix(stator) -> np.ndarray:
 def _check_W(W: np.ndarray, n: int) -> np.ndarray:
     W = np.asarray(W, dtype=float)
     if W.ndim < 2 or W.shape[-2:] != (n, 3):
-        raise ConfigError(f"W must have shape (..., {n}, 3) (bias, x, y columns); "
-                          f"got {W.shape}")
+        raise ConfigError(f"W must have shape (..., {n}, 3) (bias, x, y columns); got {W.shape}")
     if not np.all(np.isfinite(W)):
         raise ConfigError("W contains non-finite entries")
     return W
@@ -104,8 +111,7 @@ def _min_over_zeta(A: np.ndarray, C: np.ndarray) -> tuple[np.ndarray, np.ndarray
         cross = np.sqrt(dC / dA)
     cand = np.concatenate([single, cross.reshape(*cross.shape[:-2], -1)], axis=-1)
     cand = np.where(np.isfinite(cand) & (cand > 0), cand, np.nan)
-    g = np.max(A[..., None, :] * cand[..., :, None] + C[..., None, :] / cand[..., :, None],
-               axis=-1)
+    g = np.max(A[..., None, :] * cand[..., :, None] + C[..., None, :] / cand[..., :, None], axis=-1)
     g = np.where(np.isnan(g), np.inf, g)
     k = np.argmin(g, axis=-1)
     zeta = np.take_along_axis(cand, k[..., None], axis=-1)[..., 0]
@@ -129,8 +135,10 @@ def optimal_bias_ratio(stator, W: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     A, C = np.abs(a), np.hypot(c, d)
     scale = max(float(np.max(A, initial=0.0)), float(np.max(C, initial=0.0)), 1e-300)
     if np.any(np.max(A, axis=-1) <= 1e-14 * scale):
-        raise InfeasibleError("W produces no bias flux (V_s W_b = 0): no bias ratio zeta "
-                              "minimises the peak flux (eq. 8.23)")
+        raise InfeasibleError(
+            "W produces no bias flux (V_s W_b = 0): no bias ratio zeta "
+            "minimises the peak flux (eq. 8.23)"
+        )
     if np.any(np.max(C, axis=-1) <= 1e-14 * scale):
         raise InfeasibleError("W produces no control flux (V_s W_x = V_s W_y = 0)")
     zeta, g = _min_over_zeta(A, C)
@@ -150,11 +158,18 @@ def rule_search(stator, W: np.ndarray, iterations: int = 40) -> tuple[float, flo
     W = _check_W(W, Vs.shape[1])
     if W.ndim != 2:
         raise ConfigError("rule_search takes one W")
-    c1, c2, c3, c4 = (W[:, 0] @ W[:, 0], W[:, 1] @ W[:, 1], W[:, 2] @ W[:, 2],
-                      W[:, 1] @ W[:, 2])
+    c1, c2, c3, c4 = (W[:, 0] @ W[:, 0], W[:, 1] @ W[:, 1], W[:, 2] @ W[:, 2], W[:, 1] @ W[:, 2])
     t = np.arange(0.0, 2 * np.pi, np.pi / 300.0)
-    H = float(np.mean(np.sqrt(np.sqrt((2 * np.cos(t) * np.sin(t) * c4 + np.cos(t) ** 2 * c2
-                                       + np.sin(t) ** 2 * c3) / c1))))
+    H = float(
+        np.mean(
+            np.sqrt(
+                np.sqrt(
+                    (2 * np.cos(t) * np.sin(t) * c4 + np.cos(t) ** 2 * c2 + np.sin(t) ** 2 * c3)
+                    / c1
+                )
+            )
+        )
+    )
     k = [0.5 * H, 0.8 * H, 1.2 * H, 1.5 * H]
     q = [float(peak_flux(Vs, W, z)) for z in k]
     for _ in range(iterations):
@@ -170,8 +185,9 @@ def rule_search(stator, W: np.ndarray, iterations: int = 40) -> tuple[float, flo
     return k[1], q[1]
 
 
-def normalize_bias(W: np.ndarray, zeta: float | np.ndarray,
-                   f_max: float | np.ndarray = 1.0) -> np.ndarray:
+def normalize_bias(
+    W: np.ndarray, zeta: float | np.ndarray, f_max: float | np.ndarray = 1.0
+) -> np.ndarray:
     """W diag(s, 1/s, 1/s) with s = zeta sqrt(f_max): the normalization of findw.c.
 
     The scale freedom of eq. 6.11 (W'M_jW is unchanged). With ``zeta`` the optimal bias
@@ -238,8 +254,9 @@ def load_capacity(stator, W: np.ndarray, b_sat: float = 1.0) -> LoadCapacity:
     return LoadCapacity(f, float(b), float(zeta), crit, normalize_bias(W, zeta, f))
 
 
-def load_capacity_vs_direction(stator, W: np.ndarray, theta: np.ndarray,
-                               zeta: float | None = None, b_sat: float = 1.0) -> np.ndarray:
+def load_capacity_vs_direction(
+    stator, W: np.ndarray, theta: np.ndarray, zeta: float | None = None, b_sat: float = 1.0
+) -> np.ndarray:
     """Load capacity for each force direction Theta at a fixed bias ratio (eq. 8.21).
 
     f_max[zeta, Theta, W] = (b_sat / |V_s W [zeta; cos/zeta; sin/zeta]|_inf)^2: the polar

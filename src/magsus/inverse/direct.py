@@ -66,6 +66,7 @@ __all__ = [
 # continuation along rays
 # ---------------------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class DirectPath(Serializable):
     """Direct-optimal currents along rays ``f = s d`` (Meeker 1996, eq 7.6, eq 7.8).
@@ -98,9 +99,11 @@ class DirectPath(Serializable):
     ``status``/``message`` of :class:`magsus.results.Result`); ``ok`` is the batch's verdict.
     """
 
-    STATUSES = {"ok": "the ray reached the last requested force",
-                "singular": "the KKT matrix of eq 7.6 became singular or the Newton "
-                            "correction failed: the ray stopped there"}
+    STATUSES = {
+        "ok": "the ray reached the last requested force",
+        "singular": "the KKT matrix of eq 7.6 became singular or the Newton "
+        "correction failed: the ray stopped there",
+    }
     _json_extra = ("ok",)
 
     directions: np.ndarray
@@ -150,9 +153,20 @@ def _newton(M, i_o, Q, x, f, n, tol, max_iter):
     return x, res, it_used, conv
 
 
-def trace_rays(M, i_o, directions, s_out, Q=None, *, h0: float | None = None,
-               h_max: float | None = None, h_min: float | None = None, tol: float = 1e-12,
-               sing_tol: float = 1e-9, max_newton: int = 6) -> DirectPath:
+def trace_rays(
+    M,
+    i_o,
+    directions,
+    s_out,
+    Q=None,
+    *,
+    h0: float | None = None,
+    h_max: float | None = None,
+    h_min: float | None = None,
+    tol: float = 1e-12,
+    sing_tol: float = 1e-9,
+    max_newton: int = 6,
+) -> DirectPath:
     """Continue the KKT conditions of eq 7.2 along many force rays at once (eq 7.6, 7.8).
 
     Predictor: tangent of eq 7.6; corrector: Newton on eq 7.5 at the new force; step length
@@ -214,27 +228,47 @@ def trace_rays(M, i_o, directions, s_out, Q=None, *, h0: float | None = None,
         if v is not None and not (np.isfinite(v) and v > 0):
             raise ConfigError(f"step length {name} must be a positive number (got {v})")
     mscale, cscale, qscale = _problem_scales(M, i_o, Q)
-    fscale = mscale * cscale**2                   # force unit of the scaled problem
+    fscale = mscale * cscale**2  # force unit of the scaled problem
     Mt, it_o, Qt = M / mscale, i_o / cscale, Q / qscale
     # magnitudes one ulp apart may coincide after the scaling: trace the distinct ones
     st_out, back = np.unique(s_out / fscale, return_inverse=True)
     X, _, SIG, status, message, steps = _trace_scaled(
-        Mt, it_o, Qt, D, st_out, fscale,
-        None if h0 is None else h0 / fscale, None if h_max is None else h_max / fscale,
-        1e-10 if h_min is None else h_min / fscale, tol, sing_tol, max_newton)
+        Mt,
+        it_o,
+        Qt,
+        D,
+        st_out,
+        fscale,
+        None if h0 is None else h0 / fscale,
+        None if h_max is None else h_max / fscale,
+        1e-10 if h_min is None else h_min / fscale,
+        tol,
+        sing_tol,
+        max_newton,
+    )
     X, SIG = X[:, back], SIG[:, back]
     cur = X[..., :n] * cscale
     lam = X[..., n:] * (qscale / mscale)
-    cur[:, 0] = i_o                               # exactly the bias at f = 0
+    cur[:, 0] = i_o  # exactly the bias at f = 0
     lam[:, 0] = 0.0
     F = s_out[None, :, None] * D[:, None, :]
     with np.errstate(invalid="ignore"):
         RES = np.abs(kkt_residual(M, i_o, Q, cur, lam, F)).max(axis=-1)
-    info = {"scales": {"force_matrix": mscale, "current": cscale, "weight": qscale,
-                       "force": fscale}}
-    return DirectPath(directions=D, s=s_out, currents=cur, multipliers=lam,
-                      residual=RES, min_singular=SIG, status=tuple(status),
-                      message=tuple(message), n_steps=steps, info=info)
+    info = {
+        "scales": {"force_matrix": mscale, "current": cscale, "weight": qscale, "force": fscale}
+    }
+    return DirectPath(
+        directions=D,
+        s=s_out,
+        currents=cur,
+        multipliers=lam,
+        residual=RES,
+        min_singular=SIG,
+        status=tuple(status),
+        message=tuple(message),
+        n_steps=steps,
+        info=info,
+    )
 
 
 def _trace_scaled(M, i_o, Q, D, s_out, fscale, h0, h_max, h_min, tol, sing_tol, max_newton):
@@ -295,9 +329,11 @@ def _trace_scaled(M, i_o, Q, D, s_out, fscale, h0, h_max, h_min, tol, sing_tol, 
                 r = idx[jj]
                 alive[r] = False
                 status[r] = "singular"
-                message[r] = (f"continuation stopped at |f| = {fmt(s)}: Newton correction "
-                              f"fails with step {step * fscale:.2g} (KKT matrix smallest/"
-                              f"largest singular value {sv[jj, -1] / sv[jj, 0]:.3g})")
+                message[r] = (
+                    f"continuation stopped at |f| = {fmt(s)}: Newton correction "
+                    f"fails with step {step * fscale:.2g} (KKT matrix smallest/"
+                    f"largest singular value {sv[jj, -1] / sv[jj, 0]:.3g})"
+                )
             keep = ~bad
             idx, xc, res = idx[keep], xc[keep], res[keep]
             if idx.size == 0:
@@ -311,9 +347,11 @@ def _trace_scaled(M, i_o, Q, D, s_out, fscale, h0, h_max, h_min, tol, sing_tol, 
             r = idx[jj]
             alive[r] = False
             status[r] = "singular"
-            message[r] = (f"KKT matrix of eq 7.6 singular between |f| = {fmt(s_prev)} and "
-                          f"{fmt(s)} (its determinant changed sign): the second-order "
-                          f"condition is lost there and the optimal branch ends")
+            message[r] = (
+                f"KKT matrix of eq 7.6 singular between |f| = {fmt(s_prev)} and "
+                f"{fmt(s)} (its determinant changed sign): the second-order "
+                f"condition is lost there and the optimal branch ends"
+            )
         if flipped.any():
             keep = ~flipped
             idx, xc, res, Jn = idx[keep], xc[keep], res[keep], Jn[keep]
@@ -326,9 +364,11 @@ def _trace_scaled(M, i_o, Q, D, s_out, fscale, h0, h_max, h_min, tol, sing_tol, 
             r = idx[jj]
             alive[r] = False
             status[r] = "singular"
-            message[r] = (f"KKT matrix of eq 7.6 singular at |f| = {fmt(s)} (relative "
-                          f"smallest singular value {rel[jj]:.3g}); the optimal branch ends "
-                          "here")
+            message[r] = (
+                f"KKT matrix of eq 7.6 singular at |f| = {fmt(s)} (relative "
+                f"smallest singular value {rel[jj]:.3g}); the optimal branch ends "
+                "here"
+            )
         if s >= target - 1e-15 * max(1.0, target):
             s = float(target)
             X[idx, q] = xc
@@ -362,7 +402,7 @@ def solve_direct(M, i_o, f, Q=None, **kw) -> tuple[np.ndarray, np.ndarray]:
         If the KKT matrix becomes singular on the way to some force.
     """
     M, i_o, Q = _as_problem(M, i_o, Q)
-    _check_bias(M, i_o)              # also when every force is zero (then i = i_o)
+    _check_bias(M, i_o)  # also when every force is zero (then i = i_o)
     k, n, _ = M.shape
     f = np.asarray(f, float)
     if f.ndim == 0 or f.shape[-1] != k:
@@ -396,6 +436,7 @@ def solve_direct(M, i_o, f, Q=None, **kw) -> tuple[np.ndarray, np.ndarray]:
 # ---------------------------------------------------------------------------------------------
 # 1-dof example (section 7.2) and similarity (section 7.2.1)
 # ---------------------------------------------------------------------------------------------
+
 
 def one_dof_exact(f, c: float) -> np.ndarray:
     """Closed-form solution of the 1-dof example of section 7.2 (eqs 7.9-7.13).
@@ -438,15 +479,21 @@ def scaled_solution(path: DirectPath, c: float) -> DirectPath:
     """
     if not c > 0:
         raise ConfigError("bias scale c must be > 0")
-    return DirectPath(directions=path.directions, s=path.s * c**2, currents=path.currents * c,
-                      multipliers=path.multipliers, residual=path.residual * c**2,
-                      min_singular=path.min_singular, status=path.status,
-                      message=path.message, n_steps=path.n_steps,
-                      info={**path.info, "scaled_by": c})
+    return DirectPath(
+        directions=path.directions,
+        s=path.s * c**2,
+        currents=path.currents * c,
+        multipliers=path.multipliers,
+        residual=path.residual * c**2,
+        min_singular=path.min_singular,
+        status=path.status,
+        message=path.message,
+        n_steps=path.n_steps,
+        info={**path.info, "scaled_by": c},
+    )
 
 
-def euler_rays(M, i_o, directions, s_max: float = 1.0, ds: float = 0.02, Q=None
-               ) -> DirectPath:
+def euler_rays(M, i_o, directions, s_max: float = 1.0, ds: float = 0.02, Q=None) -> DirectPath:
     """Plain explicit Euler integration of eq. 7.6, as in the Mathematica program of App A.3.
 
     No Newton correction: the iterate drifts off the KKT manifold (the residual is reported).
@@ -470,6 +517,15 @@ def euler_rays(M, i_o, directions, s_max: float = 1.0, ds: float = 0.02, Q=None
         X[:, q + 1] = x
     F = s[None, :, None] * D[:, None, :]
     res = np.abs(kkt_residual(M, i_o, Q, X[..., :n], X[..., n:], F)).max(axis=-1)
-    return DirectPath(D, s, X[..., :n], X[..., n:], res, np.full(res.shape, np.nan),
-                      ("ok",) * m, ("explicit Euler, no correction",) * m, nst,
-                      {"method": "euler", "ds": ds})
+    return DirectPath(
+        D,
+        s,
+        X[..., :n],
+        X[..., n:],
+        res,
+        np.full(res.shape, np.nan),
+        ("ok",) * m,
+        ("explicit Euler, no correction",) * m,
+        nst,
+        {"method": "euler", "ds": ds},
+    )

@@ -20,6 +20,7 @@ from magsus.inverse.direct_problem import _as_problem
 # choice of i_o (section 9.1)
 # ---------------------------------------------------------------------------------------------
 
+
 def slew_matrix(M, i_o, Q=None) -> np.ndarray:
     """Current rate per force rate at f = 0, ``di/df`` (Meeker 1996, eq 9.6).
 
@@ -71,15 +72,26 @@ def bias_direction_search(M, starts: int = 20, rng=0, tol: float = 1e-10):
         G = H @ H.T - t * np.eye(k)
         return np.array([np.linalg.det(G[np.ix_(c, c)]) for c in subsets])
 
-    cons = [{"type": "eq", "fun": lambda z: np.concatenate(
-                [np.einsum("a,jab,b->j", z[:n], M, z[:n]), [z[:n] @ z[:n] - 1]])},
-            {"type": "ineq", "fun": minors}]
+    cons = [
+        {
+            "type": "eq",
+            "fun": lambda z: np.concatenate(
+                [np.einsum("a,jab,b->j", z[:n], M, z[:n]), [z[:n] @ z[:n] - 1]]
+            ),
+        },
+        {"type": "ineq", "fun": minors},
+    ]
     best = None
     for _ in range(starts):
         u0 = gen.normal(size=n)
         u0 /= np.linalg.norm(u0)
-        r = minimize(lambda z: -z[n], np.concatenate([u0, [0.0]]), constraints=cons,
-                     method="SLSQP", options={"ftol": 1e-14, "maxiter": 1000})
+        r = minimize(
+            lambda z: -z[n],
+            np.concatenate([u0, [0.0]]),
+            constraints=cons,
+            method="SLSQP",
+            options={"ftol": 1e-14, "maxiter": 1000},
+        )
         u = r.x[:n] / np.linalg.norm(r.x[:n])
         if np.abs(np.einsum("a,jab,b->j", u, M, u)).max() > 1e-8:
             continue
@@ -87,6 +99,7 @@ def bias_direction_search(M, starts: int = 20, rng=0, tol: float = 1e-10):
         if best is None or sv > best[1]:
             best = (u, sv)
     if best is None or best[1] <= tol:
-        raise InfeasibleError("no bias direction with i_o'M_j i_o = 0 and rank H = k found "
-                              "(Theorem 5.2)")
+        raise InfeasibleError(
+            "no bias direction with i_o'M_j i_o = 0 and rank H = k found (Theorem 5.2)"
+        )
     return best[0], best[1], 0.5 / best[1]

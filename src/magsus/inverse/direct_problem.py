@@ -28,6 +28,7 @@ from magsus.errors import ConfigError, InfeasibleError
 # input checks
 # ---------------------------------------------------------------------------------------------
 
+
 def _as_problem(M, i_o, Q=None):
     """Validate and convert (M, i_o, Q) to float arrays ``(k,n,n)``, ``(n,)``, ``(n,n)``."""
     M = np.asarray(M, dtype=float)
@@ -68,13 +69,15 @@ def _check_bias(M, i_o, tol=1e-9):
     if np.abs(f0).max() > tol * m * c * c:
         raise InfeasibleError(
             f"bias vector i_o produces a force {np.array2string(f0, precision=6)} != 0: "
-            "i_o' M_j i_o = 0 is required (Meeker 1996, sec 5.4 / eq 7.2)")
+            "i_o' M_j i_o = 0 is required (Meeker 1996, sec 5.4 / eq 7.2)"
+        )
     H = np.einsum("a,jab->jb", i_o, M)
     sv = np.linalg.svd(H, compute_uv=False)
     if not sv.min() > 1e-10 * m * c:
         raise InfeasibleError(
             f"H[i_o] has rank < k = {M.shape[0]} (smallest singular value {sv.min():.3g}): "
-            "no finite slew rate at f = 0 (Theorem 5.2); choose another i_o")
+            "no finite slew rate at f = 0 (Theorem 5.2); choose another i_o"
+        )
 
 
 def _problem_scales(M, i_o, Q):
@@ -86,8 +89,7 @@ def _problem_scales(M, i_o, Q):
     (``2Q(i - i_o) + 2 sum lambda_j M_j i = q c [2Q~(i~ - i~_o) + 2 sum lambda~_j M~_j i~]``).
     Requires a valid bias (:func:`_check_bias`), so ``m, c > 0``.
     """
-    return (float(np.abs(M).max()), float(np.linalg.norm(i_o)),
-            float(np.linalg.eigvalsh(Q).max()))
+    return (float(np.abs(M).max()), float(np.linalg.norm(i_o)), float(np.linalg.eigvalsh(Q).max()))
 
 
 def ray_directions(n_dir: int, k: int = 2, n_polar: int | None = None) -> np.ndarray:
@@ -103,14 +105,16 @@ def ray_directions(n_dir: int, k: int = 2, n_polar: int | None = None) -> np.nda
         th = np.linspace(0, np.pi, n_polar)
         ph = 2 * np.pi * np.arange(n_dir) / n_dir
         T, P = np.meshgrid(th, ph, indexing="ij")
-        return np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)],
-                        axis=-1).reshape(-1, 3)
+        return np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1).reshape(
+            -1, 3
+        )
     raise ConfigError(f"ray_directions supports k = 1, 2, 3, not {k}")
 
 
 # ---------------------------------------------------------------------------------------------
 # Kuhn-Tucker conditions, vectorized over a leading batch axis
 # ---------------------------------------------------------------------------------------------
+
 
 def kkt_residual(M, i_o, Q, i, lam, f) -> np.ndarray:
     """Kuhn-Tucker conditions of eq 7.2 (Meeker 1996, eq 7.5).

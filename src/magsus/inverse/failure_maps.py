@@ -20,8 +20,17 @@ import numpy as np
 from magsus.errors import ConfigError
 from magsus.results import Serializable
 
-__all__ = ["SymmetryOp", "symmetry_group", "map_string", "parse_active", "parse_failed",
-           "enumerate_failure_maps", "canonical_map", "UniqueMap", "unique_failure_maps"]
+__all__ = [
+    "SymmetryOp",
+    "symmetry_group",
+    "map_string",
+    "parse_active",
+    "parse_failed",
+    "enumerate_failure_maps",
+    "canonical_map",
+    "UniqueMap",
+    "unique_failure_maps",
+]
 
 
 @dataclass(frozen=True)
@@ -68,8 +77,9 @@ def _refl(phi: float) -> np.ndarray:
     return np.array([[c, s], [s, -c]])
 
 
-def symmetry_group(M: np.ndarray, Vs: np.ndarray, angles_deg: Sequence[float],
-                   tol: float = 1e-9) -> tuple[SymmetryOp, ...]:
+def symmetry_group(
+    M: np.ndarray, Vs: np.ndarray, angles_deg: Sequence[float], tol: float = 1e-9
+) -> tuple[SymmetryOp, ...]:
     """Rotations and reflections of the pole layout that leave M_j and |V_s| invariant.
 
     Candidates map the pole angles onto themselves; each is kept only if
@@ -91,12 +101,12 @@ def symmetry_group(M: np.ndarray, Vs: np.ndarray, angles_deg: Sequence[float],
         return None
 
     cands: list[tuple[tuple[int, ...], np.ndarray, str]] = []
-    for k in range(n):                       # rotations taking pole 0 to pole k
+    for k in range(n):  # rotations taking pole 0 to pole k
         phi = th[k] - th[0]
         p = match(th + phi)
         if p is not None:
             cands.append((p, _rot(phi), f"rotation by {np.rad2deg(phi) % 360:.6g} deg"))
-    for k in range(n):                       # reflections about the bisector of poles 0, k
+    for k in range(n):  # reflections about the bisector of poles 0, k
         axis = 0.5 * (th[0] + th[k])
         for ax in (axis, axis + np.pi / 2):
             p = match(2 * ax - th)
@@ -113,9 +123,11 @@ def symmetry_group(M: np.ndarray, Vs: np.ndarray, angles_deg: Sequence[float],
         if np.max(np.abs(lhs - rhs)) > tol * scale:
             continue
         VP = Vs @ P
-        ok = all(np.min(np.minimum(np.max(np.abs(Vs - r), axis=1),
-                                   np.max(np.abs(Vs + r), axis=1))) <= tol * vscale
-                 for r in VP)
+        ok = all(
+            np.min(np.minimum(np.max(np.abs(Vs - r), axis=1), np.max(np.abs(Vs + r), axis=1)))
+            <= tol * vscale
+            for r in VP
+        )
         if ok:
             out.append(op)
     out.sort(key=lambda o: (o.label.startswith("reflection"), o.perm != tuple(range(n))))
@@ -123,7 +135,7 @@ def symmetry_group(M: np.ndarray, Vs: np.ndarray, angles_deg: Sequence[float],
 
 
 def map_string(active: Sequence[bool]) -> str:
-    """"01111111" style string ("1" = active coil, coil 1 first, as in App. A.1)."""
+    """ "01111111" style string ("1" = active coil, coil 1 first, as in App. A.1)."""
     return "".join("1" if a else "0" for a in active)
 
 
@@ -131,8 +143,9 @@ def parse_active(s: str, n: int | None = None) -> tuple[bool, ...]:
     """Parse an "01111111" map string."""
     s = s.strip()
     if not s or set(s) - {"0", "1"} or (n is not None and len(s) != n):
-        raise ConfigError(f"a failure map is a string of {n or 'n'} characters 0/1 "
-                          f"(1 = active coil); got {s!r}")
+        raise ConfigError(
+            f"a failure map is a string of {n or 'n'} characters 0/1 (1 = active coil); got {s!r}"
+        )
     return tuple(c == "1" for c in s)
 
 
@@ -143,8 +156,9 @@ def parse_failed(failed: str | Sequence[int], n: int) -> tuple[bool, ...]:
         try:
             idx = [int(p) for p in parts]
         except ValueError as exc:
-            raise ConfigError(f"--failed takes 1-based coil numbers like 2,5; got {failed!r}"
-                              ) from exc
+            raise ConfigError(
+                f"--failed takes 1-based coil numbers like 2,5; got {failed!r}"
+            ) from exc
     else:
         idx = [int(p) for p in failed]
     bad = [c for c in idx if not 1 <= c <= n]
@@ -166,8 +180,9 @@ def enumerate_failure_maps(n: int, max_failed: int) -> list[tuple[bool, ...]]:
     return out
 
 
-def canonical_map(active: Sequence[bool], group: Sequence[SymmetryOp]
-                  ) -> tuple[tuple[bool, ...], SymmetryOp]:
+def canonical_map(
+    active: Sequence[bool], group: Sequence[SymmetryOp]
+) -> tuple[tuple[bool, ...], SymmetryOp]:
     """The representative of a map's orbit (smallest string, as App. A.1 lists them) and the
     symmetry op taking the representative to ``active``."""
     active = tuple(bool(a) for a in active)
@@ -201,8 +216,7 @@ class UniqueMap(Serializable):
         return sum(not a for a in self.active)
 
 
-def unique_failure_maps(n: int, max_failed: int, group: Sequence[SymmetryOp]
-                        ) -> list[UniqueMap]:
+def unique_failure_maps(n: int, max_failed: int, group: Sequence[SymmetryOp]) -> list[UniqueMap]:
     """All maps with 0..max_failed failures, grouped by symmetry (App. A.1: 93 -> 11).
 
     Ordered by number of failures, then by string (the order of App. A.1's table).

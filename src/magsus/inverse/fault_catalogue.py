@@ -53,8 +53,9 @@ def map_solution(sol: FaultSolution, op: SymmetryOp) -> np.ndarray:
     return op.apply_W(sol.W)
 
 
-def force_error(model: FaultModel, W: np.ndarray, n_dir: int = 16,
-                magnitude: float | None = None) -> float:
+def force_error(
+    model: FaultModel, W: np.ndarray, n_dir: int = 16, magnitude: float | None = None
+) -> float:
     """Max relative error of the forces the current law i = W[i_o; f/i_o] produces.
 
     Forces of the given magnitude (default 1) in ``n_dir`` directions with i_o = 1 (eq. 6.12);
@@ -104,8 +105,10 @@ class FaultCatalogue(Serializable):
             The all-coils-active map was not solved: there is no reference.
         """
         if self.reference_f_max is None:
-            raise InfeasibleError("the all-coils-active map was not bias-linearized: no "
-                                  "reference load capacity, so no relative load capacity")
+            raise InfeasibleError(
+                "the all-coils-active map was not bias-linearized: no "
+                "reference load capacity, so no relative load capacity"
+            )
         return 100.0 * sol.f_max / self.reference_f_max
 
     def solution(self, active: str) -> FaultSolution:
@@ -119,16 +122,23 @@ class FaultCatalogue(Serializable):
         (which needs the catalogue's reference, so it is not a field of the solution)."""
         out = super().to_dict()
         ok = self.reference_f_max is not None
-        out["unique"] = [dict(s.to_dict(), relative_load_capacity=self.relative(s) if ok
-                              else None) for s in self.unique]
+        out["unique"] = [
+            dict(s.to_dict(), relative_load_capacity=self.relative(s) if ok else None)
+            for s in self.unique
+        ]
         return out
 
 
-def solve_catalogue(model: FaultModel, max_failed: int = 3,
-                    options: SearchOptions | None = None, *, workers: int | None = None,
-                    executor: Executor | None = None,
-                    progress: Callable[[int, int], None] | None = None,
-                    cases: Sequence[str] | None = None) -> FaultCatalogue:
+def solve_catalogue(
+    model: FaultModel,
+    max_failed: int = 3,
+    options: SearchOptions | None = None,
+    *,
+    workers: int | None = None,
+    executor: Executor | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    cases: Sequence[str] | None = None,
+) -> FaultCatalogue:
     """Solve every unique failure map once (most failures first) and map to all maps.
 
     Maps with more failures are solved first so that their W seed the maps they are
@@ -139,8 +149,9 @@ def solve_catalogue(model: FaultModel, max_failed: int = 3,
         return _solve_catalogue(model, max_failed, options, workers, executor, progress, cases)
 
 
-def _solve_catalogue(model, max_failed, options, workers, executor, progress, cases
-                     ) -> FaultCatalogue:
+def _solve_catalogue(
+    model, max_failed, options, workers, executor, progress, cases
+) -> FaultCatalogue:
     from magsus.parallel import default_workers, map_tasks
 
     opts = options or SearchOptions()
@@ -150,8 +161,9 @@ def _solve_catalogue(model, max_failed, options, workers, executor, progress, ca
     if cases is not None:
         want = set(cases)
         uniq = [u for u in uniq if u.string in want]
-    if workers is not None and (isinstance(workers, bool) or int(workers) != workers
-                                or workers < 1):
+    if workers is not None and (
+        isinstance(workers, bool) or int(workers) != workers or workers < 1
+    ):
         raise ConfigError(f"workers must be a positive integer, got {workers!r}")
     nw = int(workers or default_workers())
     # no pool of our own: map_tasks starts one per level with at most as many processes as
@@ -182,15 +194,18 @@ def _solve_catalogue(model, max_failed, options, workers, executor, progress, ca
                             cand.append((sol.f_max, op.apply_W(sol.W)))
                             break
                 cand.sort(key=lambda t: -t[0])
-                inh = [W for _, W in cand[:opts.max_inherited]]
+                inh = [W for _, W in cand[: opts.max_inherited]]
             t1 = time.perf_counter()
             st, org, (Ms, Vk, C, K) = _start_pool(model, u.active, opts, inh)
             if not st:
-                infeasible.append({
-                    "active": u.string,
-                    "reason": "the min-norm Newton iteration (eqs. 6.19-6.24) converged "
-                              f"from none of {opts.newton_starts} random starts and no "
-                              "analytic family of section 8.1 applies"})
+                infeasible.append(
+                    {
+                        "active": u.string,
+                        "reason": "the min-norm Newton iteration (eqs. 6.19-6.24) converged "
+                        f"from none of {opts.newton_starts} random starts and no "
+                        "analytic family of section 8.1 applies",
+                    }
+                )
                 continue
             jobs.append((u, st, org, Ms, Vk, C, K, time.perf_counter() - t1))
         tasks, owners = [], []
@@ -228,26 +243,40 @@ def _solve_catalogue(model, max_failed, options, workers, executor, progress, ca
         sol = solved.get(u.active)
         for img, op in u.orbit:
             if sol is None:
-                maps.append({"active": map_string(img), "representative": u.string,
-                             "symmetry": op.label, "linearizable": False,
-                             "reason": bad.get(u.string, "")})
+                maps.append(
+                    {
+                        "active": map_string(img),
+                        "representative": u.string,
+                        "symmetry": op.label,
+                        "linearizable": False,
+                        "reason": bad.get(u.string, ""),
+                    }
+                )
                 continue
             W = op.apply_W(sol.W)
             from magsus.inverse.bias import bias_residual
 
-            maps.append({"active": map_string(img), "representative": u.string,
-                         "symmetry": op.label, "linearizable": True,
-                         "f_max": float(load_capacity(model.stator, W).f_max),
-                         "residual": bias_residual(W, model.M),
-                         "force_error": force_error(model, W),
-                         "failed_rows_zero": bool(np.all(W[~np.asarray(img)] == 0.0)),
-                         "W": W.tolist()})
-    return FaultCatalogue(unique, tuple(maps), tuple(infeasible), ref,
-                          time.perf_counter() - t0, opts)
+            maps.append(
+                {
+                    "active": map_string(img),
+                    "representative": u.string,
+                    "symmetry": op.label,
+                    "linearizable": True,
+                    "f_max": float(load_capacity(model.stator, W).f_max),
+                    "residual": bias_residual(W, model.M),
+                    "force_error": force_error(model, W),
+                    "failed_rows_zero": bool(np.all(W[~np.asarray(img)] == 0.0)),
+                    "W": W.tolist(),
+                }
+            )
+    return FaultCatalogue(
+        unique, tuple(maps), tuple(infeasible), ref, time.perf_counter() - t0, opts
+    )
 
 
-def unique_orbit_ops(rep: tuple[bool, ...], group: Sequence[SymmetryOp]
-                     ) -> list[tuple[tuple[bool, ...], SymmetryOp]]:
+def unique_orbit_ops(
+    rep: tuple[bool, ...], group: Sequence[SymmetryOp]
+) -> list[tuple[tuple[bool, ...], SymmetryOp]]:
     """Distinct images of a map under the group, with one op each."""
     seen: dict[tuple[bool, ...], SymmetryOp] = {}
     for op in group:
@@ -256,8 +285,9 @@ def unique_orbit_ops(rep: tuple[bool, ...], group: Sequence[SymmetryOp]
     return list(seen.items())
 
 
-def load_capacity_polar(model: FaultModel, sol: FaultSolution, n_theta: int = 361
-                        ) -> tuple[np.ndarray, np.ndarray]:
+def load_capacity_polar(
+    model: FaultModel, sol: FaultSolution, n_theta: int = 361
+) -> tuple[np.ndarray, np.ndarray]:
     """Load capacity versus force direction (eq. 8.21 at the optimal bias): App. A.1 plots."""
     th = np.linspace(0, 2 * np.pi, n_theta)
     return th, load_capacity_vs_direction(model.stator, sol.W, th)

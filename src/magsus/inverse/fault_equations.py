@@ -111,7 +111,7 @@ def _F_batch(W: np.ndarray, Ms: np.ndarray) -> np.ndarray:
 def _J_batch(W: np.ndarray, Ms: np.ndarray) -> np.ndarray:
     """dF/dw, w = stacked columns of W (column-major): (S, 12, 3m)."""
     S, m, _ = W.shape
-    MW = np.einsum("jab,sbc->sjca", Ms, W)                   # (S, 2, 3, m): (M_j W_c)'
+    MW = np.einsum("jab,sbc->sjca", Ms, W)  # (S, 2, 3, m): (M_j W_c)'
     J = np.zeros((S, 2, len(_PAIRS), 3, m))
     p = np.arange(len(_PAIRS))
     a, b = _PAIRS[:, 0], _PAIRS[:, 1]
@@ -125,15 +125,14 @@ def _lin_rows(C: np.ndarray, m: int) -> np.ndarray:
     g = C.shape[0]
     J = np.zeros((g, 3, 3 * m))
     for c in range(3):
-        J[:, c, c * m:(c + 1) * m] = C
+        J[:, c, c * m : (c + 1) * m] = C
     return J.reshape(3 * g, 3 * m)
 
 
 def _F_all(W: np.ndarray, Ms: np.ndarray, C: np.ndarray) -> np.ndarray:
     F = _F_batch(W, Ms)
     if C.shape[0]:
-        F = np.concatenate([F, np.einsum("ga,sak->sgk", C, W).reshape(W.shape[0], -1)],
-                           axis=1)
+        F = np.concatenate([F, np.einsum("ga,sak->sgk", C, W).reshape(W.shape[0], -1)], axis=1)
     return F
 
 
@@ -145,8 +144,9 @@ def _J_all(W: np.ndarray, Ms: np.ndarray, C: np.ndarray) -> np.ndarray:
     return J
 
 
-def _newton_batch(W: np.ndarray, Ms: np.ndarray, iters: int = 30, tol: float = 1e-12,
-                  C: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def _newton_batch(
+    W: np.ndarray, Ms: np.ndarray, iters: int = 30, tol: float = 1e-12, C: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Min-norm Newton-Raphson (eqs. 6.22-6.24, step 1) on many W at once.
 
     ``C`` (g, m) adds the linear conditions C W = 0 (gauge, ring-free W). Returns the
@@ -172,7 +172,7 @@ def _newton_batch(W: np.ndarray, Ms: np.ndarray, iters: int = 30, tol: float = 1
             continue
         J = _J_all(Wi[go], Ms, C)
         with np.errstate(all="ignore"):
-            try:   # min-norm step J'(JJ')^-1 F (eq. 6.23)
+            try:  # min-norm step J'(JJ')^-1 F (eq. 6.23)
                 y = np.linalg.solve(np.einsum("sik,sjk->sij", J, J), F[go][..., None])
                 dw = -np.einsum("sik,si->sk", J, y[..., 0])
                 if not np.all(np.isfinite(dw)):

@@ -86,14 +86,19 @@ class PositionCorrection(Serializable):
         f = np.asarray(f, dtype=float)
         x = np.asarray(x, dtype=float)
         Wx = self.W + np.einsum("...q,qak->...ak", x, self.dW)
-        u = np.concatenate([np.full(np.broadcast_shapes(f.shape, x.shape)[:-1] + (1,), i_o),
-                            np.broadcast_to(f, np.broadcast_shapes(f.shape, x.shape)) / i_o],
-                           axis=-1)
+        u = np.concatenate(
+            [
+                np.full(np.broadcast_shapes(f.shape, x.shape)[:-1] + (1,), i_o),
+                np.broadcast_to(f, np.broadcast_shapes(f.shape, x.shape)) / i_o,
+            ],
+            axis=-1,
+        )
         return np.einsum("...ak,...k->...a", Wx, u)
 
 
-def position_correction(model: FaultModel, W: np.ndarray, active: Sequence[bool] | None = None
-                        ) -> PositionCorrection:
+def position_correction(
+    model: FaultModel, W: np.ndarray, active: Sequence[bool] | None = None
+) -> PositionCorrection:
     """Min-norm dW/dx_q keeping W'M_j[x]W = M_hat_j to first order (eqs. 8.28-8.29).
 
     dW'M_jW + W'M_j dW + W'(dM_j/dx_q)W = 0 for j = x, y is 12 linear conditions on the
@@ -105,11 +110,11 @@ def position_correction(model: FaultModel, W: np.ndarray, active: Sequence[bool]
     W = np.asarray(W, dtype=float)
     if W.shape != (model.n, 3):
         raise ConfigError(f"W must have shape ({model.n}, 3)")
-    act = (np.any(W != 0, axis=1) if active is None else np.asarray(active, dtype=bool))
+    act = np.any(W != 0, axis=1) if active is None else np.asarray(active, dtype=bool)
     K = np.eye(model.n)[:, act]
     Ms = np.einsum("am,jab,bp->jmp", K, model.M, K)
     Wr = W[act]
-    J = _J_batch(Wr[None], Ms)[0]                         # dF/dw (12 x 3m)
+    J = _J_batch(Wr[None], Ms)[0]  # dF/dw (12 x 3m)
     Jp = np.linalg.pinv(J)
     out = []
     res = 0.0
@@ -123,8 +128,9 @@ def position_correction(model: FaultModel, W: np.ndarray, active: Sequence[bool]
 
 
 # ============================================================ ring-current choice
-def minimize_ring_current(model: FaultModel, sol: FaultSolution, slack: float = 1e-6,
-                          maxiter: int = 200) -> FaultSolution:
+def minimize_ring_current(
+    model: FaultModel, sol: FaultSolution, slack: float = 1e-6, maxiter: int = 200
+) -> FaultSolution:
     """Among the W with (nearly) the optimal load capacity, one with the least ring current.
 
     Many W share the optimal f_max; the decoupling-ring current (App. B.2, eq. B.18) differs
@@ -178,7 +184,7 @@ def minimize_ring_current(model: FaultModel, sol: FaultSolution, slack: float = 
     one = np.ones(m)
 
     def unpack(x):
-        return x[:3 * m].reshape(3, m).T, x[3 * m], x[3 * m + 1]
+        return x[: 3 * m].reshape(3, m).T, x[3 * m], x[3 * m + 1]
 
     def eq(x):
         W, _, _ = unpack(x)
@@ -194,8 +200,15 @@ def minimize_ring_current(model: FaultModel, sol: FaultSolution, slack: float = 
         a, c, d = Vk @ W[:, 0], Vk @ W[:, 1], Vk @ W[:, 2]
         e = c * c + d * d
         s = one @ W
-        return np.concatenate([beta - a, beta + a, (beta - a) ** 2 - e, (beta + a) ** 2 - e,
-                               [t1 - s[0], t1 + s[0], t2 * t2 - s[1] ** 2 - s[2] ** 2, t2]])
+        return np.concatenate(
+            [
+                beta - a,
+                beta + a,
+                (beta - a) ** 2 - e,
+                (beta + a) ** 2 - e,
+                [t1 - s[0], t1 + s[0], t2 * t2 - s[1] ** 2 - s[2] ** 2, t2],
+            ]
+        )
 
     def ineq_jac(x):
         W, t1, t2 = unpack(x)
@@ -204,16 +217,16 @@ def minimize_ring_current(model: FaultModel, sol: FaultSolution, slack: float = 
         nv = 3 * m + 2
         J = np.zeros((4 * R + 4, nv))
         J[:R, :m] = -Vk
-        J[R:2 * R, :m] = Vk
+        J[R : 2 * R, :m] = Vk
         for blk, sgn in ((slice(2 * R, 3 * R), -1.0), (slice(3 * R, 4 * R), 1.0)):
             base = beta + sgn * a
             J[blk, :m] = 2 * sgn * base[:, None] * Vk
-            J[blk, m:2 * m] = -2 * c[:, None] * Vk
-            J[blk, 2 * m:3 * m] = -2 * d[:, None] * Vk
+            J[blk, m : 2 * m] = -2 * c[:, None] * Vk
+            J[blk, 2 * m : 3 * m] = -2 * d[:, None] * Vk
         r = 4 * R
         J[r, :m], J[r, 3 * m] = -one, 1.0
         J[r + 1, :m], J[r + 1, 3 * m] = one, 1.0
-        J[r + 2, m:2 * m], J[r + 2, 2 * m:3 * m] = -2 * s[1] * one, -2 * s[2] * one
+        J[r + 2, m : 2 * m], J[r + 2, 2 * m : 3 * m] = -2 * s[1] * one, -2 * s[2] * one
         J[r + 2, 3 * m + 1] = 2 * t2
         J[r + 3, 3 * m + 1] = 1.0
         return J
@@ -221,24 +234,39 @@ def minimize_ring_current(model: FaultModel, sol: FaultSolution, slack: float = 
     s0 = one @ W0
     x0 = np.concatenate([W0.T.ravel(), [abs(s0[0]), np.hypot(s0[1], s0[2])]])
     grad = np.zeros(3 * m + 2)
-    grad[3 * m:] = 1.0
+    grad[3 * m :] = 1.0
     with single_threaded_blas(), np.errstate(all="ignore"):
-        r = minimize(lambda x: x[3 * m] + x[3 * m + 1], x0, jac=lambda x: grad,
-                     method="SLSQP", options={"maxiter": maxiter, "ftol": 1e-12},
-                     constraints=[{"type": "eq", "fun": eq, "jac": eq_jac},
-                                  {"type": "ineq", "fun": ineq, "jac": ineq_jac}])
+        r = minimize(
+            lambda x: x[3 * m] + x[3 * m + 1],
+            x0,
+            jac=lambda x: grad,
+            method="SLSQP",
+            options={"maxiter": maxiter, "ftol": 1e-12},
+            constraints=[
+                {"type": "eq", "fun": eq, "jac": eq_jac},
+                {"type": "ineq", "fun": ineq, "jac": ineq_jac},
+            ],
+        )
     W, _, _ = unpack(r.x)
     Wn, ok = _newton_batch(W[None], Ms, iters=20, tol=1e-13, C=C)
     if not ok[0]:
         return sol
     Wfull = K @ Wn[0]
     lc = load_capacity(model.stator, Wfull)
-    if lc.f_max < sol.f_max / (1 + slack) ** 2 * (1 - 1e-9) or \
-            ring_current(model.stator, lc.W_normalized) > ring_current(model.stator, sol.W):
+    if lc.f_max < sol.f_max / (1 + slack) ** 2 * (1 - 1e-9) or ring_current(
+        model.stator, lc.W_normalized
+    ) > ring_current(model.stator, sol.W):
         return sol
     zeta_n, _ = optimal_bias_ratio(model.stator, lc.W_normalized)
-    return FaultSolution(sol.active, lc.f_max, lc.W_normalized,
-                         bias_residual(lc.W_normalized, model.M), float(zeta_n),
-                         sol.local_optima, sol.polished, sol.best_origin + "+ring",
-                         sol.seconds,
-                         tuple(model.stator.labels[i] for i in lc.critical_sections))
+    return FaultSolution(
+        sol.active,
+        lc.f_max,
+        lc.W_normalized,
+        bias_residual(lc.W_normalized, model.M),
+        float(zeta_n),
+        sol.local_optima,
+        sol.polished,
+        sol.best_origin + "+ring",
+        sol.seconds,
+        tuple(model.stator.labels[i] for i in lc.critical_sections),
+    )

@@ -76,24 +76,44 @@ from magsus.parallel import single_threaded_blas
 from magsus.results import Serializable
 
 _MOVED = {
-    "map_solution": "fault_catalogue", "force_error": "fault_catalogue",
-    "FaultCatalogue": "fault_catalogue", "solve_catalogue": "fault_catalogue",
-    "unique_orbit_ops": "fault_catalogue", "load_capacity_polar": "fault_catalogue",
-    "PositionCorrection": "fault_position", "position_correction": "fault_position",
+    "map_solution": "fault_catalogue",
+    "force_error": "fault_catalogue",
+    "FaultCatalogue": "fault_catalogue",
+    "solve_catalogue": "fault_catalogue",
+    "unique_orbit_ops": "fault_catalogue",
+    "load_capacity_polar": "fault_catalogue",
+    "PositionCorrection": "fault_position",
+    "position_correction": "fault_position",
     "minimize_ring_current": "fault_position",
 }
 """Public names of :mod:`magsus.inverse.fault_catalogue` and
 :mod:`magsus.inverse.fault_position` that this module still serves (see :func:`__getattr__`)."""
 
 __all__ = [
-    "FaultModel", "SymmetryOp", "symmetry_group",
-    "map_string", "parse_active", "parse_failed", "enumerate_failure_maps", "canonical_map",
-    "UniqueMap", "unique_failure_maps", "SearchOptions", "FaultSolution", "optimize_W",
+    "FaultModel",
+    "SymmetryOp",
+    "symmetry_group",
+    "map_string",
+    "parse_active",
+    "parse_failed",
+    "enumerate_failure_maps",
+    "canonical_map",
+    "UniqueMap",
+    "unique_failure_maps",
+    "SearchOptions",
+    "FaultSolution",
+    "optimize_W",
 ]
 __all__ += [  # noqa: F822 (served by __getattr__ from the modules named in _MOVED)
-    "map_solution", "force_error", "FaultCatalogue", "solve_catalogue",
-    "PositionCorrection", "position_correction", "load_capacity_polar",
-    "minimize_ring_current", "unique_orbit_ops",
+    "map_solution",
+    "force_error",
+    "FaultCatalogue",
+    "solve_catalogue",
+    "PositionCorrection",
+    "position_correction",
+    "load_capacity_polar",
+    "minimize_ring_current",
+    "unique_orbit_ops",
 ]
 
 
@@ -147,12 +167,16 @@ class SearchOptions(Serializable):
     maxiter: int = 80
 
     def __post_init__(self) -> None:
-        for name in ("newton_starts", "analytic_starts", "polish", "polish_analytic",
-                     "max_inherited"):
+        for name in (
+            "newton_starts",
+            "analytic_starts",
+            "polish",
+            "polish_analytic",
+            "max_inherited",
+        ):
             v = getattr(self, name)
             if int(v) != v or v < 0:
-                raise ConfigError(f"SearchOptions.{name} must be a non-negative integer; "
-                                  f"got {v!r}")
+                raise ConfigError(f"SearchOptions.{name} must be a non-negative integer; got {v!r}")
         if self.maxiter < 1:
             raise ConfigError("SearchOptions.maxiter must be at least 1")
         if self.newton_starts == 0 and self.analytic_starts == 0:
@@ -207,8 +231,9 @@ class FaultSolution(Serializable):
         return len(self.local_optima)
 
 
-def _analytic_family(model: FaultModel, active: Sequence[bool], count: int,
-                     rng: np.random.Generator) -> np.ndarray:
+def _analytic_family(
+    model: FaultModel, active: Sequence[bool], count: int, rng: np.random.Generator
+) -> np.ndarray:
     """Members of the analytic families of section 8.1 for this map, shape (S, m, 3).
 
     D's Theorem 6.2 decomposition
@@ -248,7 +273,7 @@ def _analytic_family(model: FaultModel, active: Sequence[bool], count: int,
             continue
         rhs = np.zeros((rows, 3))
         rhs[:r, 0] = q
-        rhs[r:r + 2, 1:] = np.eye(2)
+        rhs[r : r + 2, 1:] = np.eye(2)
         W = np.linalg.pinv(G) @ rhs
         N = vt[rows:].T
         if N.shape[1]:
@@ -260,8 +285,9 @@ def _analytic_family(model: FaultModel, active: Sequence[bool], count: int,
 
 
 # --------------------------------------------------------------------- polishing
-def _polish_one(Ms: np.ndarray, Vk: np.ndarray, C: np.ndarray, W0: np.ndarray,
-                maxiter: int) -> tuple[np.ndarray, float]:
+def _polish_one(
+    Ms: np.ndarray, Vk: np.ndarray, C: np.ndarray, W0: np.ndarray, maxiter: int
+) -> tuple[np.ndarray, float]:
     """Epigraph SLSQP from one feasible start; returns (W, b_max exact) or (W0, inf)."""
     from scipy.optimize import minimize
 
@@ -270,7 +296,7 @@ def _polish_one(Ms: np.ndarray, Vk: np.ndarray, C: np.ndarray, W0: np.ndarray,
     nv = 3 * m + 1
 
     def unpack(x):
-        return x[:3 * m].reshape(3, m).T, x[-1]
+        return x[: 3 * m].reshape(3, m).T, x[-1]
 
     def eq(x):
         W, _ = unpack(x)
@@ -292,13 +318,13 @@ def _polish_one(Ms: np.ndarray, Vk: np.ndarray, C: np.ndarray, W0: np.ndarray,
         a, c, d = Vk @ W[:, 0], Vk @ W[:, 1], Vk @ W[:, 2]
         J = np.zeros((4 * R, nv))
         J[:R, :m] = -Vk
-        J[R:2 * R, :m] = Vk
-        J[:2 * R, -1] = 1.0
+        J[R : 2 * R, :m] = Vk
+        J[: 2 * R, -1] = 1.0
         for blk, sgn in ((slice(2 * R, 3 * R), -1.0), (slice(3 * R, 4 * R), 1.0)):
             base = beta + sgn * a
             J[blk, :m] = 2 * sgn * base[:, None] * Vk
-            J[blk, m:2 * m] = -2 * c[:, None] * Vk
-            J[blk, 2 * m:3 * m] = -2 * d[:, None] * Vk
+            J[blk, m : 2 * m] = -2 * c[:, None] * Vk
+            J[blk, 2 * m : 3 * m] = -2 * d[:, None] * Vk
             J[blk, -1] = 2 * base
         return J
 
@@ -308,10 +334,17 @@ def _polish_one(Ms: np.ndarray, Vk: np.ndarray, C: np.ndarray, W0: np.ndarray,
     x0 = np.concatenate([Ws[0].T.ravel(), [float(b0[0]) * (1 + 1e-9)]])
     try:
         with np.errstate(all="ignore"):
-            r = minimize(lambda x: x[-1], x0, jac=lambda x: grad, method="SLSQP",
-                         constraints=[{"type": "eq", "fun": eq, "jac": eq_jac},
-                                      {"type": "ineq", "fun": ineq, "jac": ineq_jac}],
-                         options={"maxiter": maxiter, "ftol": 1e-12})
+            r = minimize(
+                lambda x: x[-1],
+                x0,
+                jac=lambda x: grad,
+                method="SLSQP",
+                constraints=[
+                    {"type": "eq", "fun": eq, "jac": eq_jac},
+                    {"type": "ineq", "fun": ineq, "jac": ineq_jac},
+                ],
+                options={"maxiter": maxiter, "ftol": 1e-12},
+            )
         x = r.x
     except (ValueError, np.linalg.LinAlgError):  # pragma: no cover
         x = x0
@@ -343,8 +376,12 @@ def _screen(W: np.ndarray, Vk: np.ndarray, count: int) -> np.ndarray:
     return order[:count][np.isfinite(b[order[:count]])]
 
 
-def _start_pool(model: FaultModel, active: Sequence[bool], opts: SearchOptions,
-                inherited: Sequence[np.ndarray] = ()) -> tuple[list[np.ndarray], list[str], Any]:
+def _start_pool(
+    model: FaultModel,
+    active: Sequence[bool],
+    opts: SearchOptions,
+    inherited: Sequence[np.ndarray] = (),
+) -> tuple[list[np.ndarray], list[str], Any]:
     """Feasible starts (reduced W, m x 3) for one map, most promising first.
 
     Order: inherited solutions (maps with one more failed coil), the best screened Newton
@@ -373,7 +410,7 @@ def _start_pool(model: FaultModel, active: Sequence[bool], opts: SearchOptions,
         if opts.screen:
             best = _screen(Wn, Vk, max(1, opts.polish // 4))
             others = np.setdiff1d(np.arange(Wn.shape[0]), best)
-            pick = rng.permutation(others)[:max(0, opts.polish - best.size)]
+            pick = rng.permutation(others)[: max(0, opts.polish - best.size)]
             starts += [Wn[i] for i in best]
             origin += ["newton-screened"] * len(best)
             rest = [Wn[i] for i in pick]
@@ -382,8 +419,9 @@ def _start_pool(model: FaultModel, active: Sequence[bool], opts: SearchOptions,
     if opts.screen and opts.analytic_starts > 0 and opts.polish_analytic > 0:
         Wa = _analytic_family(model, active, opts.analytic_starts, rng)
         if Wa.shape[0]:
-            Wa, ok = _newton_batch(_project(Wa, C), Ms, iters=30 if C.shape[0] else 5,
-                                   tol=1e-12, C=C)
+            Wa, ok = _newton_batch(
+                _project(Wa, C), Ms, iters=30 if C.shape[0] else 5, tol=1e-12, C=C
+            )
             Wa = Wa[ok]
             sel = _screen(Wa, Vk, opts.polish_analytic)
             starts += [Wa[i] for i in sel]
@@ -393,25 +431,41 @@ def _start_pool(model: FaultModel, active: Sequence[bool], opts: SearchOptions,
     return starts, origin, (Ms, Vk, C, K)
 
 
-def _finish(model: FaultModel, active: Sequence[bool], K: np.ndarray,
-            results: list[tuple[np.ndarray, float]], origin: list[str],
-            seconds: float) -> FaultSolution:
+def _finish(
+    model: FaultModel,
+    active: Sequence[bool],
+    K: np.ndarray,
+    results: list[tuple[np.ndarray, float]],
+    origin: list[str],
+    seconds: float,
+) -> FaultSolution:
     finite = [(W, b, o) for (W, b), o in zip(results, origin) if np.isfinite(b)]
     s = map_string(active)
     if not finite:
-        raise InfeasibleError(f"failure map {s}: no start of the search reached a "
-                              "bias linearization (eq. 6.11)")
+        raise InfeasibleError(
+            f"failure map {s}: no start of the search reached a bias linearization (eq. 6.11)"
+        )
     W, b, o = min(finite, key=lambda t: t[1])
     Wfull = K @ W
     lc = load_capacity(model.stator, Wfull)
     from magsus.inverse.bias import bias_residual
 
     res = bias_residual(lc.W_normalized, model.M)
-    fvals = sorted({round(1.0 / bb ** 2, 4) for _, bb, _ in finite}, reverse=True)
+    fvals = sorted({round(1.0 / bb**2, 4) for _, bb, _ in finite}, reverse=True)
     labels = tuple(model.stator.labels[r] for r in lc.critical_sections)
     zeta_n, _ = optimal_bias_ratio(model.stator, lc.W_normalized)
-    return FaultSolution(s, lc.f_max, lc.W_normalized, res, float(zeta_n), tuple(fvals),
-                         len(results), o, seconds, labels)
+    return FaultSolution(
+        s,
+        lc.f_max,
+        lc.W_normalized,
+        res,
+        float(zeta_n),
+        tuple(fvals),
+        len(results),
+        o,
+        seconds,
+        labels,
+    )
 
 
 def _linearizable_reason(model: FaultModel, active: Sequence[bool]) -> str | None:
@@ -422,13 +476,17 @@ def _linearizable_reason(model: FaultModel, active: Sequence[bool]) -> str | Non
     """
     m = int(np.sum(active))
     if m < 3:
-        return (f"only {m} active coil(s): a W for 2 force directions needs at least "
-                "k + 1 = 3 currents (eq. 6.11)")
+        return (
+            f"only {m} active coil(s): a W for 2 force directions needs at least "
+            "k + 1 = 3 currents (eq. 6.11)"
+        )
     Ms, _, C, _ = _reduced(model, active)
     eff = m - C.shape[0]
     if 3 * eff < 12:
-        return (f"{eff} effective currents give 3 x {eff} = {3 * eff} unknowns for the 12 "
-                "conditions of eq. 6.11")
+        return (
+            f"{eff} effective currents give 3 x {eff} = {3 * eff} unknowns for the 12 "
+            "conditions of eq. 6.11"
+        )
     from magsus.inverse.realizability import assess
 
     rep = assess(Ms)
@@ -438,9 +496,15 @@ def _linearizable_reason(model: FaultModel, active: Sequence[bool]) -> str | Non
     return None
 
 
-def optimize_W(model: FaultModel, active: Sequence[bool] | str, options: SearchOptions | None
-               = None, *, inherited: Sequence[np.ndarray] = (), workers: int | None = 1,
-               executor: Executor | None = None) -> FaultSolution:
+def optimize_W(
+    model: FaultModel,
+    active: Sequence[bool] | str,
+    options: SearchOptions | None = None,
+    *,
+    inherited: Sequence[np.ndarray] = (),
+    workers: int | None = 1,
+    executor: Executor | None = None,
+) -> FaultSolution:
     """Load-capacity-optimal W for one failure map (eqs. 8.5, 8.24).
 
     Parameters
@@ -479,12 +543,17 @@ def _optimize_W(model, active, options, inherited, workers, executor) -> FaultSo
         raise InfeasibleError(
             f"failure map {map_string(act)} cannot be linearized: the min-norm Newton "
             f"iteration (eqs. 6.19-6.24) converged from none of {opts.newton_starts} random "
-            "starts and no analytic family of section 8.1 applies (rank of G[q] too small)")
+            "starts and no analytic family of section 8.1 applies (rank of G[q] too small)"
+        )
     nchunk = max(1, min(len(starts), 2 * (workers or 1)))
     chunks = [starts[i::nchunk] for i in range(nchunk)]
     orig_chunks = [origin[i::nchunk] for i in range(nchunk)]
-    out = map_tasks(_polish_chunk, [(Ms, Vk, C, c, opts.maxiter) for c in chunks],
-                    workers=workers, executor=executor)
+    out = map_tasks(
+        _polish_chunk,
+        [(Ms, Vk, C, c, opts.maxiter) for c in chunks],
+        workers=workers,
+        executor=executor,
+    )
     results = [r for rs in out for r in rs]
     origin = [o for oc in orig_chunks for o in oc]
     return _finish(model, act, K, results, origin, time.perf_counter() - t0)

@@ -66,10 +66,12 @@ class HardPath(Result):
         "singular").
     """
 
-    STATUSES = {"ok": "every requested force magnitude was reached",
-                "singular": "the KKT system of eq. 9.23 became singular (Newton fails): the "
-                            "end of the feasible region along the ray",
-                "failed": "more active-set changes than allowed"}
+    STATUSES = {
+        "ok": "every requested force magnitude was reached",
+        "singular": "the KKT system of eq. 9.23 became singular (Newton fails): the "
+        "end of the feasible region along the ray",
+        "failed": "more active-set changes than allowed",
+    }
     OK = frozenset({"ok"})
 
     direction: np.ndarray
@@ -88,7 +90,7 @@ class HardPath(Result):
 
 
 def _hard_F(M, i_o, Q, Ca, b_sat, x, f, n, k):
-    i, lam, mu = x[:n], x[n:n + k], x[n + k:]
+    i, lam, mu = x[:n], x[n : n + k], x[n + k :]
     Mi = M @ i
     r1 = 2 * Q @ (i - i_o) + 2 * lam @ Mi + Ca.T @ mu
     r2 = Mi @ i - f
@@ -97,15 +99,15 @@ def _hard_F(M, i_o, Q, Ca, b_sat, x, f, n, k):
 
 
 def _hard_J(M, Q, Ca, x, n, k):
-    i, lam = x[:n], x[n:n + k]
+    i, lam = x[:n], x[n : n + k]
     na = Ca.shape[0]
     H = M @ i
     J = np.zeros((n + k + na, n + k + na))
     J[:n, :n] = 2 * (Q + np.tensordot(lam, M, 1))
-    J[:n, n:n + k] = 2 * H.T
-    J[n:n + k, :n] = 2 * H
-    J[:n, n + k:] = Ca.T
-    J[n + k:, :n] = Ca
+    J[:n, n : n + k] = 2 * H.T
+    J[n : n + k, :n] = 2 * H
+    J[:n, n + k :] = Ca.T
+    J[n + k :, :n] = Ca
     return J
 
 
@@ -144,7 +146,7 @@ def _event_active_set(M, Q, Call, act, x, d, n, k, b_sat, ev_tol, max_enum=10):
         and, if there is none, the most negative multiplier is dropped).
     """
     i = x[:n]
-    mu = dict(zip(act, x[n + k:]))
+    mu = dict(zip(act, x[n + k :]))
     g = Call @ i - b_sat
     tol_g = ev_tol * max(1.0, b_sat)
     tol_mu = ev_tol * max(1.0, max((abs(v) for v in mu.values()), default=0.0))
@@ -154,7 +156,7 @@ def _event_active_set(M, Q, Call, act, x, d, n, k, b_sat, ev_tol, max_enum=10):
     U = near_drop + near_add
 
     def assemble(rows):
-        return np.concatenate([x[:n + k], [mu.get(r, 0.0) for r in rows]])
+        return np.concatenate([x[: n + k], [mu.get(r, 0.0) for r in rows]])
 
     best = None
     if len(U) <= max_enum:
@@ -166,7 +168,7 @@ def _event_active_set(M, Q, Call, act, x, d, n, k, b_sat, ev_tol, max_enum=10):
             if np.linalg.cond(J) > 1e12:
                 continue
             t = np.linalg.solve(J, np.concatenate([np.zeros(n), d, np.zeros(len(rows))]))
-            dmu = t[n + k + len(firm):]
+            dmu = t[n + k + len(firm) :]
             dg = Call[out] @ t[:n] if out else np.zeros(0)
             marg = np.concatenate([dmu, -dg])
             score = float(marg.min()) if marg.size else np.inf
@@ -181,17 +183,28 @@ def _event_active_set(M, Q, Call, act, x, d, n, k, b_sat, ev_tol, max_enum=10):
         if near_add:
             rows = list(act) + near_add
         else:
-            jdrop = int(np.argmin(x[n + k:]))
-            rows = list(act[:jdrop]) + list(act[jdrop + 1:])
+            jdrop = int(np.argmin(x[n + k :]))
+            rows = list(act[:jdrop]) + list(act[jdrop + 1 :])
     added = [r for r in rows if r not in mu]
     dropped = [r for r in act if r not in rows]
     return rows, assemble(rows), added, dropped, consistent
 
 
 def trace_hard(  # noqa: C901 - one predictor-corrector loop with active-set events
-M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
-               h0: float = 0.02, h_max: float = 0.05, h_min: float = 1e-9,
-               tol: float = 1e-12, max_events: int = 200) -> HardPath:
+    M,
+    i_o,
+    C,
+    direction,
+    s_out,
+    Q=None,
+    *,
+    b_sat: float = 1.0,
+    h0: float = 0.02,
+    h_max: float = 0.05,
+    h_min: float = 1e-9,
+    tol: float = 1e-12,
+    max_events: int = 200,
+) -> HardPath:
     """Direct-optimal currents with hard flux limits, active-set continuation (section 9.4).
 
     Solves eq. 9.21, ``min (i-i_o)'Q(i-i_o)`` s.t. ``i'M_j i = s d_j`` and
@@ -239,8 +252,12 @@ M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
         raise ConfigError(f"direction must be a non-zero {k}-vector")
     d = d / np.linalg.norm(d)
     s_out = np.asarray(s_out, float).reshape(-1)
-    if (s_out.size == 0 or not np.all(np.isfinite(s_out)) or np.any(np.diff(s_out) <= 0)
-            or np.any(s_out < 0)):
+    if (
+        s_out.size == 0
+        or not np.all(np.isfinite(s_out))
+        or np.any(np.diff(s_out) <= 0)
+        or np.any(s_out < 0)
+    ):
         raise ConfigError("s_out must be finite, increasing and >= 0")
     if s_out[0] != 0:
         s_out = np.concatenate([[0.0], s_out])
@@ -265,13 +282,12 @@ M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
         rhs = np.concatenate([np.zeros(n), d, np.zeros(Ca.shape[0])])
         tang = np.linalg.solve(J, rhs)
         xp = x_from + (sig - s_from) * tang
-        return _hard_solve(M, i_o, Q, Ca, b_sat, xp, sig * d, n, k,
-                           tol * max(1.0, sig))
+        return _hard_solve(M, i_o, Q, Ca, b_sat, xp, sig * d, n, k, tol * max(1.0, sig))
 
     def event_fn(xx, Ca_idx):
         inact = np.setdiff1d(np.arange(Call.shape[0]), Ca_idx)
         g_add = Call[inact] @ xx[:n] - b_sat if inact.size else np.array([-np.inf])
-        g_drop = -xx[n + k:] if len(Ca_idx) else np.array([-np.inf])
+        g_drop = -xx[n + k :] if len(Ca_idx) else np.array([-np.inf])
         return max(g_add.max(), g_drop.max()), inact, g_add, g_drop
 
     while q < p:
@@ -290,8 +306,10 @@ M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
                 h = 0.5 * step
                 continue
             status = "singular"
-            message = (f"KKT system of eq. 9.23 singular at |f| = {s:.6g} with "
-                       f"{len(act)} active flux limits (Newton fails at step {step:.2g})")
+            message = (
+                f"KKT system of eq. 9.23 singular at |f| = {s:.6g} with "
+                f"{len(act)} active flux limits (Newton fails at step {step:.2g})"
+            )
             break
         e, inact, g_add, g_drop = event_fn(xn, act)
         if e > 10 * tol:
@@ -304,7 +322,7 @@ M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
                 sig = hi - w * (hi - lo)
                 try:
                     xs, r, _, cv = solve_at(sig, x, s, Ca)
-                except np.linalg.LinAlgError:   # singular tangent: keep the bracket found
+                except np.linalg.LinAlgError:  # singular tangent: keep the bracket found
                     cv = False
                 if not cv:
                     break
@@ -325,17 +343,19 @@ M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
             # apply the event at the upper end hi (the first point where it is active):
             # every row reaching b_sat there and every multiplier reaching 0 is decided
             # together, from the tangent (two symmetric limits can arrive at once)
-            s_ok, x_ok, act_ok = s, x, act      # last feasible point (lower bracket end)
+            s_ok, x_ok, act_ok = s, x, act  # last feasible point (lower bracket end)
             n_events = len(events)
             try:
-                act, x, added, dropped, _ = _event_active_set(M, Q, Call, act, xhi, d, n, k,
-                                                              b_sat, 100 * tol)
+                act, x, added, dropped, _ = _event_active_set(
+                    M, Q, Call, act, xhi, d, n, k, b_sat, 100 * tol
+                )
                 events.extend((float(hi), "drop", int(r)) for r in dropped)
                 events.extend((float(hi), "add", int(r)) for r in added)
                 s = float(hi)
                 # re-solve at the event location with the new active set
-                xs, r, _, cv = _hard_solve(M, i_o, Q, Call[act], b_sat, x, s * d, n, k,
-                                           tol * max(1.0, s), 20)
+                xs, r, _, cv = _hard_solve(
+                    M, i_o, Q, Call[act], b_sat, x, s * d, n, k, tol * max(1.0, s), 20
+                )
             except np.linalg.LinAlgError:
                 cv = False
             if not cv:
@@ -349,8 +369,10 @@ M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
                     h = 0.25 * (ev_at - s)
                     continue
                 status = "singular"
-                message = (f"no KKT point after the active-set change at |f| = {ev_at:.6g} "
-                           f"(active rows {act_try}); the path ends at |f| = {s:.6g}")
+                message = (
+                    f"no KKT point after the active-set change at |f| = {ev_at:.6g} "
+                    f"(active rows {act_try}); the path ends at |f| = {s:.6g}"
+                )
                 break
             x = xs
             steps += 1
@@ -361,15 +383,25 @@ M, i_o, C, direction, s_out, Q=None, *, b_sat: float = 1.0,
             h = min(1.6 * h, h_max)
         if s >= target - 1e-14 * max(1.0, target):
             s = float(target)
-            out_x[q] = x[:n + k]
+            out_x[q] = x[: n + k]
             out_res[q] = np.abs(_hard_F(M, i_o, Q, Call[act], b_sat, x, s * d, n, k)).max()
             out_act[q] = tuple(act)
-            out_mu[q] = tuple(float(v) for v in x[n + k:])
+            out_mu[q] = tuple(float(v) for v in x[n + k :])
             q += 1
     cur = out_x[:, :n]
     peak = np.abs(cur @ C.T).max(axis=1)
-    return HardPath(direction=d, s=s_out, currents=cur, multipliers=out_x[:, n:],
-                    active=tuple(out_act), limit_multipliers=tuple(out_mu), residual=out_res,
-                    peak_flux=peak,
-                    events=tuple(events), status=status, message=message, n_steps=steps,
-                    s_reached=float(s))
+    return HardPath(
+        direction=d,
+        s=s_out,
+        currents=cur,
+        multipliers=out_x[:, n:],
+        active=tuple(out_act),
+        limit_multipliers=tuple(out_mu),
+        residual=out_res,
+        peak_flux=peak,
+        events=tuple(events),
+        status=status,
+        message=message,
+        n_steps=steps,
+        s_reached=float(s),
+    )

@@ -41,7 +41,7 @@ dissertation."""
 
 def _inside(e1, e2, emax: float, cone: str):
     if cone == "disc":
-        return e1 ** 2 + e2 ** 2 <= emax ** 2 * (1 + 1e-12)
+        return e1**2 + e2**2 <= emax**2 * (1 + 1e-12)
     return np.cos(e1) * np.cos(e2) >= np.cos(emax) * (1 - 1e-15)
 
 
@@ -60,18 +60,31 @@ def _onto_cone(x: np.ndarray, emax: float, cone: str) -> np.ndarray:
 
 def _constraint(emax: float, cone: str) -> dict:
     if cone == "disc":
-        return {"type": "ineq", "fun": lambda x: emax ** 2 - x[0] ** 2 - x[1] ** 2,
-                "jac": lambda x: np.array([-2 * x[0], -2 * x[1]])}
+        return {
+            "type": "ineq",
+            "fun": lambda x: emax**2 - x[0] ** 2 - x[1] ** 2,
+            "jac": lambda x: np.array([-2 * x[0], -2 * x[1]]),
+        }
     c = np.cos(emax)
-    return {"type": "ineq", "fun": lambda x: np.cos(x[0]) * np.cos(x[1]) - c,
-            "jac": lambda x: np.array([-np.sin(x[0]) * np.cos(x[1]),
-                                       -np.cos(x[0]) * np.sin(x[1])])}
+    return {
+        "type": "ineq",
+        "fun": lambda x: np.cos(x[0]) * np.cos(x[1]) - c,
+        "jac": lambda x: np.array([-np.sin(x[0]) * np.cos(x[1]), -np.cos(x[0]) * np.sin(x[1])]),
+    }
 
 
-def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
-                 eps_max_deg: float = 20.0, alpha_min: float = 0.0,
-                 grid_step_deg: float | None = None, refine: bool = True,
-                 rank_rtol: float = DEFAULT_RANK_RTOL, cone: str = "true") -> SkidSolution:
+def limited_skid(
+    B: np.ndarray,
+    D: np.ndarray,
+    gamma: float,
+    f_d: np.ndarray,
+    eps_max_deg: float = 20.0,
+    alpha_min: float = 0.0,
+    grid_step_deg: float | None = None,
+    refine: bool = True,
+    rank_rtol: float = DEFAULT_RANK_RTOL,
+    cone: str = "true",
+) -> SkidSolution:
     """Most economical seed orientation within a skid cone (eqs 10.17-10.24).
 
     The seed is held at ``m = -gamma f_hat(eps1, eps2)`` (eq 10.22) and for every orientation
@@ -104,8 +117,9 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     if grid_step_deg is None:
         grid_step_deg = min(0.5, 0.25 * eps_max_deg)
     if not (0 < grid_step_deg <= eps_max_deg):
-        raise ConfigError(f"grid step must be in (0, eps_max = {eps_max_deg:g}] degrees, got "
-                          f"{grid_step_deg}")
+        raise ConfigError(
+            f"grid step must be in (0, eps_max = {eps_max_deg:g}] degrees, got {grid_step_deg}"
+        )
     emax = np.radians(eps_max_deg)
     m = int(np.ceil(eps_max_deg / grid_step_deg))
     g = np.radians(np.arange(-m, m + 1) * grid_step_deg)
@@ -116,14 +130,29 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     r = no_skid_batch(B, D, gamma, f, fhat=fh, alpha_min=alpha_min, rank_rtol=rank_rtol)
     cost = r.cost
     if not np.any(np.isfinite(cost)):
-        return _solution("limited", r, 0, B, f, fh[0], (0.0, 0.0),
-                         reason="no orientation in the skid cone gives an aligned solution")
+        return _solution(
+            "limited",
+            r,
+            0,
+            B,
+            f,
+            fh[0],
+            (0.0, 0.0),
+            reason="no orientation in the skid cone gives an aligned solution",
+        )
     best = (float(e1[np.argmin(cost)]), float(e2[np.argmin(cost)]))
 
     def solve1(x: np.ndarray) -> NoSkidBatch:
         fh1 = skid_direction(f, x[0], x[1])
-        return no_skid_batch(B[None], D[None], gamma, f[None], fhat=fh1[None],
-                             alpha_min=alpha_min, rank_rtol=rank_rtol)
+        return no_skid_batch(
+            B[None],
+            D[None],
+            gamma,
+            f[None],
+            fhat=fh1[None],
+            alpha_min=alpha_min,
+            rank_rtol=rank_rtol,
+        )
 
     def obj(x: np.ndarray) -> float:
         c = float(solve1(x).cost[0])
@@ -146,9 +175,14 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
         scale = cost.min()
         for x0 in starts:
             with np.errstate(all="ignore"):
-                res = minimize(lambda x: obj(x) / scale, x0, method="SLSQP", constraints=cons,
-                               bounds=[(-emax, emax)] * 2,
-                               options={"ftol": 1e-12, "maxiter": 200, "eps": 1e-7})
+                res = minimize(
+                    lambda x: obj(x) / scale,
+                    x0,
+                    method="SLSQP",
+                    constraints=cons,
+                    bounds=[(-emax, emax)] * 2,
+                    options={"ftol": 1e-12, "maxiter": 200, "eps": 1e-7},
+                )
             x = np.asarray(res.x, float)
             if not np.all(np.isfinite(x)):
                 continue
@@ -158,9 +192,18 @@ def limited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     rb = solve1(xb)
     fhb = skid_direction(f, xb[0], xb[1])
     st = str(rb.status[0])
-    reason = ("cheapest orientation in the skid cone "
-              f"(eps1, eps2) = ({np.degrees(xb[0]):.3f}, {np.degrees(xb[1]):.3f}) deg; "
-              + (_reason(st, float(rb.alpha[0]), int(rb.rank[0]), "limited")
-                 or "G nonsingular there"))
-    return _solution("limited", rb, 0, B, f, fhb,
-                     (float(np.degrees(xb[0])), float(np.degrees(xb[1]))), reason=reason)
+    reason = (
+        "cheapest orientation in the skid cone "
+        f"(eps1, eps2) = ({np.degrees(xb[0]):.3f}, {np.degrees(xb[1]):.3f}) deg; "
+        + (_reason(st, float(rb.alpha[0]), int(rb.rank[0]), "limited") or "G nonsingular there")
+    )
+    return _solution(
+        "limited",
+        rb,
+        0,
+        B,
+        f,
+        fhb,
+        (float(np.degrees(xb[0])), float(np.degrees(xb[1]))),
+        reason=reason,
+    )

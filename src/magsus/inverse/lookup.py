@@ -80,16 +80,17 @@ class ForceTable(Serializable):
             object.__setattr__(self, "_rows", [tuple(map(float, r)) for r in flat])
             object.__setattr__(self, "_nt", nt)
             T = self.currents
-            T1 = np.roll(T, -1, axis=0)                  # theta + 1 (periodic)
+            T1 = np.roll(T, -1, axis=0)  # theta + 1 (periodic)
             A = T[:, :-1]
             dS = T[:, 1:] - T[:, :-1]
             dT = T1[:, :-1] - T[:, :-1]
             dST = T1[:, 1:] - T1[:, :-1] - dS
             coef = np.zeros((nt, self.s.size, 4, n))
             coef[:, :-1] = np.stack([A, dS, dT, dST], axis=2)
-            coef[:, -1, 0] = T[:, -1]                    # never indexed (i0 <= ns - 2)
-            object.__setattr__(self, "_coef",
-                               np.ascontiguousarray(coef.reshape(nt * self.s.size, 4, n)))
+            coef[:, -1, 0] = T[:, -1]  # never indexed (i0 <= ns - 2)
+            object.__setattr__(
+                self, "_coef", np.ascontiguousarray(coef.reshape(nt * self.s.size, 4, n))
+            )
 
     @property
     def k(self) -> int:
@@ -129,11 +130,13 @@ class ForceTable(Serializable):
         s = np.hypot(f1, f2)
         if not np.all(s <= self._smax * (1 + 1e-12)):
             bad = s[~(s <= self._smax * (1 + 1e-12))]
-            raise ConfigError(f"force magnitude {float(bad[0]):.6g} outside the table "
-                              f"(|f| <= {self._smax:.6g}) or not finite")
+            raise ConfigError(
+                f"force magnitude {float(bad[0]):.6g} outside the table "
+                f"(|f| <= {self._smax:.6g}) or not finite"
+            )
         ns, nt, n = self._ns, self._nt, self._n
         out = np.empty((s.size, n))
-        C = self._coef                                   # (nt*ns, 4, n)
+        C = self._coef  # (nt*ns, 4, n)
         cs = (ns - 1) / self._smax
         ct = nt / (2 * np.pi)
         for a in range(0, s.size, chunk):
@@ -146,7 +149,7 @@ class ForceTable(Serializable):
             j0 = ut.astype(np.intp)
             wt = ut - j0
             j0 %= nt
-            c = C[j0 * ns + i0]                          # (m, 4, n): one contiguous gather
+            c = C[j0 * ns + i0]  # (m, 4, n): one contiguous gather
             o = out[a:b]
             np.multiply(c[:, 1], ws[:, None], out=o)
             o += c[:, 0]
@@ -157,8 +160,9 @@ class ForceTable(Serializable):
     def _eval3(self, f):
         s = np.linalg.norm(f, axis=1)
         if not np.all(s <= self._smax * (1 + 1e-12)):
-            raise ConfigError(f"force magnitude outside the table (|f| <= {self._smax:.6g}) "
-                              "or not finite")
+            raise ConfigError(
+                f"force magnitude outside the table (|f| <= {self._smax:.6g}) or not finite"
+            )
         pol, azi = self.angles
         npol, naz = pol.size, azi.size
         ns = self._ns
@@ -195,8 +199,9 @@ class ForceTable(Serializable):
             raise ConfigError("single() is the k = 2 fast path; use the batch call for k = 3")
         s = math.hypot(f1, f2)
         if not s <= self._smax * (1 + 1e-12):
-            raise ConfigError(f"force magnitude {s:.6g} outside the table "
-                              f"(|f| <= {self._smax:.6g}) or not finite")
+            raise ConfigError(
+                f"force magnitude {s:.6g} outside the table (|f| <= {self._smax:.6g}) or not finite"
+            )
         ns, nt = self._ns, self._nt
         us = s * (ns - 1) / self._smax
         i0 = int(us)
@@ -240,8 +245,7 @@ def _exact(M, i_o, Q, D, s_grid, C=None, b_sat=1.0, smooth=None):
         for d in D:
             sp = trace_smooth(smooth, s_grid, d, diagnostics=False)
             if not sp.ok:
-                raise InfeasibleError("cannot tabulate the smooth-saturation law: "
-                                      + sp.message)
+                raise InfeasibleError("cannot tabulate the smooth-saturation law: " + sp.message)
             out.append(sp.currents)
         return np.stack(out)
     if C is None:
@@ -261,9 +265,22 @@ def _exact(M, i_o, Q, D, s_grid, C=None, b_sat=1.0, smooth=None):
     return np.stack(out)
 
 
-def build_table(M, i_o, s_max: float, Q=None, *, n_s: int = 101, n_theta: int = 360,
-                n_polar: int = 61, C=None, b_sat: float = 1.0, n_check: int = 200,
-                rng=0, smooth=None, symmetry=None) -> ForceTable:
+def build_table(
+    M,
+    i_o,
+    s_max: float,
+    Q=None,
+    *,
+    n_s: int = 101,
+    n_theta: int = 360,
+    n_polar: int = 61,
+    C=None,
+    b_sat: float = 1.0,
+    n_check: int = 200,
+    rng=0,
+    smooth=None,
+    symmetry=None,
+) -> ForceTable:
     """Tabulate the direct-optimal inverse (eq. 7.2 or, with flux rows ``C``, eq. 9.21).
 
     Parameters
@@ -296,8 +313,9 @@ def build_table(M, i_o, s_max: float, Q=None, *, n_s: int = 101, n_theta: int = 
     _check_bias(M, i_o)
     k = M.shape[0]
     if k not in (2, 3):
-        raise ConfigError(f"look-up tables are implemented for k = 2 (polar) and k = 3 "
-                          f"(spherical), not k = {k}")
+        raise ConfigError(
+            f"look-up tables are implemented for k = 2 (polar) and k = 3 (spherical), not k = {k}"
+        )
     if not (np.isfinite(s_max) and s_max > 0):
         raise ConfigError("s_max must be finite and > 0")
     if n_s < 2 or n_theta < 3 or (k == 3 and n_polar < 3):
@@ -308,21 +326,24 @@ def build_table(M, i_o, s_max: float, Q=None, *, n_s: int = 101, n_theta: int = 
     if symmetry is not None:
         T, m = _check_symmetry(symmetry, M, i_o, Q, C, k, n_theta)
         per = n_theta // m
-        first = _exact(M, i_o, Q, D[:per], s, C, b_sat, smooth)      # (per, ns, n)
+        first = _exact(M, i_o, Q, D[:per], s, C, b_sat, smooth)  # (per, ns, n)
         blocks = [first]
         for _ in range(m - 1):
             blocks.append(blocks[-1] @ T.T)
         cur = np.concatenate(blocks, axis=0)
     else:
-        cur = _exact(M, i_o, Q, D, s, C, b_sat, smooth)     # (m, ns, n)
+        cur = _exact(M, i_o, Q, D, s, C, b_sat, smooth)  # (m, ns, n)
     if k == 2:
         cur = cur.reshape(n_theta, n_s, n)
     else:
         cur = cur.reshape(n_polar, n_theta, n_s, n)
     kind = "smooth" if smooth is not None else ("none" if C is None else "hard")
     table = ForceTable(s, angles, cur, i_o.copy(), saturation=kind)
-    err = table_error(table, M, i_o, Q, n_check=n_check, rng=rng, C=C, b_sat=b_sat,
-                      smooth=smooth) if n_check else {}
+    err = (
+        table_error(table, M, i_o, Q, n_check=n_check, rng=rng, C=C, b_sat=b_sat, smooth=smooth)
+        if n_check
+        else {}
+    )
     return ForceTable(s, angles, cur, i_o.copy(), err, kind)
 
 
@@ -338,32 +359,48 @@ def _check_symmetry(symmetry, M, i_o, Q, C, k, n_theta):
     if k != 2:
         raise ConfigError("sector symmetry is implemented for k = 2 tables")
     if T.shape != (n, n) or m < 1 or n_theta % m:
-        raise ConfigError(f"symmetry needs an {n}x{n} T and n_theta divisible by m "
-                          f"(n_theta = {n_theta}, m = {m})")
+        raise ConfigError(
+            f"symmetry needs an {n}x{n} T and n_theta divisible by m (n_theta = {n_theta}, m = {m})"
+        )
     a = 2 * np.pi / m
     R = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
     scale = max(1.0, float(np.abs(M).max()))
-    ok = (np.abs(T @ i_o - i_o).max() < 1e-12 * max(1.0, np.abs(i_o).max())
-          and np.abs(np.einsum("ai,jab,bk->jik", T, M, T)
-                     - np.einsum("jl,lab->jab", R, M)).max() < 1e-10 * scale
-          and np.abs(T.T @ Q @ T - Q).max() < 1e-12 * max(1.0, np.abs(Q).max()))
+    ok = (
+        np.abs(T @ i_o - i_o).max() < 1e-12 * max(1.0, np.abs(i_o).max())
+        and np.abs(np.einsum("ai,jab,bk->jik", T, M, T) - np.einsum("jl,lab->jab", R, M)).max()
+        < 1e-10 * scale
+        and np.abs(T.T @ Q @ T - Q).max() < 1e-12 * max(1.0, np.abs(Q).max())
+    )
     if ok and C is not None:
         Cn = np.atleast_2d(np.asarray(C, float))
         CT = Cn @ T
         for row in CT:
-            if not np.any(np.all(np.abs(Cn - row) < 1e-10, axis=1)
-                          | np.all(np.abs(Cn + row) < 1e-10, axis=1)):
+            if not np.any(
+                np.all(np.abs(Cn - row) < 1e-10, axis=1) | np.all(np.abs(Cn + row) < 1e-10, axis=1)
+            ):
                 ok = False
                 break
     if not ok:
-        raise ConfigError("the given symmetry (T, m) is not a symmetry of this problem "
-                          "(needs T i_o = i_o, T'M_jT = rotated M, T'QT = Q, T maps the "
-                          "flux rows onto themselves)")
+        raise ConfigError(
+            "the given symmetry (T, m) is not a symmetry of this problem "
+            "(needs T i_o = i_o, T'M_jT = rotated M, T'QT = Q, T maps the "
+            "flux rows onto themselves)"
+        )
     return T, m
 
 
-def table_error(table: ForceTable, M, i_o, Q=None, *, n_check: int = 200, rng=0, C=None,
-                b_sat: float = 1.0, smooth=None) -> dict[str, Any]:
+def table_error(
+    table: ForceTable,
+    M,
+    i_o,
+    Q=None,
+    *,
+    n_check: int = 200,
+    rng=0,
+    C=None,
+    b_sat: float = 1.0,
+    smooth=None,
+) -> dict[str, Any]:
     """Max current error of the table against the exact continuation at random forces.
 
     The check forces are uniform in the disc (ball) of radius ``s_max``; the exact currents
@@ -426,22 +463,31 @@ def table_error(table: ForceTable, M, i_o, Q=None, *, n_check: int = 200, rng=0,
     r = table.s_max * gen.uniform(0, 1, n_check) ** (1.0 / k)
     r = np.sort(r)
     grid = np.unique(r)
-    if smooth is not None or C is not None:     # one magnitude per direction: cheap rays
-        exact = np.stack([_exact(M, i_o, Q, D[j:j + 1], [r[j]], C, b_sat, smooth)[0]
-                          for j in range(n_check)])
+    if smooth is not None or C is not None:  # one magnitude per direction: cheap rays
+        exact = np.stack(
+            [_exact(M, i_o, Q, D[j : j + 1], [r[j]], C, b_sat, smooth)[0] for j in range(n_check)]
+        )
         ex = exact[:, -1]
         got = table(r[:, None] * D)
         e = np.abs(got - ex).max(axis=1)
         j = int(np.argmax(e))
         bias = float(np.abs(i_o).max())
-        return {"max_abs_error": float(e.max()), "relative_to_bias": float(e.max() / bias),
-                "n_points": int(n_check), "worst_force": (r[j] * D[j]).tolist()}
-    exact = _exact(M, i_o, Q, D, grid, C, b_sat)            # (m, p, n)
+        return {
+            "max_abs_error": float(e.max()),
+            "relative_to_bias": float(e.max() / bias),
+            "n_points": int(n_check),
+            "worst_force": (r[j] * D[j]).tolist(),
+        }
+    exact = _exact(M, i_o, Q, D, grid, C, b_sat)  # (m, p, n)
     col = np.searchsorted(grid, r) + (1 if grid[0] != 0 else 0)
     ex = exact[np.arange(n_check), col]
     got = table(r[:, None] * D)
     e = np.abs(got - ex).max(axis=1)
     j = int(np.argmax(e))
     bias = float(np.abs(i_o).max())
-    return {"max_abs_error": float(e.max()), "relative_to_bias": float(e.max() / bias),
-            "n_points": int(n_check), "worst_force": (r[j] * D[j]).tolist()}
+    return {
+        "max_abs_error": float(e.max()),
+        "relative_to_bias": float(e.max() / bias),
+        "n_points": int(n_check),
+        "worst_force": (r[j] * D[j]).tolist(),
+    }

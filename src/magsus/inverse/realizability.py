@@ -13,6 +13,10 @@ Each test returns a :class:`Verdict` (holds / reason / evidence), never a bare b
 * :func:`isotropic_dimension_test` - Theorem 6.1, the necessary condition for bias
   linearization: every combination of the M_j has a maximal totally isotropic space of
   dimension w >= k + w_hat.
+
+Length: one module for the four realizability tests of Meeker ch. 5-6 (Prop 5.3, Theorems
+5.1, 5.2, 6.1) and the report that combines them; each test is one function, and splitting
+them apart would separate a verdict from the tests it is combined with.
 """
 
 from __future__ import annotations
@@ -51,10 +55,12 @@ class Verdict(Result):
         ``reason``.
     """
 
-    STATUSES = {"holds": "the condition is satisfied",
-                "fails": "the condition is violated",
-                "not-applicable": "the condition does not apply (e.g. the M_j are not "
-                                  "diagonal for Prop 5.3)"}
+    STATUSES = {
+        "holds": "the condition is satisfied",
+        "fails": "the condition is violated",
+        "not-applicable": "the condition does not apply (e.g. the M_j are not "
+        "diagonal for Prop 5.3)",
+    }
     OK = frozenset({"holds"})
     _json_extra = ("status",)
 
@@ -87,8 +93,7 @@ def _as_M(M: Any) -> np.ndarray:
     return M
 
 
-def inertia(S: np.ndarray, rtol: float = 1e-9, scale: float | None = None
-            ) -> tuple[int, int, int]:
+def inertia(S: np.ndarray, rtol: float = 1e-9, scale: float | None = None) -> tuple[int, int, int]:
     """(n_plus, n_minus, n_zero) of a symmetric matrix with a relative zero tolerance."""
     ev = np.linalg.eigvalsh(S)
     sc = scale if scale is not None else max(float(np.max(np.abs(ev))), 1e-300)
@@ -96,8 +101,7 @@ def inertia(S: np.ndarray, rtol: float = 1e-9, scale: float | None = None
     return int(np.sum(ev > tol)), int(np.sum(ev < -tol)), int(np.sum(np.abs(ev) <= tol))
 
 
-def max_isotropic_dimension(S: np.ndarray, rtol: float = 1e-9,
-                            scale: float | None = None) -> int:
+def max_isotropic_dimension(S: np.ndarray, rtol: float = 1e-9, scale: float | None = None) -> int:
     """w = min(n+, n-) + n0: dimension of a maximal totally isotropic space (section 6.2)."""
     p, m, z = inertia(S, rtol, scale)
     return min(p, m) + z
@@ -146,25 +150,41 @@ def diagonal_test(M: Any, rtol: float = 1e-12) -> Verdict:
     Kd = np.einsum("jaa->ja", M)
     rank = int(np.linalg.matrix_rank(Kd, tol=1e-10 * scale))
     if rank < k:
-        return Verdict("Prop 5.3", False,
-                       f"rank of the diagonals K is {rank} < k = {k}: forces outside the "
-                       "range of K cannot be made (Prop. 5.2)", True, {"rank": rank})
-    res = linprog(np.zeros(n), A_eq=Kd / scale, b_eq=np.zeros(k),
-                  bounds=[(1.0, None)] * n, method="highs")
+        return Verdict(
+            "Prop 5.3",
+            False,
+            f"rank of the diagonals K is {rank} < k = {k}: forces outside the "
+            "range of K cannot be made (Prop. 5.2)",
+            True,
+            {"rank": rank},
+        )
+    res = linprog(
+        np.zeros(n), A_eq=Kd / scale, b_eq=np.zeros(k), bounds=[(1.0, None)] * n, method="highs"
+    )
     if res.status == 0:
         e = res.x
-        return Verdict("Prop 5.3", True,
-                       "a strictly positive bias e_b = i_b^2 with K e_b = 0 exists (LP "
-                       "feasible), so every f = K e has e >= 0", True,
-                       {"bias_squares": e.tolist(), "bias_currents": np.sqrt(e).tolist()})
-    return Verdict("Prop 5.3", False,
-                   "no strictly positive e_b with K e_b = 0 (LP infeasible): some force "
-                   "direction needs a negative squared current", True, {"lp_status": res.status})
+        return Verdict(
+            "Prop 5.3",
+            True,
+            "a strictly positive bias e_b = i_b^2 with K e_b = 0 exists (LP "
+            "feasible), so every f = K e has e >= 0",
+            True,
+            {"bias_squares": e.tolist(), "bias_currents": np.sqrt(e).tolist()},
+        )
+    return Verdict(
+        "Prop 5.3",
+        False,
+        "no strictly positive e_b with K e_b = 0 (LP infeasible): some force "
+        "direction needs a negative squared current",
+        True,
+        {"lp_status": res.status},
+    )
 
 
 # --------------------------------------------------------- Theorem 5.1 (k=2)
-def _pencil_critical_angles(M1: np.ndarray, M2: np.ndarray, rtol: float = 1e-9
-                            ) -> tuple[np.ndarray, int, np.ndarray]:
+def _pencil_critical_angles(
+    M1: np.ndarray, M2: np.ndarray, rtol: float = 1e-9
+) -> tuple[np.ndarray, int, np.ndarray]:
     """Angles theta in [0, pi) where an eigenvalue of cos M1 + sin M2 crosses zero.
 
     The generic number z of zero eigenvalues (the pencil's identically-zero part) is
@@ -177,8 +197,9 @@ def _pencil_critical_angles(M1: np.ndarray, M2: np.ndarray, rtol: float = 1e-9
     scale = max(float(np.max(np.abs(M1))), float(np.max(np.abs(M2))), 1e-300)
     rng = np.random.default_rng(12345)
     th_r = rng.uniform(0, np.pi, 7)
-    ranks = [np.linalg.matrix_rank(np.cos(t) * M1 + np.sin(t) * M2, tol=rtol * scale * n)
-             for t in th_r]
+    ranks = [
+        np.linalg.matrix_rank(np.cos(t) * M1 + np.sin(t) * M2, tol=rtol * scale * n) for t in th_r
+    ]
     r = max(ranks)
     z = n - r
     if r == 0:
@@ -190,7 +211,7 @@ def _pencil_critical_angles(M1: np.ndarray, M2: np.ndarray, rtol: float = 1e-9
     vals = np.empty(ns)
     for t_i, t in enumerate(th):
         ev = np.linalg.eigvalsh(np.cos(t) * M1 + np.sin(t) * M2) / scale
-        ev = ev[np.argsort(np.abs(ev))][z:]          # drop the z identically-zero ones
+        ev = ev[np.argsort(np.abs(ev))][z:]  # drop the z identically-zero ones
         vals[t_i] = np.prod(ev)
     m = np.arange(r + 1)
     Vd = np.cos(th)[:, None] ** (r - m) * np.sin(th)[:, None] ** m
@@ -199,11 +220,11 @@ def _pencil_critical_angles(M1: np.ndarray, M2: np.ndarray, rtol: float = 1e-9
     angles: list[float] = []
     a = coef / cs
     # roots with cos != 0: polynomial in s = tan(theta): sum_m a_m s^m
-    poly = a[::-1]                                   # highest power first
+    poly = a[::-1]  # highest power first
     while poly.size > 1 and abs(poly[0]) < 1e-10:
         poly = poly[1:]
         if not any(np.isclose(x, np.pi / 2) for x in angles):
-            angles.append(np.pi / 2)                 # root at cos = 0 (s = infinity)
+            angles.append(np.pi / 2)  # root at cos = 0 (s = infinity)
     if poly.size > 1:
         for s in np.roots(poly):
             if abs(s.imag) <= 1e-7 * max(1.0, abs(s)):
@@ -265,21 +286,31 @@ def pencil_test(M: Any, rtol: float = 1e-9) -> Verdict:
             c = (float(np.cos(t)), float(np.sin(t)))
             kind = "positive" if m_ == 0 else "negative"
             return Verdict(
-                "Theorem 5.1", False,
+                "Theorem 5.1",
+                False,
                 f"the pencil c1*M1 + c2*M2 is {kind} semidefinite at (c1, c2) = "
                 f"({c[0]:.4g}, {c[1]:.4g}): forces f with f'(c1, c2) "
-                f"{'<' if m_ == 0 else '>'} 0 cannot be produced", True,
-                {"c": list(c), "critical_angles_rad": crit.tolist(),
-                 "generic_zero_eigenvalues": int(z)})
+                f"{'<' if m_ == 0 else '>'} 0 cannot be produced",
+                True,
+                {
+                    "c": list(c),
+                    "critical_angles_rad": crit.tolist(),
+                    "generic_zero_eigenvalues": int(z),
+                },
+            )
     return Verdict(
-        "Theorem 5.1", True,
-        ("c1*M1 + c2*M2 is indefinite at every angle (no eigenvalue crosses zero)"
-         if crit.size == 0 else
-         f"c1*M1 + c2*M2 is indefinite at the {crit.size} eigenvalue zero crossing"
-         f"{'s' if crit.size > 1 else ''} and between them")
+        "Theorem 5.1",
+        True,
+        (
+            "c1*M1 + c2*M2 is indefinite at every angle (no eigenvalue crosses zero)"
+            if crit.size == 0
+            else f"c1*M1 + c2*M2 is indefinite at the {crit.size} eigenvalue zero crossing"
+            f"{'s' if crit.size > 1 else ''} and between them"
+        )
         + (f" ({z} identically-zero eigenvalue(s) factored out, section 5.2.1)" if z else ""),
         True,
-        {"critical_angles_rad": crit.tolist(), "generic_zero_eigenvalues": int(z)})
+        {"critical_angles_rad": crit.tolist(), "generic_zero_eigenvalues": int(z)},
+    )
 
 
 def _sampled_indefinite(M: np.ndarray, rtol: float, samples: int = 4000) -> Verdict:
@@ -294,22 +325,36 @@ def _sampled_indefinite(M: np.ndarray, rtol: float, samples: int = 4000) -> Verd
     semidef = (ev[:, -1] <= tol) | (ev[:, 0] >= -tol)
     if np.any(semidef):
         c = C[np.argmax(semidef)]
-        return Verdict("Theorem 5.1", False,
-                       f"the combination sum c_j M_j with c = {np.round(c, 4).tolist()} is "
-                       "semidefinite: not every force can be produced", True,
-                       {"c": c.tolist()})
-    if k == 1:     # the only combinations are +-M_1, both among the samples: exact
-        return Verdict("Theorem 5.1", True, "M_1 is indefinite (k = 1: exact)", True,
-                       {"samples": int(C.shape[0])})
-    return Verdict("Theorem 5.1", True,
-                   f"all {C.shape[0]} sampled combinations sum c_j M_j are indefinite "
-                   f"(k = {k} > 2: sampled, necessary condition only)", False,
-                   {"samples": int(C.shape[0])})
+        return Verdict(
+            "Theorem 5.1",
+            False,
+            f"the combination sum c_j M_j with c = {np.round(c, 4).tolist()} is "
+            "semidefinite: not every force can be produced",
+            True,
+            {"c": c.tolist()},
+        )
+    if k == 1:  # the only combinations are +-M_1, both among the samples: exact
+        return Verdict(
+            "Theorem 5.1",
+            True,
+            "M_1 is indefinite (k = 1: exact)",
+            True,
+            {"samples": int(C.shape[0])},
+        )
+    return Verdict(
+        "Theorem 5.1",
+        True,
+        f"all {C.shape[0]} sampled combinations sum c_j M_j are indefinite "
+        f"(k = {k} > 2: sampled, necessary condition only)",
+        False,
+        {"samples": int(C.shape[0])},
+    )
 
 
 # ------------------------------------------------------- Theorem 5.2 (Newton)
-def newton_bias_vector(M: np.ndarray, i0: np.ndarray, tol: float = 1e-13,
-                       max_iter: int = 100) -> tuple[np.ndarray, float, int]:
+def newton_bias_vector(
+    M: np.ndarray, i0: np.ndarray, tol: float = 1e-13, max_iter: int = 100
+) -> tuple[np.ndarray, float, int]:
     """Modified Newton-Raphson for i_o (eqs. 5.38-5.41) from one start.
 
     F[i] = (i'M_1 i, ..., i'M_k i, i'i - 1); H_hat = [H; i'];
@@ -334,8 +379,9 @@ def newton_bias_vector(M: np.ndarray, i0: np.ndarray, tol: float = 1e-13,
     return i, float(np.max(np.abs(F))), it
 
 
-def bias_vector_test(M: Any, starts: int = 20, rng: np.random.Generator | int | None = 0,
-                     rank_rtol: float = 1e-6) -> Verdict:
+def bias_vector_test(
+    M: Any, starts: int = 20, rng: np.random.Generator | int | None = 0, rank_rtol: float = 1e-6
+) -> Verdict:
     """Theorem 5.2: all forces with finite slew rate iff a bias vector i_o exists.
 
     i_o'M_j i_o = 0 for all j and H[i_o] = [i_o'M_1; ...; i_o'M_k] of rank k. Searched by the
@@ -358,26 +404,34 @@ def bias_vector_test(M: Any, starts: int = 20, rng: np.random.Generator | int | 
         if smin > rank_rtol * scale:
             i = i * np.sign(i[np.argmax(np.abs(i))])
             return Verdict(
-                "Theorem 5.2", True,
+                "Theorem 5.2",
+                True,
                 f"bias vector i_o found (start {s + 1}, {it} Newton steps): i_o'M_j i_o = 0 "
                 f"to {res:.1e} and H[i_o] has rank {k} (sigma_min/|M| = {smin / scale:.3g})",
-                True, {"i_o": i.tolist(), "sigma_min_H": smin, "residual": res,
-                       "start": s + 1})
+                True,
+                {"i_o": i.tolist(), "sigma_min_H": smin, "residual": res, "start": s + 1},
+            )
         deficient.append((i, smin))
     if deficient:
         i, smin = deficient[0]
         return Verdict(
-            "Theorem 5.2", False,
+            "Theorem 5.2",
+            False,
             f"no bias vector with rank-{k} H[i_o] in {starts} Newton starts (eqs. 5.38-5.41); "
             f"the isotropic vectors found (e.g. i = {(np.round(i, 4) + 0.0).tolist()}) give "
             f"sigma_min(H) = {smin:.2g}: forces near zero need an infinite current slew "
-            "rate", False, {"isotropic_rank_deficient": [d[0].tolist() for d in deficient[:3]],
-                            "starts": starts})
+            "rate",
+            False,
+            {"isotropic_rank_deficient": [d[0].tolist() for d in deficient[:3]], "starts": starts},
+        )
     return Verdict(
-        "Theorem 5.2", False,
+        "Theorem 5.2",
+        False,
         f"no common isotropic unit vector i_o (i_o'M_j i_o = 0 for all j) found in {starts} "
-        "Newton starts (eqs. 5.38-5.41): the finite-slew-rate condition fails", False,
-        {"starts": starts})
+        "Newton starts (eqs. 5.38-5.41): the finite-slew-rate condition fails",
+        False,
+        {"starts": starts},
+    )
 
 
 # ------------------------------------------------------- Theorem 6.1 (k=2)
@@ -437,15 +491,23 @@ def isotropic_dimension_test(M: Any, rtol: float = 1e-9) -> Verdict:
         if worst is None or w < worst[0]:
             worst = (w, c)
         if w < need:
-            return Verdict("Theorem 6.1", False,
-                           f"the combination with c = {np.round(c, 4).tolist()} has a "
-                           f"maximal totally isotropic space of dimension w = {w} < k + "
-                           f"w_hat = {need}: no bias linearization W exists", True,
-                           {"w": w, "w_hat": w_hat, "c": c.tolist()})
-    return Verdict("Theorem 6.1", True,
-                   f"every tested combination has w >= k + w_hat = {need} (smallest w = "
-                   f"{worst[0] if worst else 'n/a'}; common null space dimension {w_hat})",
-                   exact, {"w_min": worst[0] if worst else None, "w_hat": w_hat})
+            return Verdict(
+                "Theorem 6.1",
+                False,
+                f"the combination with c = {np.round(c, 4).tolist()} has a "
+                f"maximal totally isotropic space of dimension w = {w} < k + "
+                f"w_hat = {need}: no bias linearization W exists",
+                True,
+                {"w": w, "w_hat": w_hat, "c": c.tolist()},
+            )
+    return Verdict(
+        "Theorem 6.1",
+        True,
+        f"every tested combination has w >= k + w_hat = {need} (smallest w = "
+        f"{worst[0] if worst else 'n/a'}; common null space dimension {w_hat})",
+        exact,
+        {"w_min": worst[0] if worst else None, "w_hat": w_hat},
+    )
 
 
 _REALIZABILITY = ("Prop 5.3", "Theorem 5.1", "Theorem 5.2")
@@ -468,9 +530,11 @@ class RealizabilityReport(Result):
         :meth:`reason`.
     """
 
-    STATUSES = {"realizable": "every force is realizable with a finite current slew rate "
-                              "(Prop 5.3, Theorems 5.1 and 5.2 hold where they apply)",
-                "not-realizable": "a realizability condition fails"}
+    STATUSES = {
+        "realizable": "every force is realizable with a finite current slew rate "
+        "(Prop 5.3, Theorems 5.1 and 5.2 hold where they apply)",
+        "not-realizable": "a realizability condition fails",
+    }
     OK = frozenset({"realizable"})
     _json_rename = {"verdicts": "conditions"}
     _json_extra = ("verdict", "bias_linearization_possible", "status")
@@ -480,8 +544,7 @@ class RealizabilityReport(Result):
     @property
     def realizable(self) -> bool:
         """All applicable realizability conditions hold (Prop 5.3, Theorems 5.1, 5.2)."""
-        return all(v.holds is not False for v in self.verdicts
-                   if v.condition in _REALIZABILITY)
+        return all(v.holds is not False for v in self.verdicts if v.condition in _REALIZABILITY)
 
     @property
     def verdict(self) -> bool:
@@ -506,21 +569,26 @@ class RealizabilityReport(Result):
     @property
     def linearizable_possible(self) -> bool:
         """Theorem 6.1 (necessary for a bias linearization W) holds."""
-        return all(v.holds is not False for v in self.verdicts
-                   if v.condition not in _REALIZABILITY) and self.realizable
+        return (
+            all(v.holds is not False for v in self.verdicts if v.condition not in _REALIZABILITY)
+            and self.realizable
+        )
 
     @property
     def first_failure(self) -> Verdict | None:
         """The first violated realizability condition (None if all hold)."""
-        return next((v for v in self.verdicts
-                     if v.holds is False and v.condition in _REALIZABILITY), None)
+        return next(
+            (v for v in self.verdicts if v.holds is False and v.condition in _REALIZABILITY), None
+        )
 
     def reason(self) -> str:
         f = self.first_failure
         if f is None:
             return "all forces realizable with finite slew rate: " + "; ".join(
-                f"{v.condition}: {v.reason}" for v in self.verdicts
-                if v.holds and v.condition in _REALIZABILITY)
+                f"{v.condition}: {v.reason}"
+                for v in self.verdicts
+                if v.holds and v.condition in _REALIZABILITY
+            )
         return f"{f.condition} fails: {f.reason}"
 
     def to_dict(self) -> dict[str, Any]:
@@ -533,6 +601,10 @@ class RealizabilityReport(Result):
 def assess(M: Any, starts: int = 20, rng: int | None = 0) -> RealizabilityReport:
     """Run Prop 5.3 (if diagonal), Theorem 5.1, Theorem 5.2 and Theorem 6.1."""
     Mm = _as_M(M)
-    vs = [diagonal_test(Mm), pencil_test(Mm), bias_vector_test(Mm, starts, rng),
-          isotropic_dimension_test(Mm)]
+    vs = [
+        diagonal_test(Mm),
+        pencil_test(Mm),
+        bias_vector_test(Mm, starts, rng),
+        isotropic_dimension_test(Mm),
+    ]
     return RealizabilityReport(tuple(vs))

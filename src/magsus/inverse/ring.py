@@ -26,8 +26,13 @@ from magsus.errors import ConfigError
 from magsus.inverse.capacity import load_capacity
 from magsus.results import Serializable
 
-__all__ = ["ring_current", "RingDesign", "ring_design", "decoupled_inductance",
-           "catalogue_ring_current"]
+__all__ = [
+    "ring_current",
+    "RingDesign",
+    "ring_design",
+    "decoupled_inductance",
+    "catalogue_ring_current",
+]
 
 
 def ring_current(stator, W: np.ndarray) -> float:
@@ -87,14 +92,15 @@ def ring_design(i_max: float, gap_ratio: float, n: int) -> RingDesign:
         Number of coil circuits.
     """
     if not (np.isfinite(i_max) and i_max > 0):
-        raise ConfigError("i_max must be positive: a ring-free W (1'W = 0) needs no ring "
-                          "flux capacity (App. B.2)")
+        raise ConfigError(
+            "i_max must be positive: a ring-free W (1'W = 0) needs no ring flux capacity (App. B.2)"
+        )
     if not (np.isfinite(gap_ratio) and gap_ratio > 0):
         raise ConfigError("the ring gap ratio g_p/g_o must be positive")
     if n < 2:
         raise ConfigError("the ring needs at least 2 coil circuits")
-    Np = gap_ratio / i_max                                   # eq. B.21
-    ap = i_max ** 2 / (n * gap_ratio)                        # eq. B.22
+    Np = gap_ratio / i_max  # eq. B.21
+    ap = i_max**2 / (n * gap_ratio)  # eq. B.22
     return RingDesign(float(i_max), float(gap_ratio), float(Np), float(ap), 1.0 / n, int(n))
 
 
@@ -104,8 +110,9 @@ def decoupled_inductance(L: np.ndarray, l_p: float) -> np.ndarray:
     return L + l_p * np.ones_like(L)
 
 
-def catalogue_ring_current(stator, maps: Iterable[tuple[str, np.ndarray]],
-                           exclude_failed: Iterable[int] = ()) -> tuple[float, str]:
+def catalogue_ring_current(
+    stator, maps: Iterable[tuple[str, np.ndarray]], exclude_failed: Iterable[int] = ()
+) -> tuple[float, str]:
     """max over failure maps of :func:`ring_current` (eq. B.18) and the map reaching it.
 
     ``maps`` yields (active string, W); maps whose number of failed coils is in
@@ -117,6 +124,6 @@ def catalogue_ring_current(stator, maps: Iterable[tuple[str, np.ndarray]],
         if act.count("0") in skip:
             continue
         i = ring_current(stator, W)
-        if i > best and i > 1e-12:      # round-off of a zero ring current names no map
+        if i > best and i > 1e-12:  # round-off of a zero ring current names no map
             best, where = i, act
     return best, where

@@ -54,6 +54,7 @@ __all__ = [
 # onset of saturation for the unsaturated law
 # ---------------------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class SaturationOnset(Serializable):
     """First force magnitude at which ``max |V_s i| = b_sat`` along each direction.
@@ -105,7 +106,7 @@ def _onset_on_rays(M, i_o, Q, Vs, D, b_sat, s_max, ds):
     k, n, _ = M.shape
     grid = np.arange(0.0, s_max + 0.5 * ds, ds)
     path = trace_rays(M, i_o, D, grid, Q)
-    g = _peak(Vs, path.currents, b_sat)                      # (m, p)
+    g = _peak(Vs, path.currents, b_sat)  # (m, p)
     m = D.shape[0]
     force = np.full(m, np.nan)
     section = np.full(m, -1)
@@ -116,24 +117,27 @@ def _onset_on_rays(M, i_o, Q, Vs, D, b_sat, s_max, ds):
             raise InfeasibleError(
                 f"saturation onset unknown in the force direction {_direction_label(D[r])}: "
                 f"the direct-optimal continuation stopped before any section reached "
-                f"b_sat = {b_sat:g} ({path.message[r]})")
+                f"b_sat = {b_sat:g} ({path.message[r]})"
+            )
     if not has.any():
         return force, section, path
     idx = np.flatnonzero(has)
     q = np.argmax(hit[idx], axis=1)
     if np.any(q == 0):
-        raise InfeasibleError("the bias currents alone already saturate the stator "
-                              "(|V_s i_o| >= b_sat)")
+        raise InfeasibleError(
+            "the bias currents alone already saturate the stator (|V_s i_o| >= b_sat)"
+        )
     # non-dimensional problem: i = c i~, lambda = (qw/mm) lambda~, f = mm c^2 f~
     mm, c, qw = _problem_scales(M, i_o, Q)
     fs = mm * c * c
     Mt, it_o, Qt, bt = M / mm, i_o / c, Q / qw, b_sat / c
     lo = grid[q - 1] / fs
     hi = grid[q] / fs
-    glo = g[idx, q - 1] / b_sat                 # event function relative to b_sat
+    glo = g[idx, q - 1] / b_sat  # event function relative to b_sat
     ghi = g[idx, q] / b_sat
-    xlo = np.concatenate([path.currents[idx, q - 1] / c,
-                          path.multipliers[idx, q - 1] * (mm / qw)], axis=1)
+    xlo = np.concatenate(
+        [path.currents[idx, q - 1] / c, path.multipliers[idx, q - 1] * (mm / qw)], axis=1
+    )
     Dd = D[idx]
     side = np.zeros(idx.size)
     for _ in range(80):
@@ -145,13 +149,15 @@ def _onset_on_rays(M, i_o, Q, Vs, D, b_sat, s_max, ds):
         rhs = np.concatenate([np.zeros((idx.size, n)), Dd], axis=1)
         tang = np.linalg.solve(J, rhs[..., None])[..., 0]
         xp = xlo + (st - lo)[:, None] * tang
-        xc, res, _, conv = _newton(Mt, it_o, Qt, xp, st[:, None] * Dd, n,
-                                   1e-13 * max(1.0, float(st.max())), 20)
+        xc, res, _, conv = _newton(
+            Mt, it_o, Qt, xp, st[:, None] * Dd, n, 1e-13 * max(1.0, float(st.max())), 20
+        )
         if not conv.all():
             bad = int(np.flatnonzero(~conv)[0])
             raise InfeasibleError(
                 f"Newton failed while locating the saturation onset in the force direction "
-                f"{_direction_label(Dd[bad])} near |f| = {st[bad] * fs:.6g}")
+                f"{_direction_label(Dd[bad])} near |f| = {st[bad] * fs:.6g}"
+            )
         gt = _peak(Vs, xc[:, :n], bt) / bt
         up = gt >= 0
         # Illinois modification of regula falsi
@@ -169,9 +175,18 @@ def _onset_on_rays(M, i_o, Q, Vs, D, b_sat, s_max, ds):
     return force, section, path
 
 
-def saturation_onset(M, i_o, Vs, n_dir: int = 72, Q=None, *, b_sat: float = 1.0,
-                     s_max: float = 2.0, ds: float = 0.02, refine: bool = True
-                     ) -> SaturationOnset:
+def saturation_onset(
+    M,
+    i_o,
+    Vs,
+    n_dir: int = 72,
+    Q=None,
+    *,
+    b_sat: float = 1.0,
+    s_max: float = 2.0,
+    ds: float = 0.02,
+    refine: bool = True,
+) -> SaturationOnset:
     """Force at which the unsaturated direct-optimal law first saturates the stator.
 
     Meeker (1996) section 9.2: the direct-optimal currents of eq. 7.2 (no flux limits) are
@@ -185,7 +200,8 @@ def saturation_onset(M, i_o, Vs, n_dir: int = 72, Q=None, *, b_sat: float = 1.0,
     M : (k, n, n) array_like
     i_o : (n,) array_like
     Vs : (r, n) array_like
-        Stator flux map (flux density per current), e.g. ``magsus.actuators.stator.stator_flux_map``.
+        Stator flux map (flux density per current), e.g.
+        ``magsus.actuators.stator.stator_flux_map``.
     n_dir : int
         Sampled directions (k = 2: evenly on the circle).
     b_sat : float
@@ -220,8 +236,9 @@ def saturation_onset(M, i_o, Vs, n_dir: int = 72, Q=None, *, b_sat: float = 1.0,
             return np.inf if np.isnan(v) else float(v)
 
         dt = 2 * np.pi / n_dir
-        r = minimize_scalar(fs, bounds=(th[j] - dt, th[j] + dt), method="bounded",
-                            options={"xatol": 1e-9})
+        r = minimize_scalar(
+            fs, bounds=(th[j] - dt, th[j] + dt), method="bounded", options={"xatol": 1e-9}
+        )
         if r.fun < worst:
             worst, wdir = float(r.fun), np.array([np.cos(r.x), np.sin(r.x)])
         info["refine_evaluations"] = int(r.nfev)
@@ -232,6 +249,7 @@ def saturation_onset(M, i_o, Vs, n_dir: int = 72, Q=None, *, b_sat: float = 1.0,
 # ---------------------------------------------------------------------------------------------
 # the standard NSNS bias linearization (baseline)
 # ---------------------------------------------------------------------------------------------
+
 
 def nsns_bias_law(angles_rad, V) -> np.ndarray:
     """Standard NSNS bias linearization W of a symmetric bearing with an even number of poles.

@@ -27,8 +27,19 @@ from magsus.errors import ConfigError, InfeasibleError
 from magsus.inverse.direct_problem import _as_problem
 
 
-def direct_slsqp(M, i_o, f, Q=None, *, starts: int = 4, rng=0, C=None, b_sat: float = 1.0,
-                 ftol: float = 1e-15, maxiter: int = 500):
+def direct_slsqp(
+    M,
+    i_o,
+    f,
+    Q=None,
+    *,
+    starts: int = 4,
+    rng=0,
+    C=None,
+    b_sat: float = 1.0,
+    ftol: float = 1e-15,
+    maxiter: int = 500,
+):
     """Direct-optimal currents for ONE force by scipy SLSQP (independent of the continuation).
 
     Minimizes eq. 7.2 (optionally with ``|C i| <= b_sat``, eq. 9.21) from ``starts`` starting
@@ -82,16 +93,27 @@ def direct_slsqp(M, i_o, f, Q=None, *, starts: int = 4, rng=0, C=None, b_sat: fl
     M, i_o, Q = _as_problem(M, i_o, Q)
     f = np.asarray(f, float)
     gen = np.random.default_rng(rng)
-    cons = [{"type": "eq",
-             "fun": lambda x: np.einsum("a,jab,b->j", x, M, x) - f,
-             "jac": lambda x: 2 * np.einsum("jab,b->ja", M, x)}]
+    cons = [
+        {
+            "type": "eq",
+            "fun": lambda x: np.einsum("a,jab,b->j", x, M, x) - f,
+            "jac": lambda x: 2 * np.einsum("jab,b->ja", M, x),
+        }
+    ]
     if C is not None:
         C = np.asarray(C, float)
-        cons.append({"type": "ineq", "fun": lambda x: b_sat - np.abs(C @ x),
-                     "jac": lambda x: -np.sign(C @ x)[:, None] * C})
-        cons[-1] = {"type": "ineq",
-                    "fun": lambda x: np.concatenate([b_sat - C @ x, b_sat + C @ x]),
-                    "jac": lambda x: np.vstack([-C, C])}
+        cons.append(
+            {
+                "type": "ineq",
+                "fun": lambda x: b_sat - np.abs(C @ x),
+                "jac": lambda x: -np.sign(C @ x)[:, None] * C,
+            }
+        )
+        cons[-1] = {
+            "type": "ineq",
+            "fun": lambda x: np.concatenate([b_sat - C @ x, b_sat + C @ x]),
+            "jac": lambda x: np.vstack([-C, C]),
+        }
 
     def J(x):
         d = x - i_o
@@ -105,8 +127,14 @@ def direct_slsqp(M, i_o, f, Q=None, *, starts: int = 4, rng=0, C=None, b_sat: fl
     scale = max(float(np.linalg.norm(i_o)), float(np.sqrt(np.linalg.norm(f) + 1e-300)))
     for st in range(starts):
         x0 = i_o.copy() if st == 0 else i_o + gen.normal(0, 0.5 * scale, i_o.size)
-        r = minimize(J, x0, jac=dJ, constraints=cons, method="SLSQP",
-                     options={"ftol": ftol, "maxiter": maxiter})
+        r = minimize(
+            J,
+            x0,
+            jac=dJ,
+            constraints=cons,
+            method="SLSQP",
+            options={"ftol": ftol, "maxiter": maxiter},
+        )
         viol = np.abs(cons[0]["fun"](r.x)).max()
         if C is not None:
             viol = max(viol, -min(0.0, cons[1]["fun"](r.x).min()))
@@ -119,9 +147,18 @@ def direct_slsqp(M, i_o, f, Q=None, *, starts: int = 4, rng=0, C=None, b_sat: fl
     return best[0], float(best[1]), nfeas
 
 
-def saturation_onset_slsqp(M, i_o, Vs, theta_bracket, Q=None, *, b_sat: float = 1.0,
-                           s_bracket=(0.05, 2.0), starts: int = 3, xatol: float = 1e-7
-                           ) -> tuple[float, float]:
+def saturation_onset_slsqp(
+    M,
+    i_o,
+    Vs,
+    theta_bracket,
+    Q=None,
+    *,
+    b_sat: float = 1.0,
+    s_bracket=(0.05, 2.0),
+    starts: int = 3,
+    xatol: float = 1e-7,
+) -> tuple[float, float]:
     """Worst-direction saturation onset by an optimizer independent of the continuation.
 
     For a direction angle theta the onset ``s*(theta)`` is the root of
@@ -185,8 +222,9 @@ def saturation_onset_slsqp(M, i_o, Vs, theta_bracket, Q=None, *, b_sat: float = 
     def onset(t):
         return brentq(g, *s_bracket, args=(t,), xtol=1e-12, rtol=1e-12)
 
-    r = minimize_scalar(onset, bounds=tuple(theta_bracket), method="bounded",
-                        options={"xatol": xatol})
+    r = minimize_scalar(
+        onset, bounds=tuple(theta_bracket), method="bounded", options={"xatol": xatol}
+    )
     return float(r.fun), float(r.x)
 
 
@@ -247,24 +285,37 @@ def max_load_slsqp(M, C, direction, *, b_sat: float = 1.0, starts: int = 8, rng=
     C = np.atleast_2d(np.asarray(C, float))
     d = np.asarray(direction, float)
     if d.shape != (M.shape[0],) or not (np.all(np.isfinite(d)) and np.any(d != 0)):
-        raise ConfigError(f"direction must be {M.shape[0]} finite numbers, not all zero "
-                          f"(got {direction!r})")
+        raise ConfigError(
+            f"direction must be {M.shape[0]} finite numbers, not all zero (got {direction!r})"
+        )
     d = d / np.linalg.norm(d)
     n = M.shape[1]
     gen = np.random.default_rng(rng)
-    cons = [{"type": "eq", "fun": lambda z: np.einsum("a,jab,b->j", z[:n], M, z[:n]) - z[n] * d,
-             "jac": lambda z: np.hstack([2 * np.einsum("jab,b->ja", M, z[:n]), -d[:, None]])},
-            {"type": "ineq", "fun": lambda z: np.concatenate([b_sat - C @ z[:n],
-                                                              b_sat + C @ z[:n]]),
-             "jac": lambda z: np.hstack([np.vstack([-C, C]), np.zeros((2 * C.shape[0], 1))])}]
+    cons = [
+        {
+            "type": "eq",
+            "fun": lambda z: np.einsum("a,jab,b->j", z[:n], M, z[:n]) - z[n] * d,
+            "jac": lambda z: np.hstack([2 * np.einsum("jab,b->ja", M, z[:n]), -d[:, None]]),
+        },
+        {
+            "type": "ineq",
+            "fun": lambda z: np.concatenate([b_sat - C @ z[:n], b_sat + C @ z[:n]]),
+            "jac": lambda z: np.hstack([np.vstack([-C, C]), np.zeros((2 * C.shape[0], 1))]),
+        },
+    ]
     best = None
     for _ in range(starts):
         x0 = gen.uniform(-0.5, 0.5, n) * b_sat
         z0 = np.concatenate([x0, [float(np.einsum("a,jab,b->j", x0, M, x0) @ d)]])
-        r = minimize(lambda z: -z[n], z0, jac=lambda z: -np.eye(n + 1)[n], constraints=cons,
-                     method="SLSQP", options={"ftol": 1e-14, "maxiter": 1000})
-        feas = (np.abs(cons[0]["fun"](r.x)).max() < 1e-9
-                and cons[1]["fun"](r.x).min() > -1e-9)
+        r = minimize(
+            lambda z: -z[n],
+            z0,
+            jac=lambda z: -np.eye(n + 1)[n],
+            constraints=cons,
+            method="SLSQP",
+            options={"ftol": 1e-14, "maxiter": 1000},
+        )
+        feas = np.abs(cons[0]["fun"](r.x)).max() < 1e-9 and cons[1]["fun"](r.x).min() > -1e-9
         if feas and (best is None or r.x[n] > best[0]):
             best = (float(r.x[n]), r.x[:n])
     if best is None:

@@ -31,7 +31,12 @@ The dipole formulas (eqs 4.7-4.16) are those of the dipole actuator, implemented
 vectorized in :mod:`magsus.actuators.dipole` and re-exported here under the names this module
 has always used: :func:`force_rows` (eq 10.7), :func:`dipole_M` (eq 4.15), :func:`seed_force`
 (= ``dipole.aligned_force``, eq 4.12) and :func:`physical_current` (eq 4.13, corrected).
+
+Length: the shared frame, the statuses and the no-skid solver with its two routes (full
+rank, eqs 10.10-10.14; rank deficient, eqs 10.15-10.16) stay together: the limited and
+unlimited modes (their own modules) build on all of them.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -55,12 +60,12 @@ one per case)."""
 _STATUS_MEANING = {
     STATUS_OK: "G (eq 10.9) is nonsingular, or the unlimited-skid minimum was found",
     STATUS_SINGULAR: "G is rank deficient but d[alpha] lies in its range with alpha >= 0: the "
-                     "minimum-norm currents of eq 10.16 are used",
+    "minimum-norm currents of eq 10.16 are used",
     STATUS_NONE: "G is rank deficient and no alpha > 0 makes d[alpha] realizable: no properly "
-                 "aligned solution exists (currents NaN)",
+    "aligned solution exists (currents NaN)",
     STATUS_UNHELD: "the currents give the force with the seed in the assumed orientation, but "
-                   "the field at the seed is below HOLD_FRACTION of its scale: nothing holds "
-                   "the seed in that orientation (give alpha_min > 0)",
+    "the field at the seed is below HOLD_FRACTION of its scale: nothing holds "
+    "the seed in that orientation (give alpha_min > 0)",
 }
 
 HOLD_FRACTION = 1e-3
@@ -95,14 +100,17 @@ alpha (symmetry singularity, example 1.5)."""
 # input checks and small geometric helpers (dipole formulas: magsus.actuators.dipole)
 # ----------------------------------------------------------------------------------------
 
+
 def _check_BD(B: np.ndarray, D: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     B = np.asarray(B, dtype=float)
     D = np.asarray(D, dtype=float)
     if B.ndim < 2 or B.shape[-2] != 3:
         raise ConfigError(f"B must have shape (..., 3, ncoil), got {B.shape}")
     if D.shape[-3:] != (3, 3, B.shape[-1]):
-        raise ConfigError(f"D must have shape {B.shape[:-2] + (3, 3, B.shape[-1])} "
-                          f"(D[..., j, :, :] = dB/dx_j), got {D.shape}")
+        raise ConfigError(
+            f"D must have shape {B.shape[:-2] + (3, 3, B.shape[-1])} "
+            f"(D[..., j, :, :] = dB/dx_j), got {D.shape}"
+        )
     if not (np.all(np.isfinite(B)) and np.all(np.isfinite(D))):
         raise ConfigError("B and D must be finite")
     return B, D
@@ -192,6 +200,7 @@ def angle_deg(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 # results
 # ----------------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class SkidSolution(Result):
     """Currents for a unit force on the seed, and how they were found.
@@ -262,10 +271,12 @@ class SkidSolution(Result):
 
     def summary(self) -> str:
         """The currents and the verdict, a few lines."""
-        lines = [f"skid {self.mode}: status {self.status}; currents "
-                 f"{np.array2string(self.currents, precision=5)} A/N",
-                 f"alpha {self.alpha:.4g} T/N, skid angle {self.skid_angle_deg:.3f} deg",
-                 self.reason]
+        lines = [
+            f"skid {self.mode}: status {self.status}; currents "
+            f"{np.array2string(self.currents, precision=5)} A/N",
+            f"alpha {self.alpha:.4g} T/N, skid angle {self.skid_angle_deg:.3f} deg",
+            self.reason,
+        ]
         return "\n".join(lines + [f"warning: {w}" for w in self.warnings])
 
 
@@ -295,7 +306,7 @@ class NoSkidBatch(Serializable):
     @property
     def cost(self) -> np.ndarray:
         """``i'i`` ((A/N)^2), +inf where there is no aligned solution."""
-        c = np.sum(self.currents ** 2, axis=-1)
+        c = np.sum(self.currents**2, axis=-1)
         return np.where(self.status == STATUS_NONE, np.inf, c)
 
     @property
@@ -309,9 +320,16 @@ class NoSkidBatch(Serializable):
 # no skid (eqs 10.5-10.16)
 # ----------------------------------------------------------------------------------------
 
-def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
-                  fhat: np.ndarray | None = None, alpha_min: float = 0.0,
-                  rank_rtol: float = DEFAULT_RANK_RTOL) -> NoSkidBatch:
+
+def no_skid_batch(
+    B: np.ndarray,
+    D: np.ndarray,
+    gamma: float,
+    f_d: np.ndarray,
+    fhat: np.ndarray | None = None,
+    alpha_min: float = 0.0,
+    rank_rtol: float = DEFAULT_RANK_RTOL,
+) -> NoSkidBatch:
     """No-skid currents ``i = G^-1 d[alpha]`` for many (point, direction) pairs at once.
 
     Solves eq 10.8 (or eq 10.23 when a rotated field direction ``fhat`` is given) with
@@ -353,8 +371,10 @@ def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     gamma = _check_gamma(gamma)
     n = B.shape[-1]
     if n < 6:
-        raise ConfigError(f"the no-skid system G i = d has 6 equations (force and field "
-                          f"direction) and needs at least 6 coils, got {n}")
+        raise ConfigError(
+            f"the no-skid system G i = d has 6 equations (force and field "
+            f"direction) and needs at least 6 coils, got {n}"
+        )
     if not (np.isfinite(alpha_min) and alpha_min >= 0):
         raise ConfigError(f"alpha_min must be >= 0 (T/N), got {alpha_min}")
     if not (0 < rank_rtol < 1):
@@ -364,26 +384,31 @@ def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     try:
         S = np.broadcast_shapes(B.shape[:-2], D.shape[:-3], f.shape[:-1], fh.shape[:-1])
     except ValueError:
-        raise ConfigError(f"batch shapes of B {B.shape}, D {D.shape}, f_d {f.shape} and "
-                          f"fhat {fh.shape} do not broadcast") from None
+        raise ConfigError(
+            f"batch shapes of B {B.shape}, D {D.shape}, f_d {f.shape} and "
+            f"fhat {fh.shape} do not broadcast"
+        ) from None
     f = np.broadcast_to(f, S + (3,))
     fh = np.broadcast_to(fh, S + (3,))
-    G = np.concatenate([np.broadcast_to(force_rows(D, -gamma * fh), S + (3, n)),
-                        np.broadcast_to(B, S + (3, n))], axis=-2).reshape(-1, 6, n)
+    G = np.concatenate(
+        [np.broadcast_to(force_rows(D, -gamma * fh), S + (3, n)), np.broadcast_to(B, S + (3, n))],
+        axis=-2,
+    ).reshape(-1, 6, n)
     f2 = f.reshape(-1, 3)
     fh2 = fh.reshape(-1, 3)
     N = G.shape[0]
     zeros = np.zeros((N, 3))
-    a = np.concatenate([f2, zeros], axis=1)        # d = a - alpha c
+    a = np.concatenate([f2, zeros], axis=1)  # d = a - alpha c
     c = np.concatenate([zeros, fh2], axis=1)
     # Equilibrate the two row blocks (force rows N/A, field rows T/A) so that the rank
     # decision and sigma_ratio do not depend on units or on the seed moment (gamma -> c gamma
     # is the same problem with i -> i/c); scaling rows of G i = d changes no solution.
     with np.errstate(divide="ignore", invalid="ignore"):
-        w = 1.0 / np.stack([np.linalg.norm(G[:, :3], axis=(1, 2)),
-                            np.linalg.norm(G[:, 3:], axis=(1, 2))], axis=1)
-    w = np.where(np.isfinite(w), w, 1.0)           # an all-zero block: rank deficient anyway
-    rw = np.repeat(w, 3, axis=1)                   # (N, 6) row weights
+        w = 1.0 / np.stack(
+            [np.linalg.norm(G[:, :3], axis=(1, 2)), np.linalg.norm(G[:, 3:], axis=(1, 2))], axis=1
+        )
+    w = np.where(np.isfinite(w), w, 1.0)  # an all-zero block: rank deficient anyway
+    rw = np.repeat(w, 3, axis=1)  # (N, 6) row weights
     G = G * rw[:, :, None]
     a = a * rw
     c = c * rw
@@ -399,23 +424,27 @@ def no_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     cur = np.full((N, n), np.nan)
     alpha = np.full(N, np.nan)
     aopt = np.full(N, np.nan)
-    status = np.zeros(N, dtype=np.int8)           # index into STATUSES until the return
+    status = np.zeros(N, dtype=np.int8)  # index into STATUSES until the return
 
     if np.all(full):
         cur, alpha, aopt = _full_rank(G, a, c, alpha_min)
     else:
         if np.any(full):
-            cur[full], alpha[full], aopt[full] = _full_rank(G[full], a[full], c[full],
-                                                            alpha_min)
+            cur[full], alpha[full], aopt[full] = _full_rank(G[full], a[full], c[full], alpha_min)
         d = ~full
         cur[d], alpha[d], aopt[d], status[d] = _rank_deficient(
-            G[d], a[d], c[d], rank[d], alpha_min, rank_rtol)
+            G[d], a[d], c[d], rank[d], alpha_min, rank_rtol
+        )
     held = _held(B, cur, alpha, S) | ((alpha_min > 0) & (alpha >= alpha_min))
     status = np.where((status != 2) & ~held.reshape(-1), 3, status)
-    return NoSkidBatch(currents=cur.reshape(S + (n,)), alpha=alpha.reshape(S),
-                       alpha_opt=aopt.reshape(S),
-                       status=np.array(STATUSES)[status.reshape(S)],
-                       rank=rank.reshape(S), sigma_ratio=ratio.reshape(S))
+    return NoSkidBatch(
+        currents=cur.reshape(S + (n,)),
+        alpha=alpha.reshape(S),
+        alpha_opt=aopt.reshape(S),
+        status=np.array(STATUSES)[status.reshape(S)],
+        rank=rank.reshape(S),
+        sigma_ratio=ratio.reshape(S),
+    )
 
 
 def _held(B: np.ndarray, cur: np.ndarray, alpha: np.ndarray, S: tuple) -> np.ndarray:
@@ -436,8 +465,9 @@ def _min_norm_solve(G: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     return np.einsum("kji,kjm->kim", G, np.linalg.solve(G @ np.swapaxes(G, -1, -2), rhs))
 
 
-def _full_rank(G: np.ndarray, a: np.ndarray, c: np.ndarray, alpha_min: float
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _full_rank(
+    G: np.ndarray, a: np.ndarray, c: np.ndarray, alpha_min: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Eqs 10.10-10.14 for a batch of full-rank G (K, 6, n): ``i = G^+ d[alpha]`` with
     ``d = a - alpha c`` and ``alpha = max(alpha_opt, alpha_min)``.
 
@@ -453,9 +483,9 @@ def _full_rank(G: np.ndarray, a: np.ndarray, c: np.ndarray, alpha_min: float
     return ia - al[:, None] * ic, al, ao
 
 
-def _rank_deficient(G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarray,
-                    alpha_min: float, rtol: float
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def _rank_deficient(
+    G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarray, alpha_min: float, rtol: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Eqs 10.15-10.16 for a batch of rank-deficient G (K, 6, n) of numerical ``rank``.
 
     With ``G = U diag(s) V'``, the left null space is spanned by the columns of U beyond the
@@ -467,23 +497,23 @@ def _rank_deficient(G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarra
     U, s, Vh = np.linalg.svd(G, full_matrices=False)
     j = np.arange(6)
     null = j[None, :] >= rank[:, None]
-    w = np.einsum("kji,kj->ki", U, a)              # U'a
-    z = np.einsum("kji,kj->ki", U, c)              # U'c
+    w = np.einsum("kji,kj->ki", U, a)  # U'a
+    z = np.einsum("kji,kj->ki", U, c)  # U'c
     with np.errstate(divide="ignore"):
         inv_s = np.where(null, 0.0, 1.0 / s)
-    ia = np.einsum("kji,kj->ki", Vh, inv_s * w)    # V diag(1/s) U'a
+    ia = np.einsum("kji,kj->ki", Vh, inv_s * w)  # V diag(1/s) U'a
     ic = np.einsum("kji,kj->ki", Vh, inv_s * z)
     pa, pc = np.where(null, w, 0.0), np.where(null, z, 0.0)
     npa, npc = np.linalg.norm(pa, axis=1), np.linalg.norm(pc, axis=1)
-    na, nc = np.linalg.norm(a, axis=1), np.linalg.norm(c, axis=1)   # relative tests below
+    na, nc = np.linalg.norm(a, axis=1), np.linalg.norm(c, axis=1)  # relative tests below
     # "d[alpha] orthogonal to the null space for every alpha" only at round-off level (exact
     # symmetry singularities give ~1e-13); otherwise alpha is fixed by eq 10.15, which makes
     # G i = d[alpha] hold exactly for the minimum-norm currents of eq 10.16
-    a_in = npa <= UNIFORM_TOL * na                 # [f; 0] realizable by itself
-    c_in = npc <= UNIFORM_TOL * nc                 # [0; f_hat] realizable by itself
+    a_in = npa <= UNIFORM_TOL * na  # [f; 0] realizable by itself
+    c_in = npc <= UNIFORM_TOL * nc  # [0; f_hat] realizable by itself
     uniform = a_in & c_in
-    only_a = c_in & ~a_in                          # no alpha makes d[alpha] realizable
-    zero = a_in & ~c_in                            # only alpha = 0: the field must vanish
+    only_a = c_in & ~a_in  # no alpha makes d[alpha] realizable
+    zero = a_in & ~c_in  # only alpha = 0: the field must vanish
     cur = np.full((K, n), np.nan)
     alpha = np.full(K, np.nan)
     aopt = np.full(K, np.nan)
@@ -493,8 +523,11 @@ def _rank_deficient(G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarra
         ao_u = np.sum(ia * ic, axis=1) / np.sum(ic * ic, axis=1)
         # round-off of an alpha_opt that is zero by symmetry (the natural scale of alpha is
         # |ia|/|ic|): snapped to 0 so that its sign does not decide anything
-        ao_u = np.where(np.abs(ao_u) <= 1e-12 * np.linalg.norm(ia, axis=1)
-                        / np.linalg.norm(ic, axis=1), 0.0, ao_u)
+        ao_u = np.where(
+            np.abs(ao_u) <= 1e-12 * np.linalg.norm(ia, axis=1) / np.linalg.norm(ic, axis=1),
+            0.0,
+            ao_u,
+        )
         al_u = np.maximum(ao_u, alpha_min)
         # otherwise eq 10.15 (least squares over the null space if the rank is below 5)
         al_15 = np.sum(pa * pc, axis=1) / np.sum(pc * pc, axis=1)
@@ -514,33 +547,53 @@ def _rank_deficient(G: np.ndarray, a: np.ndarray, c: np.ndarray, rank: np.ndarra
 
 def _reason(status: str, alpha: float, rank: int, mode: str) -> str:
     if status == STATUS_OK:
-        return ("G is nonsingular; alpha = max(alpha_opt, alpha_min) (eqs 10.10-10.14)"
-                if mode == "none" else "")
+        return (
+            "G is nonsingular; alpha = max(alpha_opt, alpha_min) (eqs 10.10-10.14)"
+            if mode == "none"
+            else ""
+        )
     if status == STATUS_SINGULAR:
         if alpha > 0:
-            return (f"G has rank {rank}; d[alpha] lies in its range with alpha = {alpha:.4g} "
-                    "T/N > 0 and the minimum-norm currents of eq 10.16 are used")
-        return (f"G has rank {rank}; d[alpha] lies in its range for every alpha (a symmetry "
-                "singularity) and alpha = max(alpha_opt, alpha_min) = 0 T/N: the field at the "
-                "seed vanishes; the minimum-norm currents of eq 10.16 are used")
+            return (
+                f"G has rank {rank}; d[alpha] lies in its range with alpha = {alpha:.4g} "
+                "T/N > 0 and the minimum-norm currents of eq 10.16 are used"
+            )
+        return (
+            f"G has rank {rank}; d[alpha] lies in its range for every alpha (a symmetry "
+            "singularity) and alpha = max(alpha_opt, alpha_min) = 0 T/N: the field at the "
+            "seed vanishes; the minimum-norm currents of eq 10.16 are used"
+        )
     if status == STATUS_UNHELD:
-        return (f"the field at the seed is {alpha:.3g} T/N, below {HOLD_FRACTION:g} of the "
-                "field the same currents could make there: nothing holds the seed in the "
-                "assumed orientation (alpha = max(alpha_opt, alpha_min) with alpha_min = "
-                "0); give alpha_min > 0 (T/N) to hold it")
+        return (
+            f"the field at the seed is {alpha:.3g} T/N, below {HOLD_FRACTION:g} of the "
+            "field the same currents could make there: nothing holds the seed in the "
+            "assumed orientation (alpha = max(alpha_opt, alpha_min) with alpha_min = "
+            "0); give alpha_min > 0 (T/N) to hold it"
+        )
     if np.isnan(alpha):
-        return (f"G has rank {rank} and d[alpha] is outside its range for every alpha (the "
-                "residual test of eq 10.15 fails): no properly aligned solution exists at "
-                "this point and direction")
-    return (f"G has rank {rank}; the only alpha that makes d[alpha] realizable (eq 10.15) is "
-            f"{alpha:.4g} T/N, below alpha_min or not positive: the only realizable alignment "
-            "of b with f has the wrong orientation or too weak a field, so no properly "
-            "aligned solution exists")
+        return (
+            f"G has rank {rank} and d[alpha] is outside its range for every alpha (the "
+            "residual test of eq 10.15 fails): no properly aligned solution exists at "
+            "this point and direction"
+        )
+    return (
+        f"G has rank {rank}; the only alpha that makes d[alpha] realizable (eq 10.15) is "
+        f"{alpha:.4g} T/N, below alpha_min or not positive: the only realizable alignment "
+        "of b with f has the wrong orientation or too weak a field, so no properly "
+        "aligned solution exists"
+    )
 
 
-def _solution(mode: str, batch: NoSkidBatch, k: int, B: np.ndarray, f: np.ndarray,
-              fh: np.ndarray, eps: tuple[float, float] | None, reason: str | None = None
-              ) -> SkidSolution:
+def _solution(
+    mode: str,
+    batch: NoSkidBatch,
+    k: int,
+    B: np.ndarray,
+    f: np.ndarray,
+    fh: np.ndarray,
+    eps: tuple[float, float] | None,
+    reason: str | None = None,
+) -> SkidSolution:
     st = str(batch.status.flat[k])
     cur = batch.currents.reshape(-1, batch.currents.shape[-1])[k]
     al = float(batch.alpha.flat[k])
@@ -553,20 +606,36 @@ def _solution(mode: str, batch: NoSkidBatch, k: int, B: np.ndarray, f: np.ndarra
     skid = float(angle_deg(fh, f)) if not none else float("nan")
     rank = int(batch.rank.flat[k])
     return SkidSolution(
-        mode=mode, currents=cur.copy(), alpha=al, alpha_opt=float(batch.alpha_opt.flat[k]),
-        status=st, reason=reason if reason is not None else _reason(st, al, rank, mode),
-        skid_angle_deg=skid, field_direction=bdir, force_direction=f.copy(), eps_deg=eps,
-        cost=float(np.sum(cur ** 2)) if not none else float("inf"), rank=rank,
-        sigma_ratio=float(batch.sigma_ratio.flat[k]))
+        mode=mode,
+        currents=cur.copy(),
+        alpha=al,
+        alpha_opt=float(batch.alpha_opt.flat[k]),
+        status=st,
+        reason=reason if reason is not None else _reason(st, al, rank, mode),
+        skid_angle_deg=skid,
+        field_direction=bdir,
+        force_direction=f.copy(),
+        eps_deg=eps,
+        cost=float(np.sum(cur**2)) if not none else float("inf"),
+        rank=rank,
+        sigma_ratio=float(batch.sigma_ratio.flat[k]),
+    )
 
 
-def no_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
-            alpha_min: float = 0.0, rank_rtol: float = DEFAULT_RANK_RTOL) -> SkidSolution:
+def no_skid(
+    B: np.ndarray,
+    D: np.ndarray,
+    gamma: float,
+    f_d: np.ndarray,
+    alpha_min: float = 0.0,
+    rank_rtol: float = DEFAULT_RANK_RTOL,
+) -> SkidSolution:
     """No-skid currents at one point and direction (eqs 10.8-10.16); see :func:`no_skid_batch`.
 
     ``B`` is (3, n) T/A, ``D`` (3, 3, n) T/(A m), ``gamma`` A m^2, ``f_d`` a 3-vector.
     """
     f = unit_vectors(f_d, "force direction")
-    batch = no_skid_batch(B[None], D[None], gamma, f[None], alpha_min=alpha_min,
-                          rank_rtol=rank_rtol)
+    batch = no_skid_batch(
+        B[None], D[None], gamma, f[None], alpha_min=alpha_min, rank_rtol=rank_rtol
+    )
     return _solution("none", batch, 0, np.asarray(B, float), f, f, (0.0, 0.0))

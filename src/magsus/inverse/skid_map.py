@@ -27,19 +27,27 @@ from magsus.results import Serializable
 class SkidMap(Serializable):
     """``i'i`` and the worst coil current over a grid of skid angles (Figures 10.3, 10.4)."""
 
-    eps1_deg: np.ndarray     # (m,)
-    eps2_deg: np.ndarray     # (m,)
-    norm: np.ndarray         # (m, m) 2-norm of currents, A/N (inf where no aligned solution)
-    worst: np.ndarray        # (m, m) max |i_k|, A/N
-    status: np.ndarray       # (m, m) status string (:data:`STATUSES`)
+    eps1_deg: np.ndarray  # (m,)
+    eps2_deg: np.ndarray  # (m,)
+    norm: np.ndarray  # (m, m) 2-norm of currents, A/N (inf where no aligned solution)
+    worst: np.ndarray  # (m, m) max |i_k|, A/N
+    status: np.ndarray  # (m, m) status string (:data:`STATUSES`)
     sigma_ratio: np.ndarray  # (m, m)
-    det: np.ndarray          # (m, m) det G (eq 10.9, SI rows): its zero set is the singular
+    det: np.ndarray  # (m, m) det G (eq 10.9, SI rows): its zero set is the singular
     #                          set (six coils; NaN for more, see :func:`g_det`)
 
 
-def skid_map(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, extent_deg: float,
-             n: int = 81, rotate: str = "field", alpha_min: float = 0.0,
-             rank_rtol: float = DEFAULT_RANK_RTOL) -> SkidMap:
+def skid_map(
+    B: np.ndarray,
+    D: np.ndarray,
+    gamma: float,
+    f_d: np.ndarray,
+    extent_deg: float,
+    n: int = 81,
+    rotate: str = "field",
+    alpha_min: float = 0.0,
+    rank_rtol: float = DEFAULT_RANK_RTOL,
+) -> SkidMap:
     """Current norm on a square grid of ``(eps1, eps2)`` in ``[-extent, extent]`` degrees.
 
     ``rotate="field"``: force fixed, seed orientation rotated (eq 10.23; Figure 10.4).
@@ -58,5 +66,6 @@ def skid_map(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, extent
         raise ConfigError(f"rotate must be 'field' or 'force', got {rotate!r}")
     G = g_matrix(np.broadcast_to(B, (n, n) + B.shape), D, _check_gamma(gamma), fh)
     # (the seed is held along -fh in both cases)
-    return SkidMap(np.degrees(e), np.degrees(e), np.sqrt(r.cost), r.worst, r.status,
-                   r.sigma_ratio, g_det(G))
+    return SkidMap(
+        np.degrees(e), np.degrees(e), np.sqrt(r.cost), r.worst, r.status, r.sigma_ratio, g_det(G)
+    )

@@ -52,8 +52,9 @@ def _kkt_residual(M: np.ndarray, f: np.ndarray, X: np.ndarray):
     return np.concatenate([r1, r2], axis=1), L, Mi
 
 
-def newton_kkt(M: np.ndarray, f: np.ndarray, X0: np.ndarray, iters: int = 60,
-               tol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
+def newton_kkt(
+    M: np.ndarray, f: np.ndarray, X0: np.ndarray, iters: int = 60, tol: float = 1e-12
+) -> tuple[np.ndarray, np.ndarray]:
     """Damped Newton-Raphson on the optimality conditions eqs 10.4, many problems at once.
 
     Unknowns per row ``x = [iota (n); lambda (3)]``; residual
@@ -104,7 +105,7 @@ def newton_kkt(M: np.ndarray, f: np.ndarray, X0: np.ndarray, iters: int = 60,
             step[todo] *= 0.5
             if not np.any(todo):
                 break
-        newr[todo] = np.inf                     # no descent: give this start up
+        newr[todo] = np.inf  # no descent: give this start up
         X[act], rn[act] = newX, newr
         r, L, Mi = _kkt_residual(M, f, X)
         rn = np.where(np.isfinite(rn), np.linalg.norm(r, axis=1), np.inf)
@@ -123,14 +124,15 @@ def is_local_min(M: np.ndarray, X: np.ndarray, rtol: float = 1e-9) -> np.ndarray
     A = np.einsum("kjab,kb->kja", M, io)
     _, s, Vh = np.linalg.svd(A)
     ok_rank = s[:, -1] > 1e-10 * s[:, 0]
-    Z = np.swapaxes(Vh[:, 3:, :], 1, 2)                  # (K, n, n-3)
+    Z = np.swapaxes(Vh[:, 3:, :], 1, 2)  # (K, n, n-3)
     H = np.eye(n) + np.einsum("kj,kjab->kab", lam, M)
     ev = np.linalg.eigvalsh(np.einsum("kai,kab,kbj->kij", Z, H, Z))
     return ok_rank & (ev[:, 0] > rtol * np.maximum(1.0, np.abs(ev).max(axis=1)))
 
 
-def _newton_starts(Ms: np.ndarray, f: np.ndarray, n_starts: int,
-                   rng: np.random.Generator) -> np.ndarray:
+def _newton_starts(
+    Ms: np.ndarray, f: np.ndarray, n_starts: int, rng: np.random.Generator
+) -> np.ndarray:
     """Random starts for eqs 10.4: iota scaled so that its force along f_d has size one,
     lambda from least squares of the stationarity condition."""
     K = Ms.shape[0]
@@ -139,7 +141,7 @@ def _newton_starts(Ms: np.ndarray, f: np.ndarray, n_starts: int,
     q = np.einsum("ksa,kjab,ksb->ksj", Z, Ms, Z)
     q = np.einsum("ksj,kj->ks", q, f)
     Z = Z / np.sqrt(np.abs(q))[..., None]
-    A = np.einsum("kjab,ksb->ksaj", Ms, Z)               # columns M_j iota
+    A = np.einsum("kjab,ksb->ksaj", Ms, Z)  # columns M_j iota
     AtA = np.einsum("ksaj,ksai->ksji", A, A)
     Atz = np.einsum("ksaj,ksa->ksj", A, Z)
     lam = -np.linalg.solve(AtA + 1e-12 * np.eye(3), Atz[..., None])[..., 0]
@@ -170,8 +172,9 @@ def _orient(i: np.ndarray, B: np.ndarray, f: np.ndarray) -> np.ndarray:
     return i * s[..., None]
 
 
-def unlimited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
-                   n_starts: int = 200, seed: int = 0) -> SkidSolution:
+def unlimited_skid(
+    B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, n_starts: int = 200, seed: int = 0
+) -> SkidSolution:
     """Cheapest currents with the seed orientation free (unlimited skid), eqs 10.1-10.4.
 
     Minimises ``J = iota'iota`` subject to ``iota' M_j iota = f_j`` (eq 10.2; ``M_j`` of eq
@@ -201,11 +204,13 @@ def unlimited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
     fs = np.broadcast_to(f, (n_starts, 3))
     X0 = _newton_starts(Ms[:1], f[None], n_starts, np.random.default_rng(seed))[0]
     X, rn = newton_kkt(Ms, fs, X0)
-    ok = (rn < 1e-10)
+    ok = rn < 1e-10
     ok[ok] = is_local_min(Ms[ok], X[ok])
     if not np.any(ok):
-        raise InfeasibleError("Newton-Raphson on eqs 10.4 found no local minimum from "
-                              f"{n_starts} starts; increase n_starts")
+        raise InfeasibleError(
+            "Newton-Raphson on eqs 10.4 found no local minimum from "
+            f"{n_starts} starts; increase n_starts"
+        )
     Xo = X[ok]
     J = np.sum(Xo[:, :n] ** 2, axis=1)
     keep = _distinct_minima(Xo, J, n)
@@ -214,22 +219,39 @@ def unlimited_skid(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
         iota = Xo[k, :n] / np.sqrt(s)
         i = _orient(physical_current(iota, B, gamma), B, f)
         b = B @ i
-        out.append({"cost": float(i @ i), "J": float(iota @ iota),
-                    "alpha": float(np.linalg.norm(b)),
-                    "skid_angle_deg": float(angle_deg(b, -f)), "currents": i.tolist()})
+        out.append(
+            {
+                "cost": float(i @ i),
+                "J": float(iota @ iota),
+                "alpha": float(np.linalg.norm(b)),
+                "skid_angle_deg": float(angle_deg(b, -f)),
+                "currents": i.tolist(),
+            }
+        )
     i = np.array(out[0]["currents"])
     b = B @ i
     return SkidSolution(
-        mode="unlimited", currents=i, alpha=out[0]["alpha"], alpha_opt=out[0]["alpha"],
+        mode="unlimited",
+        currents=i,
+        alpha=out[0]["alpha"],
+        alpha_opt=out[0]["alpha"],
         status=STATUS_OK,
-        reason=(f"global minimum of iota'iota (eq 10.2) over {len(out)} distinct local minima "
-                f"found by Newton-Raphson from {n_starts} starts (eqs 10.4)"),
-        skid_angle_deg=out[0]["skid_angle_deg"], field_direction=b / np.linalg.norm(b),
-        force_direction=f, cost=out[0]["cost"], n_minima=len(out), minima=tuple(out))
+        reason=(
+            f"global minimum of iota'iota (eq 10.2) over {len(out)} distinct local minima "
+            f"found by Newton-Raphson from {n_starts} starts (eqs 10.4)"
+        ),
+        skid_angle_deg=out[0]["skid_angle_deg"],
+        field_direction=b / np.linalg.norm(b),
+        force_direction=f,
+        cost=out[0]["cost"],
+        n_minima=len(out),
+        minima=tuple(out),
+    )
 
 
-def unlimited_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
-                         n_starts: int = 12, seed: int = 0) -> dict[str, np.ndarray]:
+def unlimited_skid_batch(
+    B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, n_starts: int = 12, seed: int = 0
+) -> dict[str, np.ndarray]:
     """Unlimited-skid global minima for many (point, direction) cases at once (workspace
     maps): Newton on eqs 10.4 from ``n_starts`` starts per case, all cases in one batch.
 
@@ -258,8 +280,12 @@ def unlimited_skid_batch(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.nda
     i = _orient(physical_current(Xb, B, gamma), B, f)
     i[~found] = np.nan
     b = np.einsum("kac,kc->ka", B, i)
-    return {"currents": i, "alpha": np.linalg.norm(b, axis=1),
-            "skid_angle_deg": angle_deg(b, -f), "cost": np.sum(i ** 2, axis=1)}
+    return {
+        "currents": i,
+        "alpha": np.linalg.norm(b, axis=1),
+        "skid_angle_deg": angle_deg(b, -f),
+        "cost": np.sum(i**2, axis=1),
+    }
 
 
 def sphere_points(n: int) -> np.ndarray:
@@ -267,12 +293,13 @@ def sphere_points(n: int) -> np.ndarray:
     k = np.arange(n) + 0.5
     z = 1 - 2 * k / n
     phi = np.pi * (3 - np.sqrt(5)) * k
-    r = np.sqrt(1 - z ** 2)
+    r = np.sqrt(1 - z**2)
     return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
 
 
-def unlimited_cost_on_sphere(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
-                             n_dir: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def unlimited_cost_on_sphere(
+    B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, n_dir: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Unlimited-skid cost as a function of the seed orientation ``n`` (unit, ``m = gamma n``).
 
     For a fixed orientation with ``b = a n`` (a > 0) the force condition
@@ -289,8 +316,7 @@ def unlimited_cost_on_sphere(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np
     f = unit_vectors(f_d, "force direction")
     nd = unit_vectors(n_dir, "orientation")
     K = len(nd)
-    G = g_matrix(np.broadcast_to(B, (K,) + B.shape), np.broadcast_to(D, (K,) + D.shape),
-                 gamma, -nd)
+    G = g_matrix(np.broadcast_to(B, (K,) + B.shape), np.broadcast_to(D, (K,) + D.shape), gamma, -nd)
     rhs = np.zeros((K, 6, 2))
     rhs[:, :3, 0] = f
     rhs[:, 3:, 1] = nd
@@ -308,8 +334,9 @@ def unlimited_cost_on_sphere(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np
     return C, a, cur
 
 
-def unlimited_skid_sphere(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray,
-                          n_grid: int = 20000) -> dict[str, Any]:
+def unlimited_skid_sphere(
+    B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.ndarray, n_grid: int = 20000
+) -> dict[str, Any]:
     """Independent check of :func:`unlimited_skid`: grid minimum of
     :func:`unlimited_cost_on_sphere` polished by Nelder-Mead over two angles.  Returns a dict
     with ``currents`` (A/N), ``alpha`` (T/N), ``cost`` (i'i), ``skid_angle_deg``."""
@@ -324,11 +351,19 @@ def unlimited_skid_sphere(B: np.ndarray, D: np.ndarray, gamma: float, f_d: np.nd
         return np.array([np.sin(t[0]) * np.cos(t[1]), np.sin(t[0]) * np.sin(t[1]), np.cos(t[0])])
 
     t0 = np.array([np.arccos(np.clip(n0[2], -1, 1)), np.arctan2(n0[1], n0[0])])
-    res = minimize(lambda t: unlimited_cost_on_sphere(B, D, gamma, f, to_n(t)[None])[0][0], t0,
-                   method="Nelder-Mead", options={"xatol": 1e-10, "fatol": 1e-14,
-                                                  "maxiter": 4000})
+    res = minimize(
+        lambda t: unlimited_cost_on_sphere(B, D, gamma, f, to_n(t)[None])[0][0],
+        t0,
+        method="Nelder-Mead",
+        options={"xatol": 1e-10, "fatol": 1e-14, "maxiter": 4000},
+    )
     nb = to_n(res.x)
     _, a, cur = unlimited_cost_on_sphere(B, D, gamma, f, nb[None])
     i = cur[0]
-    return {"currents": i, "alpha": float(a[0]), "cost": float(i @ i),
-            "C": float(res.fun), "skid_angle_deg": float(angle_deg(nb, -f))}
+    return {
+        "currents": i,
+        "alpha": float(a[0]),
+        "cost": float(i @ i),
+        "C": float(res.fun),
+        "skid_angle_deg": float(angle_deg(nb, -f)),
+    }

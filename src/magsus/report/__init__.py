@@ -8,5 +8,4 @@ Studies are discovered in :mod:`magsus.studies`: every module there that defines
 from magsus.report.build import build_report, discover_studies
 from magsus.report.model import Comparison, Figure, Section, Table, tally
 
-__all__ = ["Comparison", "Figure", "Section", "Table", "build_report", "discover_studies",
-           "tally"]
+__all__ = ["Comparison", "Figure", "Section", "Table", "build_report", "discover_studies", "tally"]

@@ -31,8 +31,11 @@ def discover_studies() -> list[ModuleType]:
     return mods
 
 
-def build_report(out: Path, on_start: Callable[[str, int, int], None] | None = None,
-                 progress: Callable[[str], None] | None = None) -> list[Section]:
+def build_report(
+    out: Path,
+    on_start: Callable[[str, int, int], None] | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> list[Section]:
     """Run every discovered study and write ``out/index.html``, ``results.json``, figures.
 
     The report is assembled in a temporary folder beside ``out`` and swapped into place only
@@ -61,14 +64,16 @@ def build_report(out: Path, on_start: Callable[[str, int, int], None] | None = N
         sections: list[Section] = []
         for k, mod in enumerate(mods):
             if on_start:
-                on_start(getattr(mod, "REPORT_TITLE", mod.__name__.rsplit(".", 1)[-1]), k,
-                         len(mods))
+                on_start(
+                    getattr(mod, "REPORT_TITLE", mod.__name__.rsplit(".", 1)[-1]), k, len(mods)
+                )
             sections.append(mod.report_section(figdir, progress or (lambda msg: None)))
         elapsed = time.perf_counter() - t0
-        (tmp / "index.html").write_text(render_html(sections, elapsed, figdir),
-                                        encoding="utf-8")
-        results = {"magsus_version": __version__,
-                   "studies": {s.title: s.to_dict() for s in sections}}
+        (tmp / "index.html").write_text(render_html(sections, elapsed, figdir), encoding="utf-8")
+        results = {
+            "magsus_version": __version__,
+            "studies": {s.title: s.to_dict() for s in sections},
+        }
         (tmp / "results.json").write_text(to_json(results, indent=1), encoding="utf-8")
         write_manifest(tmp)
         install(tmp, out)

@@ -69,7 +69,7 @@ def fmt(v: Any) -> str:
         v = float(v)
         if v == 0:
             return "0"
-        if abs(v) < 1e-9:              # residuals and round-off: the order of magnitude
+        if abs(v) < 1e-9:  # residuals and round-off: the order of magnitude
             return f"{v:.1e}"
         if abs(v) >= 1e5 or abs(v) < 1e-3:
             return f"{v:.4e}"
@@ -79,8 +79,10 @@ def fmt(v: Any) -> str:
 
 def tally_text(sec: Section) -> str:
     w, o, n = tally(sec)
-    return (f"{w + o + n} comparisons with the reference: {w} within tolerance, {o} outside, "
-            f"{n} not comparable (see each row's note).")
+    return (
+        f"{w + o + n} comparisons with the reference: {w} within tolerance, {o} outside, "
+        f"{n} not comparable (see each row's note)."
+    )
 
 
 def png_width(path: Path) -> int:
@@ -94,8 +96,11 @@ def png_width(path: Path) -> int:
 
 
 def _table(header, rows, cell_class=None) -> str:
-    out = ['<div class="scroll"><table><tr>'
-           + "".join(f"<th>{html.escape(str(h))}</th>" for h in header) + "</tr>"]
+    out = [
+        '<div class="scroll"><table><tr>'
+        + "".join(f"<th>{html.escape(str(h))}</th>" for h in header)
+        + "</tr>"
+    ]
     out += rows
     out.append("</table></div>")
     return "".join(out)
@@ -104,15 +109,20 @@ def _table(header, rows, cell_class=None) -> str:
 def _comparison_row(c: Comparison, anchor: str) -> str:
     cls = "" if c.ok is None else (' class="ok"' if c.ok else ' class="bad"')
     ok = "&mdash;" if c.ok is None else ("yes" if c.ok else "no")
-    return (f'<tr id="{anchor}"><td class="q">{html.escape(c.quantity)}</td>'
-            f"<td>{fmt(c.ours)}</td><td>{fmt(c.published)}</td><td>{html.escape(c.unit)}</td>"
-            f"<td>{html.escape(c.tolerance)}</td><td{cls}>{ok}</td>"
-            f'<td class="q">{html.escape(c.note)}</td></tr>')
+    return (
+        f'<tr id="{anchor}"><td class="q">{html.escape(c.quantity)}</td>'
+        f"<td>{fmt(c.ours)}</td><td>{fmt(c.published)}</td><td>{html.escape(c.unit)}</td>"
+        f"<td>{html.escape(c.tolerance)}</td><td{cls}>{ok}</td>"
+        f'<td class="q">{html.escape(c.note)}</td></tr>'
+    )
 
 
 COMPARISON_HEADER = ("quantity", "ours", "published", "unit", "tolerance", "within", "note")
-GROUPS = (("outside", False, "outside tolerance"), ("within", True, "within tolerance"),
-          ("na", None, "not comparable"))
+GROUPS = (
+    ("outside", False, "outside tolerance"),
+    ("within", True, "within tolerance"),
+    ("na", None, "not comparable"),
+)
 """Comparison groups: anchor suffix, ``ok`` value, label."""
 
 
@@ -121,8 +131,10 @@ def comparisons_html(idx: int, comps: tuple[Comparison, ...]) -> str:
     the other groups collapsed; each group and row has an anchor (``s{idx}-outside``...)."""
     out = []
     for key, ok, label in GROUPS:
-        rows = [_comparison_row(c, f"s{idx}-{key}-{j}") for j, c in enumerate(
-            c for c in comps if (None if c.ok is None else bool(c.ok)) is ok)]
+        rows = [
+            _comparison_row(c, f"s{idx}-{key}-{j}")
+            for j, c in enumerate(c for c in comps if (None if c.ok is None else bool(c.ok)) is ok)
+        ]
         if not rows:
             continue
         table = _table(COMPARISON_HEADER, rows)
@@ -130,20 +142,28 @@ def comparisons_html(idx: int, comps: tuple[Comparison, ...]) -> str:
         if ok is False:
             out.append(f'<div id="s{idx}-{key}"><h3>{summary}</h3>{table}</div>')
         else:
-            out.append(f'<details id="s{idx}-{key}"><summary>{summary}</summary>{table}'
-                       "</details>")
+            out.append(f'<details id="s{idx}-{key}"><summary>{summary}</summary>{table}</details>')
     return "\n".join(out)
 
 
 def _free_table(idx: int, k: int, t) -> str:
-    rows = ["<tr>" + "".join((f'<td class="q">{fmt(v)}</td>' if j == 0 else f"<td>{fmt(v)}</td>")
-                             for j, v in enumerate(row)) + "</tr>" for row in t.rows]
+    rows = [
+        "<tr>"
+        + "".join(
+            (f'<td class="q">{fmt(v)}</td>' if j == 0 else f"<td>{fmt(v)}</td>")
+            for j, v in enumerate(row)
+        )
+        + "</tr>"
+        for row in t.rows
+    ]
     body = _table(t.header, rows)
     note = f'<p class="note">{html.escape(t.note)}</p>' if t.note else ""
     title = html.escape(t.title)
     if len(t.rows) > LONG_TABLE:
-        return (f'<details id="s{idx}-t{k}"><summary>{title} ({len(t.rows)} rows)</summary>'
-                f"{body}{note}</details>")
+        return (
+            f'<details id="s{idx}-t{k}"><summary>{title} ({len(t.rows)} rows)</summary>'
+            f"{body}{note}</details>"
+        )
     return f'<h3 id="s{idx}-t{k}">{title}</h3>{body}{note}'
 
 
@@ -156,12 +176,16 @@ def _figures(sec: Section, figdir: Path | None) -> str:
         wide = figdir is not None and png_width(figdir / f.filename) > WIDE_FIGURE_PX
         img = f'<img src="{src}" alt="{html.escape(f.caption[:120])}" loading="lazy">'
         if wide:
-            out.append(f'<figure class="wide"><div class="scroll"><a href="{src}">{img}</a>'
-                       f'</div><figcaption>{html.escape(f.caption)} '
-                       f'(<a href="{src}">full size</a>)</figcaption></figure>')
+            out.append(
+                f'<figure class="wide"><div class="scroll"><a href="{src}">{img}</a>'
+                f"</div><figcaption>{html.escape(f.caption)} "
+                f'(<a href="{src}">full size</a>)</figcaption></figure>'
+            )
         else:
-            out.append(f'<figure><a href="{src}">{img}</a>'
-                       f"<figcaption>{html.escape(f.caption)}</figcaption></figure>")
+            out.append(
+                f'<figure><a href="{src}">{img}</a>'
+                f"<figcaption>{html.escape(f.caption)}</figcaption></figure>"
+            )
     out.append("</div>")
     return "".join(out)
 
@@ -190,30 +214,44 @@ def scoreboard(sections: list[Section]) -> str:
     for i, s in enumerate(sections):
         t = tally(s)
         tot = [a + b for a, b in zip(tot, t)]
-        cells = "".join(f'<td><a href="#s{i}-{key}">{x}</a></td>' if x else f"<td>{x}</td>"
-                        for x, (key, _, _) in zip((t[1], t[0], t[2]), GROUPS))
+        cells = "".join(
+            f'<td><a href="#s{i}-{key}">{x}</a></td>' if x else f"<td>{x}</td>"
+            for x, (key, _, _) in zip((t[1], t[0], t[2]), GROUPS)
+        )
         rows.append(f'<tr><td><a href="#s{i}">{html.escape(s.title)}</a></td>{cells}</tr>')
-    rows.append("<tr><td><b>all</b></td>"
-                + "".join(f"<td><b>{x}</b></td>" for x in (tot[1], tot[0], tot[2])) + "</tr>")
-    return ('<div class="scroll"><table class="score"><tr><th>section</th>'
-            "<th>outside tolerance</th><th>within tolerance</th><th>not comparable</th></tr>"
-            + "".join(rows) + '</table></div><p class="note">Outside tolerance: the published '
-            "value is not reproduced, and the row's note says what was checked and why. Not "
-            "comparable: no published value, or one that belongs to a model the reference does "
-            "not give in full (e.g. printed gains that do not place the stated poles).</p>")
+    rows.append(
+        "<tr><td><b>all</b></td>"
+        + "".join(f"<td><b>{x}</b></td>" for x in (tot[1], tot[0], tot[2]))
+        + "</tr>"
+    )
+    return (
+        '<div class="scroll"><table class="score"><tr><th>section</th>'
+        "<th>outside tolerance</th><th>within tolerance</th><th>not comparable</th></tr>"
+        + "".join(rows)
+        + '</table></div><p class="note">Outside tolerance: the published '
+        "value is not reproduced, and the row's note says what was checked and why. Not "
+        "comparable: no published value, or one that belongs to a model the reference does "
+        "not give in full (e.g. printed gains that do not place the stated poles).</p>"
+    )
 
 
-def render_html(sections: list[Section], elapsed: float, figdir: Path | None = None,
-                intro: str = "") -> str:
+def render_html(
+    sections: list[Section], elapsed: float, figdir: Path | None = None, intro: str = ""
+) -> str:
     """The whole page."""
-    nav = "".join(f'<li><a href="#s{i}">{html.escape(s.title)}</a></li>'
-                  for i, s in enumerate(sections))
+    nav = "".join(
+        f'<li><a href="#s{i}">{html.escape(s.title)}</a></li>' for i, s in enumerate(sections)
+    )
     body = "\n".join(section_html(i, s, figdir) for i, s in enumerate(sections))
-    intro = intro or ("Every number is computed on this machine; published values are from "
-                      "the references (NASA TP-3229; Meeker 1996; Hebbale &amp; Taylor).")
-    return ("<!doctype html><html lang='en'><head><meta charset='utf-8'>"
-            "<meta name='viewport' content='width=device-width, initial-scale=1'>"
-            f"<title>magsus report</title><style>{CSS}</style>"
-            f"<script>{SCRIPT}</script></head><body><h1>magsus report</h1>"
-            f"<p>magsus {__version__}; {len(sections)} sections; built in {elapsed:.1f} s. "
-            f"{intro}</p>{scoreboard(sections)}<nav><ul>{nav}</ul></nav>{body}</body></html>")
+    intro = intro or (
+        "Every number is computed on this machine; published values are from "
+        "the references (NASA TP-3229; Meeker 1996; Hebbale &amp; Taylor)."
+    )
+    return (
+        "<!doctype html><html lang='en'><head><meta charset='utf-8'>"
+        "<meta name='viewport' content='width=device-width, initial-scale=1'>"
+        f"<title>magsus report</title><style>{CSS}</style>"
+        f"<script>{SCRIPT}</script></head><body><h1>magsus report</h1>"
+        f"<p>magsus {__version__}; {len(sections)} sections; built in {elapsed:.1f} s. "
+        f"{intro}</p>{scoreboard(sections)}<nav><ul>{nav}</ul></nav>{body}</body></html>"
+    )

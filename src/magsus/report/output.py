@@ -52,8 +52,7 @@ def _renameat2(src: Path, dst: Path, flags: int) -> bool:
         fn = libc.renameat2
     except (OSError, AttributeError):  # pragma: no cover - not glibc
         return False
-    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p,
-                   ctypes.c_uint]
+    fn.argtypes = [ctypes.c_int, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_uint]
     if fn(_AT_FDCWD, os.fsencode(src), _AT_FDCWD, os.fsencode(dst), flags) == 0:
         return True
     err = ctypes.get_errno()
@@ -136,7 +135,7 @@ def clean_leftovers(out: Path) -> list[Path]:
         if not m or m["name"] != out.name or not p.is_dir() or _pid_alive(int(m["pid"])):
             continue
         if m["kind"] == "old" and not out.exists():
-            p.rename(out)        # the fallback swap was interrupted: the old report returns
+            p.rename(out)  # the fallback swap was interrupted: the old report returns
             continue
         shutil.rmtree(p, ignore_errors=True)
         removed.append(p)
@@ -157,32 +156,43 @@ def check_destination(out: Path, what: str = "out") -> Path:
         res = Path(out).expanduser().resolve()
         exists = res.exists()
     except (OSError, RuntimeError) as exc:
-        raise ConfigError(f"{what} {_short(out)}: not a usable path "
-                          f"({getattr(exc, 'strerror', None) or exc})", param=what) from None
+        raise ConfigError(
+            f"{what} {_short(out)}: not a usable path ({getattr(exc, 'strerror', None) or exc})",
+            param=what,
+        ) from None
     cwd = Path.cwd().resolve()
     if res == cwd or res in cwd.parents or res == Path(res.anchor):
-        raise ConfigError(f"{what} {out}: refusing to replace the current folder or one of "
-                          "its parents; give a new folder such as magsus-report", param=what)
+        raise ConfigError(
+            f"{what} {out}: refusing to replace the current folder or one of "
+            "its parents; give a new folder such as magsus-report",
+            param=what,
+        )
     if exists:
         if not res.is_dir():
             raise ConfigError(f"{what} {out}: exists and is not a folder", param=what)
         try:
             entries = [p.name for p in res.iterdir()]
         except OSError as exc:
-            raise ConfigError(f"{what} {out}: cannot read the folder "
-                              f"({exc.strerror or exc})", param=what) from None
+            raise ConfigError(
+                f"{what} {out}: cannot read the folder ({exc.strerror or exc})", param=what
+            ) from None
         if entries and owned_files(res) is None:
-            raise ConfigError(f"{what} {out}: the folder is not empty and holds no earlier "
-                              "report (no index.html, results.json or report manifest); give "
-                              "a new or empty folder", param=what)
-    for where in ([res.parent] + ([res] if exists else [])):
+            raise ConfigError(
+                f"{what} {out}: the folder is not empty and holds no earlier "
+                "report (no index.html, results.json or report manifest); give "
+                "a new or empty folder",
+                param=what,
+            )
+    for where in [res.parent] + ([res] if exists else []):
         try:
             where.mkdir(parents=True, exist_ok=True)
             probe = tempfile.mkdtemp(prefix=f".{res.name}.probe-{os.getpid()}-", dir=where)
             os.rmdir(probe)
         except OSError as exc:
-            raise ConfigError(f"{what} {_short(out)}: cannot write in {_short(where)} "
-                              f"({exc.strerror or exc})", param=what) from None
+            raise ConfigError(
+                f"{what} {_short(out)}: cannot write in {_short(where)} ({exc.strerror or exc})",
+                param=what,
+            ) from None
     return res
 
 
@@ -201,8 +211,10 @@ def new_build_folder(out: Path) -> Path:
 
 def write_manifest(folder: Path, extra: Iterable[str] = ()) -> None:
     """Record every file now in ``folder`` (the report's own) in its manifest."""
-    files = sorted({(Path(r).relative_to(folder) / f).as_posix()
-                    for r, _, fs in os.walk(folder) for f in fs} | set(extra))
+    files = sorted(
+        {(Path(r).relative_to(folder) / f).as_posix() for r, _, fs in os.walk(folder) for f in fs}
+        | set(extra)
+    )
     (folder / MANIFEST).write_text(json.dumps({"files": files}, indent=1), encoding="utf-8")
 
 
@@ -211,8 +223,10 @@ def _carry_over(old: Path, new: Path) -> None:
     for rel in user_files(old):
         src, dst = old / rel, new / rel
         if dst.exists() or dst.is_symlink():
-            raise ConfigError(f"{dst.relative_to(new)} in {old} is a file of yours, and this "
-                              "report writes a file of the same name: move yours and run again")
+            raise ConfigError(
+                f"{dst.relative_to(new)} in {old} is a file of yours, and this "
+                "report writes a file of the same name: move yours and run again"
+            )
         dst.parent.mkdir(parents=True, exist_ok=True)
         if src.is_symlink():
             os.symlink(os.readlink(src), dst)
@@ -230,7 +244,7 @@ def install(tmp: Path, out: Path) -> None:
     if out.exists():
         _carry_over(out, tmp)
         if _renameat2(tmp, out, _RENAME_EXCHANGE):
-            shutil.rmtree(tmp, ignore_errors=True)      # tmp now holds the old report
+            shutil.rmtree(tmp, ignore_errors=True)  # tmp now holds the old report
             return
         old = out.with_name(f".{out.name}.old-{os.getpid()}")
         out.rename(old)

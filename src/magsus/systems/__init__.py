@@ -45,16 +45,19 @@ def detect_kind(data: dict[str, Any], source: str) -> str:
         return "rotor"
     if kind is not None:
         if kind not in KINDS:
-            raise ConfigError(f"unknown kind {kind!r}: one of {', '.join(KINDS)}",
-                              source=source, key="kind")
+            raise ConfigError(
+                f"unknown kind {kind!r}: one of {', '.join(KINDS)}", source=source, key="kind"
+            )
         return kind
     hits = [k for k, (keys, _) in _SIGNATURE_KEYS.items() if keys <= set(data)]
     if len(hits) == 1:
         return hits[0]
     what = "; ".join(f"{k}: {desc}" for k, (_, desc) in _SIGNATURE_KEYS.items())
-    raise ConfigError("cannot tell what kind of system this is: give kind = \"...\" at the "
-                      f"top ({', '.join(KINDS)}), or the keys of one kind ({what})",
-                      source=source)
+    raise ConfigError(
+        'cannot tell what kind of system this is: give kind = "..." at the '
+        f"top ({', '.join(KINDS)}), or the keys of one kind ({what})",
+        source=source,
+    )
 
 
 def load(name_or_path: str | Path):
@@ -101,8 +104,11 @@ def kind_of(system: Any) -> str:
     if kind in ROTOR_LAYOUTS:
         return "rotor"
     if kind not in KINDS:
-        raise ConfigError(f"not a magsus system (got {type(system).__name__}): load one with "
-                          "magsus.load(name_or_path)", param="system")
+        raise ConfigError(
+            f"not a magsus system (got {type(system).__name__}): load one with "
+            "magsus.load(name_or_path)",
+            param="system",
+        )
     return kind
 
 

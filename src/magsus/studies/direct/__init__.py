@@ -35,7 +35,8 @@ NOTES = (
     "2x conservative, see magsus.actuators.electrical).",
     "The continuation replaces the Euler steps of App A.3/A.4 by a tangent "
     "predictor and Newton corrector with adaptive steps; constraint pick-ups and "
-    "drops are located exactly (regula falsi) rather than detected after a step.")
+    "drops are located exactly (regula falsi) rather than detected after a step.",
+)
 
 
 def _benchmark_notes() -> list[str]:
@@ -45,11 +46,13 @@ def _benchmark_notes() -> list[str]:
         return []
     try:
         b = json.loads(bench.read_text())
-        return [f"Benchmark (benchmarks/bench_direct.py, last run): "
-                f"{b['batch_evals_per_s']:.3g} evaluations/s in batch, "
-                f"{b['single_call_us']:.2f} us per single call, "
-                f"{b['speedup_single_vs_slsqp']:.0f}x faster than SLSQP per force "
-                f"({b['scipy_slsqp_per_force_ms']:.2f} ms)."]
+        return [
+            f"Benchmark (benchmarks/bench_direct.py, last run): "
+            f"{b['batch_evals_per_s']:.3g} evaluations/s in batch, "
+            f"{b['single_call_us']:.2f} us per single call, "
+            f"{b['speedup_single_vs_slsqp']:.0f}x faster than SLSQP per force "
+            f"({b['scipy_slsqp_per_force_ms']:.2f} ms)."
+        ]
     except (ValueError, KeyError):
         return []
 
@@ -59,20 +62,22 @@ def _summary(comps: list, o: unsaturated.Onset) -> str:
     from magsus.report.model import tally
 
     n_ok, n_bad, _ = tally(comps)
-    return ("Direct-optimal (minimum-power) current laws: KKT continuation of eq. 7.2 "
-            "(1-dof example and the App A 8-pole bearing), saturation onset and hard flux "
-            "limits in every stator section (section 9.4), smooth saturation with a "
-            "nonlinear B-H curve (2-horseshoe example, section 9.3.1), and a real-time "
-            f"look-up inverse. {n_ok} of {len(comps)} comparisons are within tolerance, "
-            f"{n_bad} are not. Not reproduced: the first-saturation force printed in "
-            f"section 9.2 ({pub.SEC_9_2_SATURATION_FORCE}, c = 0.25, full back iron). The "
-            f"law followed exactly first saturates at |f| = {o.continuation.worst_force:.4f} "
-            f"(independent SLSQP search {o.slsqp:.4f}; the App A.3 Euler program "
-            f"{o.euler:.4f}). The printed value is instead the eq. 8.21 rule "
-            f"(b_sat / b_max at |f| = 1)^2 = {o.rule:.4f} (b_max = "
-            f"{o.peak_at_unit_force:.5f}). That rule is exact for bias linearization but not "
-            "for the direct law: its bias is fixed, so its flux grows faster than sqrt(f) "
-            "and the rule under-estimates the onset (see the notes).")
+    return (
+        "Direct-optimal (minimum-power) current laws: KKT continuation of eq. 7.2 "
+        "(1-dof example and the App A 8-pole bearing), saturation onset and hard flux "
+        "limits in every stator section (section 9.4), smooth saturation with a "
+        "nonlinear B-H curve (2-horseshoe example, section 9.3.1), and a real-time "
+        f"look-up inverse. {n_ok} of {len(comps)} comparisons are within tolerance, "
+        f"{n_bad} are not. Not reproduced: the first-saturation force printed in "
+        f"section 9.2 ({pub.SEC_9_2_SATURATION_FORCE}, c = 0.25, full back iron). The "
+        f"law followed exactly first saturates at |f| = {o.continuation.worst_force:.4f} "
+        f"(independent SLSQP search {o.slsqp:.4f}; the App A.3 Euler program "
+        f"{o.euler:.4f}). The printed value is instead the eq. 8.21 rule "
+        f"(b_sat / b_max at |f| = 1)^2 = {o.rule:.4f} (b_max = "
+        f"{o.peak_at_unit_force:.5f}). That rule is exact for bias linearization but not "
+        "for the direct law: its bias is fixed, so its flux grows faster than sqrt(f) "
+        "and the rule under-estimates the onset (see the notes)."
+    )
 
 
 def _quiet(msg: str) -> None:
@@ -92,10 +97,17 @@ def report_section(figdir: Path, progress=None):
     out.add(unsaturated.eight_pole(setup, figdir))
     say("direct: saturation onset (continuation and SLSQP)")
     on = unsaturated.onset(setup)
-    out.add(Part(comparisons=unsaturated.onset_comparisons(setup, on),
-                 notes=[unsaturated.onset_note(on)],
-                 data={"saturation_onset": on.continuation.worst_force,
-                       "saturation_onset_slsqp": on.slsqp, "eq_8_21_rule": on.rule}))
+    out.add(
+        Part(
+            comparisons=unsaturated.onset_comparisons(setup, on),
+            notes=[unsaturated.onset_note(on)],
+            data={
+                "saturation_onset": on.continuation.worst_force,
+                "saturation_onset_slsqp": on.slsqp,
+                "eq_8_21_rule": on.rule,
+            },
+        )
+    )
     say("direct: hard saturation")
     out.add(saturated.hard_saturation(setup, figdir))
     say("direct: power and flux")
@@ -109,5 +121,12 @@ def report_section(figdir: Path, progress=None):
     say("direct: look-up table")
     out.add(saturated.lookup_table(setup))
     out.notes += [*_benchmark_notes(), *NOTES]
-    return Section(REPORT_TITLE, _summary(out.comparisons, on), tuple(out.comparisons),
-                   tuple(out.tables), tuple(out.figures), tuple(out.notes), out.data)
+    return Section(
+        REPORT_TITLE,
+        _summary(out.comparisons, on),
+        tuple(out.comparisons),
+        tuple(out.tables),
+        tuple(out.figures),
+        tuple(out.notes),
+        out.data,
+    )

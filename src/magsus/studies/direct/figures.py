@@ -20,8 +20,7 @@ def figure_one_dof(figdir: Path) -> str:
     fig, ax = new_figure()
     f = np.linspace(-1, 1, 401)
     for c in pub.SEC_7_2_BIAS_LEVELS:
-        p = trace_rays(np.diag([1.0, -1.0])[None], [c, c], [[1.0], [-1.0]],
-                       np.linspace(0, 1, 201))
+        p = trace_rays(np.diag([1.0, -1.0])[None], [c, c], [[1.0], [-1.0]], np.linspace(0, 1, 201))
         ff = np.concatenate([-p.s[::-1], p.s[1:]])
         ii = np.concatenate([p.currents[1, ::-1, 0], p.currents[0, 1:, 0]])
         ax.plot(ff, ii, label=f"c = {c}")
@@ -33,9 +32,17 @@ def figure_one_dof(figdir: Path) -> str:
     return save(fig, Path(figdir) / "direct_1dof.png")
 
 
-def figure_coil_surface(figdir: Path, setup: RadialBearing, currents: np.ndarray,
-                        D: np.ndarray, s: np.ndarray, name: str, title: str,
-                        hard: bool = False, events=()) -> str:
+def figure_coil_surface(
+    figdir: Path,
+    setup: RadialBearing,
+    currents: np.ndarray,
+    D: np.ndarray,
+    s: np.ndarray,
+    name: str,
+    title: str,
+    hard: bool = False,
+    events=(),
+) -> str:
     """Coil-1 current over (f1, f2) on a polar grid (Figs 9.4, 9.12): a 3-D surface and a
     filled contour map with a colour bar (non-dimensional units of App A, b_sat = 1).
 
@@ -56,8 +63,19 @@ def figure_coil_surface(figdir: Path, setup: RadialBearing, currents: np.ndarray
     B = setup.stator.peak(currents)
     X, Y, Z, B = (np.vstack([A, A[:1]]) for A in (X, Y, Z, B))
     lo, hi = float(np.nanmin(Z)), float(np.nanmax(Z))
-    a3.plot_surface(X, Y, Z, cmap="viridis", vmin=lo, vmax=hi, linewidth=0.15,
-                    edgecolor="k", alpha=0.95, rcount=200, ccount=200)
+    a3.plot_surface(
+        X,
+        Y,
+        Z,
+        cmap="viridis",
+        vmin=lo,
+        vmax=hi,
+        linewidth=0.15,
+        edgecolor="k",
+        alpha=0.95,
+        rcount=200,
+        ccount=200,
+    )
     a3.set_xlabel("f1")
     a3.set_ylabel("f2")
     a3.set_zlabel("i1")
@@ -72,14 +90,20 @@ def figure_coil_surface(figdir: Path, setup: RadialBearing, currents: np.ndarray
     levels = MaxNLocator(20).tick_values(lo, hi)
     cf = a2.contourf(X, Y, Z, levels=levels, cmap="viridis", extend="both")
     a2.contour(X, Y, Z, levels=levels[::2], colors="k", linewidths=0.3)
-    fig.colorbar(cf, ax=a2, label="i1, non-dimensional current (App A; bias i_o1 = "
-                 f"{setup.bias[0]:g})")
+    fig.colorbar(
+        cf, ax=a2, label=f"i1, non-dimensional current (App A; bias i_o1 = {setup.bias[0]:g})"
+    )
     rmax = float(s.max())
     for ang in setup.angles:
         a2.plot([0, rmax * np.cos(ang)], [0, rmax * np.sin(ang)], ":", color="w", lw=0.8)
     a2.plot(rmax * np.cos(setup.angles[0]), rmax * np.sin(setup.angles[0]), "wo", ms=4)
-    a2.annotate("pole 1", (rmax * np.cos(setup.angles[0]), rmax * np.sin(setup.angles[0])),
-                xytext=(4, 4), textcoords="offset points", fontsize=8)
+    a2.annotate(
+        "pole 1",
+        (rmax * np.cos(setup.angles[0]), rmax * np.sin(setup.angles[0])),
+        xytext=(4, 4),
+        textcoords="offset points",
+        fontsize=8,
+    )
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -88,15 +112,28 @@ def figure_coil_surface(figdir: Path, setup: RadialBearing, currents: np.ndarray
         act = np.where(B >= 1 - 1e-7, 1.0, 0.0)
         a2.contourf(X, Y, act, levels=[0.5, 1.5], colors="none", hatches=["////"])
         a2.contour(X, Y, act, levels=[0.5], colors="r", linewidths=0.8)
-        handles.append(Patch(facecolor="none", edgecolor="r", hatch="////",
-                             label="a flux limit |b| = 1 active"))
+        handles.append(
+            Patch(
+                facecolor="none", edgecolor="r", hatch="////", label="a flux limit |b| = 1 active"
+            )
+        )
         for kind, mk in (("add", "o"), ("drop", "s")):
             pts = np.array([e[0] * np.asarray(d) for d, e in events if e[1] == kind])
             if pts.size:
                 a2.plot(pts[:, 0], pts[:, 1], mk, ms=2.2, color="r", mfc="w", mew=0.6)
-                handles.append(Line2D([], [], ls="", marker=mk, ms=3, color="r", mfc="w",
-                                      label=f"limit {'picked up' if kind == 'add' else 'dropped'}"
-                                      " (located event)"))
+                handles.append(
+                    Line2D(
+                        [],
+                        [],
+                        ls="",
+                        marker=mk,
+                        ms=3,
+                        color="r",
+                        mfc="w",
+                        label=f"limit {'picked up' if kind == 'add' else 'dropped'}"
+                        " (located event)",
+                    )
+                )
     elif np.nanmax(B) >= 1:
         a2.contour(X, Y, B, levels=[1.0], colors="r", linewidths=1.0, linestyles="--")
         handles.append(Line2D([], [], ls="--", color="r", label="peak |b| = b_sat"))
@@ -116,10 +153,12 @@ def figure_power_flux(figdir: Path, pf: dict) -> str:
 
     fig, (a1, a2) = new_figure(1, 2, size=(10, 4.2))
     s = pf["power"]["force"]
-    style = {"direct": ("C0", "direct optimal (eq. 7.2)"),
-             "bias_linearization": ("C3", "NSNS bias linearization, zeta = 1/2"),
-             "direct_hard": ("C2", "direct optimal, hard limits (9.4)"),
-             "direct_smooth": ("C1", "direct optimal, B-H curve eq. 9.14 (9.3)")}
+    style = {
+        "direct": ("C0", "direct optimal (eq. 7.2)"),
+        "bias_linearization": ("C3", "NSNS bias linearization, zeta = 1/2"),
+        "direct_hard": ("C2", "direct optimal, hard limits (9.4)"),
+        "direct_smooth": ("C1", "direct optimal, B-H curve eq. 9.14 (9.3)"),
+    }
     for key, (col, lab) in style.items():
         if key not in pf["power"]:
             continue
@@ -130,11 +169,11 @@ def figure_power_flux(figdir: Path, pf: dict) -> str:
         a2.plot(s, B["max"], color=col, label=lab)
     a2.axhline(1.0, color="k", lw=0.8, ls="--", label="b_sat")
     a1.set_xlabel("|f|, non-dimensional force (App A)")
-    a1.set_ylabel("resistive power i'i (line: mean, band: min-max over directions)",
-                  fontsize=9)
+    a1.set_ylabel("resistive power i'i (line: mean, band: min-max over directions)", fontsize=9)
     a2.set_xlabel("|f|, non-dimensional force (App A)")
-    a2.set_ylabel("peak |b| in the stator, units of b_sat\n(line: worst direction, band: "
-                  "min-max)", fontsize=9)
+    a2.set_ylabel(
+        "peak |b| in the stator, units of b_sat\n(line: worst direction, band: min-max)", fontsize=9
+    )
     a1.legend(fontsize=8)
     a2.legend(fontsize=8, loc="upper left")
     a1.set_title("Power loss (Figs 9.6, 9.7, 9.13)")
@@ -142,20 +181,32 @@ def figure_power_flux(figdir: Path, pf: dict) -> str:
     return save(fig, Path(figdir) / "direct_power_flux.png")
 
 
-def figure_capacity_vs_bias(figdir: Path, c: np.ndarray, f: np.ndarray,
-                            rule: np.ndarray | None = None) -> str:
+def figure_capacity_vs_bias(
+    figdir: Path, c: np.ndarray, f: np.ndarray, rule: np.ndarray | None = None
+) -> str:
     """Fig 9.8: load capacity before saturation versus bias level."""
     from magsus.plotting import new_figure, save
 
     fig, ax = new_figure()
     ax.plot(c, f, "o-", ms=3, label="direct optimal, first saturation (scaling law 7.2.1)")
     if rule is not None:
-        ax.plot(c, rule, "s--", ms=3, color="C7",
-                label="(1 / b_max at |f| = 1)^2, eq. 8.21 rule (gives the printed 0.713)")
+        ax.plot(
+            c,
+            rule,
+            "s--",
+            ms=3,
+            color="C7",
+            label="(1 / b_max at |f| = 1)^2, eq. 8.21 rule (gives the printed 0.713)",
+        )
     ax.axhline(1.0, color="C3", ls="--", label="bias linearization, full back iron")
     ax.axvline(0.25, color="k", lw=0.6, ls=":", label="design bias c = 0.25")
-    ax.plot(0.25, pub.SEC_9_2_SATURATION_FORCE, "k*", ms=9,
-            label=f"Meeker (1996) sec 9.2: {pub.SEC_9_2_SATURATION_FORCE}")
+    ax.plot(
+        0.25,
+        pub.SEC_9_2_SATURATION_FORCE,
+        "k*",
+        ms=9,
+        label=f"Meeker (1996) sec 9.2: {pub.SEC_9_2_SATURATION_FORCE}",
+    )
     ax.set_xlabel("bias level c (i_o = c NSNS)")
     ax.set_ylabel("load capacity before saturation |f|")
     ax.set_title("Load capacity versus bias level (Fig 9.8)")

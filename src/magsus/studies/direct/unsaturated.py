@@ -25,19 +25,38 @@ def one_dof(figdir) -> Part:
     """Sec 7.2 and Fig 7.2: the 1-dof law against eq. 1.9 and the closed form of eq. 7.12."""
     from magsus.report.model import Comparison, Figure
 
-    p1 = trace_rays(np.diag([1.0, -1.0])[None], [0.05, 0.05], [[1.0], [-1.0]],
-                    np.linspace(0, 1, 101))
+    p1 = trace_rays(
+        np.diag([1.0, -1.0])[None], [0.05, 0.05], [[1.0], [-1.0]], np.linspace(0, 1, 101)
+    )
     dev_pos = np.abs(p1.currents[0, 25:, 0] - np.sqrt(p1.s[25:])).max()
     exact_err = np.abs(p1.currents[0] - one_dof_exact(p1.s, 0.05)).max()
     return Part(
         comparisons=[
-            Comparison("sec 7.2, c = 0.05: max |i1 - sqrt(f)| for f >= 0.25 (eq. 1.9)",
-                       float(dev_pos), 0.0, "< 2e-3", bool(dev_pos < 2e-3), "",
-                       "the solution converges to eq. 1.9 as c -> 0"),
-            Comparison("sec 7.2: continuation vs closed form of eq. 7.12, c = 0.05",
-                       float(exact_err), 0.0, "< 1e-10", bool(exact_err < 1e-10))],
-        figures=[Figure(figures.figure_one_dof(figdir), "1-dof direct-optimal law for the "
-                        "bias levels of Fig 7.2; dashed: the power-only solution of eq. 1.9.")])
+            Comparison(
+                "sec 7.2, c = 0.05: max |i1 - sqrt(f)| for f >= 0.25 (eq. 1.9)",
+                float(dev_pos),
+                0.0,
+                "< 2e-3",
+                bool(dev_pos < 2e-3),
+                "",
+                "the solution converges to eq. 1.9 as c -> 0",
+            ),
+            Comparison(
+                "sec 7.2: continuation vs closed form of eq. 7.12, c = 0.05",
+                float(exact_err),
+                0.0,
+                "< 1e-10",
+                bool(exact_err < 1e-10),
+            ),
+        ],
+        figures=[
+            Figure(
+                figures.figure_one_dof(figdir),
+                "1-dof direct-optimal law for the "
+                "bias levels of Fig 7.2; dashed: the power-only solution of eq. 1.9.",
+            )
+        ],
+    )
 
 
 def eight_pole(setup, figdir) -> Part:
@@ -48,15 +67,31 @@ def eight_pole(setup, figdir) -> Part:
     s = np.linspace(0, 1, 51)
     p8 = trace_rays(setup.M, setup.bias, D, s)
     return Part(
-        comparisons=[Comparison("8-pole continuation (72 rays x 51 forces): max KKT residual "
-                                "(eq. 7.5)", float(np.nanmax(p8.residual)), 0.0, "< 1e-8",
-                                bool(np.nanmax(p8.residual) < 1e-8))],
-        figures=[Figure(figures.figure_coil_surface(figdir, setup, p8.currents, D, s,
-                                                    "direct_coil1.png",
-                                                    "Coil 1, direct optimal, c = 0.25 "
-                                                    "(Fig 9.4)"),
-                        "Coil-1 current of the direct-optimal law over (f1, f2), i_o = 0.25 "
-                        "NSNS, |f| <= 1 (Fig 9.4): coil 1 pulls only for forces towards it.")])
+        comparisons=[
+            Comparison(
+                "8-pole continuation (72 rays x 51 forces): max KKT residual (eq. 7.5)",
+                float(np.nanmax(p8.residual)),
+                0.0,
+                "< 1e-8",
+                bool(np.nanmax(p8.residual) < 1e-8),
+            )
+        ],
+        figures=[
+            Figure(
+                figures.figure_coil_surface(
+                    figdir,
+                    setup,
+                    p8.currents,
+                    D,
+                    s,
+                    "direct_coil1.png",
+                    "Coil 1, direct optimal, c = 0.25 (Fig 9.4)",
+                ),
+                "Coil-1 current of the direct-optimal law over (f1, f2), i_o = 0.25 "
+                "NSNS, |f| <= 1 (Fig 9.4): coil 1 pulls only for forces towards it.",
+            )
+        ],
+    )
 
 
 @dataclass(frozen=True)
@@ -107,9 +142,14 @@ def onset(setup) -> Onset:
     """Sec 9.2: the saturation onset by continuation, SLSQP and App A.3, and b_max."""
     on = saturation_onset(setup.M, setup.bias, setup.stator.Vs, n_dir=72)
     th = np.arctan2(on.worst_direction[1], on.worst_direction[0])
-    f_sq, th_sq = saturation_onset_slsqp(setup.M, setup.bias, setup.stator.Vs,
-                                         (th - np.pi / 36, th + np.pi / 36), starts=2,
-                                         xatol=1e-6)
+    f_sq, th_sq = saturation_onset_slsqp(
+        setup.M,
+        setup.bias,
+        setup.stator.Vs,
+        (th - np.pi / 36, th + np.pi / 36),
+        starts=2,
+        xatol=1e-6,
+    )
     eu_on, eu_res = _euler_onset(setup)
     return Onset(on, f_sq, th_sq, eu_on, eu_res, peak_flux_at_unit_force(setup, 720))
 
@@ -125,28 +165,52 @@ def onset_comparisons(setup, o: Onset) -> list:
     return [
         Comparison(
             "sec 9.2: first |f| at which the direct law (c = 0.25, full back iron) saturates, "
-            "worst direction - continuation", worst, pub.SEC_9_2_SATURATION_FORCE,
-            "not reproduced", False, "",
+            "worst direction - continuation",
+            worst,
+            pub.SEC_9_2_SATURATION_FORCE,
+            "not reproduced",
+            False,
+            "",
             f"worst direction {np.degrees(o.direction):.4f} deg (towards a pole); the pole "
-            "leg saturates. See the notes for what the printed 0.713 is."),
+            "leg saturates. See the notes for what the printed 0.713 is.",
+        ),
         Comparison(
             "same, independent method: multi-start SLSQP at each force + Brent root + Brent "
-            "minimum over the direction", o.slsqp, float(worst), "1e-4 abs",
-            bool(abs(o.slsqp - worst) < 1e-4), "",
-            f"worst direction {np.degrees(o.slsqp_direction):.4f} deg"),
+            "minimum over the direction",
+            o.slsqp,
+            float(worst),
+            "1e-4 abs",
+            bool(abs(o.slsqp - worst) < 1e-4),
+            "",
+            f"worst direction {np.degrees(o.slsqp_direction):.4f} deg",
+        ),
         Comparison(
-            "sec 9.2: (b_sat / b_max at |f| = 1)^2 for the direct law (eq. 8.21 rule)", o.rule,
-            pub.SEC_9_2_SATURATION_FORCE, "5e-4 abs (printed precision)",
-            bool(abs(o.rule - pub.SEC_9_2_SATURATION_FORCE) < 5e-4), "",
-            "reproduces the printed 0.713: see the notes"),
+            "sec 9.2: (b_sat / b_max at |f| = 1)^2 for the direct law (eq. 8.21 rule)",
+            o.rule,
+            pub.SEC_9_2_SATURATION_FORCE,
+            "5e-4 abs (printed precision)",
+            bool(abs(o.rule - pub.SEC_9_2_SATURATION_FORCE) < 5e-4),
+            "",
+            "reproduces the printed 0.713: see the notes",
+        ),
         Comparison(
-            "App A.3 reproduced: explicit Euler (ds = 0.02, 40 directions) onset, same flux "
-            "map", o.euler, pub.SEC_9_2_SATURATION_FORCE, "not reproduced", False, "",
+            "App A.3 reproduced: explicit Euler (ds = 0.02, 40 directions) onset, same flux map",
+            o.euler,
+            pub.SEC_9_2_SATURATION_FORCE,
+            "not reproduced",
+            False,
+            "",
             f"KKT residual of the uncorrected Euler iterate reaches {o.euler_residual:.2g} by "
-            "|f| = 1: integration error alone does not give 0.713"),
-        Comparison("sec 9.2: load capacity of NSNS bias linearization, full back "
-                   "iron (eqs. 8.17-8.23)", cap.f_max, 1.0, "1e-9 abs",
-                   bool(abs(cap.f_max - 1.0) < 1e-9))]
+            "|f| = 1: integration error alone does not give 0.713",
+        ),
+        Comparison(
+            "sec 9.2: load capacity of NSNS bias linearization, full back iron (eqs. 8.17-8.23)",
+            cap.f_max,
+            1.0,
+            "1e-9 abs",
+            bool(abs(cap.f_max - 1.0) < 1e-9),
+        ),
+    ]
 
 
 def onset_note(o: Onset) -> str:
@@ -166,7 +230,8 @@ def onset_note(o: Onset) -> str:
         f"rule of eq. 8.21, exact for bias linearization (where the optimal bias re-scales "
         f"with the load, so flux grows as sqrt(f)) but not for the direct law, whose bias i_o "
         f"is fixed: its flux grows faster than sqrt(f), so the extrapolation from |f| = 1 "
-        f"under-estimates the onset. We believe this explains 0.713.")
+        f"under-estimates the onset. We believe this explains 0.713."
+    )
 
 
 def bias_choice_table(setup, o: Onset):
@@ -175,23 +240,35 @@ def bias_choice_table(setup, o: Onset):
 
     nn = bearing_setup("sym8", 0.25, 1.0, "NNSS")
     on_nn = saturation_onset(nn.M, nn.bias, nn.stator.Vs, n_dir=72, refine=False)
-    Dp = ray_directions(720)     # 0.5 deg: the poles (NSNS worst) and the NNSS worst case
+    Dp = ray_directions(720)  # 0.5 deg: the poles (NSNS worst) and the NNSS worst case
     pn = trace_rays(nn.M, nn.bias, Dp, [1.0])
     ps = trace_rays(setup.M, setup.bias, Dp, [1.0])
-    rows = [("NSNS", slew_gain(setup.M, setup.bias / np.linalg.norm(setup.bias)),
-             float(np.mean(np.sum(ps.currents[:, -1] ** 2, axis=1))),
-             float(setup.stator.peak(ps.currents[:, -1]).max()), o.continuation.worst_force),
-            ("NNSS", slew_gain(nn.M, nn.bias / np.linalg.norm(nn.bias)),
-             float(np.mean(np.sum(pn.currents[:, -1] ** 2, axis=1))),
-             float(nn.stator.peak(pn.currents[:, -1]).max()), on_nn.worst_force)]
-    return Table("Choice of i_o (section 9.1): worst slew |di/df| at f = 0 (eq. 9.7, unit "
-                 "i_o), mean power and worst peak |b| at |f| = 1, first saturation",
-                 ("scheme", "slew gain", "power at |f|=1", "peak b at |f|=1",
-                  "first saturation"), tuple(rows),
-                 f"{Dp.shape[0]} directions (0.5 deg steps, poles included). Both "
-                 "schemes are optima of eq. 9.9 (a search over all unit i_o finds no "
-                 "smaller slew gain); NSNS is chosen on power and peak flux, as in "
-                 "section 9.2.")
+    rows = [
+        (
+            "NSNS",
+            slew_gain(setup.M, setup.bias / np.linalg.norm(setup.bias)),
+            float(np.mean(np.sum(ps.currents[:, -1] ** 2, axis=1))),
+            float(setup.stator.peak(ps.currents[:, -1]).max()),
+            o.continuation.worst_force,
+        ),
+        (
+            "NNSS",
+            slew_gain(nn.M, nn.bias / np.linalg.norm(nn.bias)),
+            float(np.mean(np.sum(pn.currents[:, -1] ** 2, axis=1))),
+            float(nn.stator.peak(pn.currents[:, -1]).max()),
+            on_nn.worst_force,
+        ),
+    ]
+    return Table(
+        "Choice of i_o (section 9.1): worst slew |di/df| at f = 0 (eq. 9.7, unit "
+        "i_o), mean power and worst peak |b| at |f| = 1, first saturation",
+        ("scheme", "slew gain", "power at |f|=1", "peak b at |f|=1", "first saturation"),
+        tuple(rows),
+        f"{Dp.shape[0]} directions (0.5 deg steps, poles included). Both "
+        "schemes are optima of eq. 9.9 (a search over all unit i_o finds no "
+        "smaller slew gain); NSNS is chosen on power and peak flux, as in "
+        "section 9.2.",
+    )
 
 
 def capacity_vs_bias(setup, o: Onset, figdir) -> Part:
@@ -199,27 +276,45 @@ def capacity_vs_bias(setup, o: Onset, figdir) -> Part:
     from magsus.report.model import Comparison, Figure, Table
 
     cs = np.array([0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.6, 0.7, 0.8])
-    fc, fr = load_capacity_vs_bias(setup, cs, 80, with_rule=True)    # 4.5 deg: hits poles
+    fc, fr = load_capacity_vs_bias(setup, cs, 80, with_rule=True)  # 4.5 deg: hits poles
     j25 = int(np.argmin(np.abs(cs - 0.25)))
     worst = o.continuation.worst_force
-    comps = [Comparison("sec 7.2.1 scaling law: onset at c = 0.25 from the unit-bias "
-                        "solve (80 directions) vs the continuation at c = 0.25",
-                        float(fc[j25]), float(worst), "1e-3 abs",
-                        bool(abs(fc[j25] - worst) < 1e-3), "",
-                        "linear interpolation of the peak flux between stored points"),
-             Comparison("Fig 9.8 curve, eq. 8.21 rule at c = 0.25 (scaling law)",
-                        float(fr[j25]), pub.SEC_9_2_SATURATION_FORCE,
-                        "5e-4 abs (printed precision)",
-                        bool(abs(fr[j25] - pub.SEC_9_2_SATURATION_FORCE) < 5e-4))]
-    fig = Figure(figures.figure_capacity_vs_bias(figdir, cs, fc, fr),
-                 "Load capacity before saturation of the direct law versus bias level "
-                 "(Fig 9.8), all levels from one continuation by the similarity "
-                 "i[c i_o, f] = c i[i_o, f/c^2] (section 7.2.1). Grey dashed: the eq. "
-                 "8.21 extrapolation from |f| = 1, which reproduces the printed 0.713 "
-                 "(star); red dashed: the load capacity 1 of bias linearization with "
-                 "full back iron; dotted: the design bias c = 0.25.")
-    table = Table("Load capacity before saturation versus bias level (Fig 9.8)",
-                  ("c", "first saturation |f|", "eq. 8.21 rule from |f| = 1"),
-                  tuple((float(c), float(v), float(r)) for c, v, r in zip(cs, fc, fr)))
-    return Part(comparisons=comps, tables=[table], figures=[fig],
-                data={"capacity_vs_bias": {"c": cs, "f": fc}})
+    comps = [
+        Comparison(
+            "sec 7.2.1 scaling law: onset at c = 0.25 from the unit-bias "
+            "solve (80 directions) vs the continuation at c = 0.25",
+            float(fc[j25]),
+            float(worst),
+            "1e-3 abs",
+            bool(abs(fc[j25] - worst) < 1e-3),
+            "",
+            "linear interpolation of the peak flux between stored points",
+        ),
+        Comparison(
+            "Fig 9.8 curve, eq. 8.21 rule at c = 0.25 (scaling law)",
+            float(fr[j25]),
+            pub.SEC_9_2_SATURATION_FORCE,
+            "5e-4 abs (printed precision)",
+            bool(abs(fr[j25] - pub.SEC_9_2_SATURATION_FORCE) < 5e-4),
+        ),
+    ]
+    fig = Figure(
+        figures.figure_capacity_vs_bias(figdir, cs, fc, fr),
+        "Load capacity before saturation of the direct law versus bias level "
+        "(Fig 9.8), all levels from one continuation by the similarity "
+        "i[c i_o, f] = c i[i_o, f/c^2] (section 7.2.1). Grey dashed: the eq. "
+        "8.21 extrapolation from |f| = 1, which reproduces the printed 0.713 "
+        "(star); red dashed: the load capacity 1 of bias linearization with "
+        "full back iron; dotted: the design bias c = 0.25.",
+    )
+    table = Table(
+        "Load capacity before saturation versus bias level (Fig 9.8)",
+        ("c", "first saturation |f|", "eq. 8.21 rule from |f| = 1"),
+        tuple((float(c), float(v), float(r)) for c, v, r in zip(cs, fc, fr)),
+    )
+    return Part(
+        comparisons=comps,
+        tables=[table],
+        figures=[fig],
+        data={"capacity_vs_bias": {"c": cs, "f": fc}},
+    )

@@ -29,8 +29,14 @@ from magsus.studies.lgmss.coefficients import (
 )
 from magsus.studies.lgmss.published import CONFIGS, PUBLISHED, REPAIR_NOTES, run_configuration
 
-__all__ = ["CONFIGS", "PUBLISHED", "REPORT_ORDER", "REPORT_TITLE", "report_section",
-           "run_configuration"]
+__all__ = [
+    "CONFIGS",
+    "PUBLISHED",
+    "REPORT_ORDER",
+    "REPORT_TITLE",
+    "report_section",
+    "run_configuration",
+]
 
 REPORT_ORDER = 10
 REPORT_TITLE = "Planar-array suspension (NASA TP-3229)"
@@ -41,11 +47,16 @@ def _configuration_data(n: int, sweeps: dict, tracked: dict) -> dict:
     return {
         "published": run_configuration(n, "published").to_dict(),
         "geometry": run_configuration(n, "geometry").to_dict(),
-        "yaw": {k: {"current_sum_max": float(np.max(np.abs(v.current_sum))),
-                    "sinusoid_residual": v.sinusoid_residual.tolist(),
-                    "amplitude": v.amplitude.tolist(),
-                    "mode_spread": dict(zip(tracked[k].labels, tracked[k].spread().tolist()))}
-                for k, v in sweeps.items()}}
+        "yaw": {
+            k: {
+                "current_sum_max": float(np.max(np.abs(v.current_sum))),
+                "sinusoid_residual": v.sinusoid_residual.tolist(),
+                "amplitude": v.amplitude.tolist(),
+                "mode_spread": dict(zip(tracked[k].labels, tracked[k].spread().tolist())),
+            }
+            for k, v in sweeps.items()
+        },
+    }
 
 
 def _summary(comps: list) -> str:
@@ -64,7 +75,8 @@ def _summary(comps: list) -> str:
         "as much lower and its eigenvalues within 2 %. Every configuration is controllable "
         "from the coil currents and observable from the positions; the highest modes are the "
         "compass-needle modes caused by the uncontrolled B_x, and B_x cannot be controlled "
-        "independently with these arrays (rank 5).")
+        "independently with these arrays (rank 5)."
+    )
 
 
 def _quiet(msg: str) -> None:
@@ -79,8 +91,12 @@ def report_section(figdir: Path, progress=None):
     comps, figures, coef_tables, yaw_rows, yaw_modes, configs = [], [], [], [], {}, {}
     for n in CONFIGS:
         say(f"planar array: {n}-coil configuration")
-        comps += (cmp.equilibrium_comparisons(n) + cmp.uncontrolled_comparisons(n)
-                  + cmp.bx_null_comparisons(n) + cmp.controllability_comparisons(n))
+        comps += (
+            cmp.equilibrium_comparisons(n)
+            + cmp.uncontrolled_comparisons(n)
+            + cmp.bx_null_comparisons(n)
+            + cmp.controllability_comparisons(n)
+        )
         coef_tables.append(coefficient_table(n))
         say(f"planar array: {n}-coil yaw sweep")
         sweeps, tracked = tab.yaw_sweeps(n)
@@ -91,11 +107,24 @@ def report_section(figdir: Path, progress=None):
     say("planar array: modes")
     comps += cmp.eigenvalue_comparisons() + cmp.eigenvector_comparisons()
     figures.append(fig.yaw_modes(yaw_modes, figdir))
-    tables = [tab.equilibrium_table(), tab.inf_norm_table(), tab.bx_null_table(),
-              tab.yaw_table(yaw_rows), *coef_tables]
+    tables = [
+        tab.equilibrium_table(),
+        tab.inf_norm_table(),
+        tab.bx_null_table(),
+        tab.yaw_table(yaw_rows),
+        *coef_tables,
+    ]
     comps.append(coefficient_summary_comparison())
-    data = {"configurations": configs,
-            "coefficient_ratio_mean": float(np.mean(coefficient_ratios()[0]))}
-    return Section(REPORT_TITLE, summary=_summary(comps), comparisons=tuple(comps),
-                   tables=tuple(tables), figures=tuple(figures), notes=REPAIR_NOTES,
-                   data=data)
+    data = {
+        "configurations": configs,
+        "coefficient_ratio_mean": float(np.mean(coefficient_ratios()[0])),
+    }
+    return Section(
+        REPORT_TITLE,
+        summary=_summary(comps),
+        comparisons=tuple(comps),
+        tables=tuple(tables),
+        figures=tuple(figures),
+        notes=REPAIR_NOTES,
+        data=data,
+    )

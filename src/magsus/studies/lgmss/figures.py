@@ -23,9 +23,9 @@ def mode_shapes(n: int, figdir: Path):
     axes = np.atleast_1d(axes)
     half_l, half_d = 0.3048 / 2, 0.1016 / 2
     for ax, m in zip(axes, plus):
-        pos = m.vector[list(su.POSITION_STATES)]          # theta_y, theta_z, x, y, z
+        pos = m.vector[list(su.POSITION_STATES)]  # theta_y, theta_z, x, y, z
         k = int(np.argmax(np.abs(pos)))
-        p = (pos * np.conj(pos[k]) / abs(pos[k])).real       # remove the phase
+        p = (pos * np.conj(pos[k]) / abs(pos[k])).real  # remove the phase
         ang_scale = math.radians(20.0) / max(abs(p[0]), abs(p[1]), 1e-12)
         lin_scale = 0.12 / max(np.max(np.abs(p[2:])), 1e-12)
         scale = min(ang_scale, lin_scale)
@@ -33,39 +33,56 @@ def mode_shapes(n: int, figdir: Path):
         side = m.group in ("pitch-x", "z")
         ax.set_aspect("equal")
         # equilibrium core (grey) and displaced core (colour)
-        box = np.array([[-half_l, -half_d], [half_l, -half_d], [half_l, half_d],
-                        [-half_l, half_d], [-half_l, -half_d]])
+        box = np.array(
+            [
+                [-half_l, -half_d],
+                [half_l, -half_d],
+                [half_l, half_d],
+                [-half_l, half_d],
+                [-half_l, -half_d],
+            ]
+        )
         ax.plot(box[:, 0], box[:, 1], color="0.7", lw=1)
-        if side:   # x-z view; pitch theta_y about +y turns +x toward -z
+        if side:  # x-z view; pitch theta_y about +y turns +x toward -z
             c, s = math.cos(th_y), math.sin(th_y)
             pts = np.array([[c * u + s * w, -s * u + c * w] for u, w in box]) + [x, z]
             ax.set_xlabel("x")
             ax.set_ylabel("z")
-        else:      # x-y view; yaw theta_z about +z
+        else:  # x-y view; yaw theta_z about +z
             c, s = math.cos(th_z), math.sin(th_z)
             pts = np.array([[c * u - s * w, s * u + c * w] for u, w in box]) + [x, y]
             ax.set_xlabel("x")
             ax.set_ylabel("y")
         ax.fill(pts[:, 0], pts[:, 1], alpha=0.35, color="C0")
         ax.plot(pts[:, 0], pts[:, 1], color="C0")
-        ax.annotate("", xy=(pts[1] + pts[2]) / 2, xytext=(pts[0] + pts[3]) / 2,
-                    arrowprops=dict(arrowstyle="->", color="C3"))
+        ax.annotate(
+            "",
+            xy=(pts[1] + pts[2]) / 2,
+            xytext=(pts[0] + pts[3]) / 2,
+            arrowprops=dict(arrowstyle="->", color="C3"),
+        )
         ax.set_xlim(-0.35, 0.35)
         ax.set_ylim(-0.25, 0.25)
         lam = m.eigenvalue
-        lam_s = (f"±{abs(lam.imag):.3f}i" if abs(lam.imag) > abs(lam.real)
-                 else f"±{abs(lam.real):.3f}")
+        lam_s = (
+            f"±{abs(lam.imag):.3f}i" if abs(lam.imag) > abs(lam.real) else f"±{abs(lam.real):.3f}"
+        )
         extra = ""
-        if m.group == "pitch-x" and abs(pos[0]) > 1e-12:      # x / theta_y of the mode
+        if m.group == "pitch-x" and abs(pos[0]) > 1e-12:  # x / theta_y of the mode
             extra = f", x/theta_y = {abs(pos[2] / pos[0]):.3f} m/rad"
         ax.set_title(f"{m.label}\n{lam_s} rad/s{extra}", fontsize=8)
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.suptitle(f"{res.n_coils}-coil configuration: open-loop mode shapes, amplitude "
-                 "arbitrary (grey: equilibrium; arrow: magnetization, +x)", fontsize=10)
-    return Figure(save(fig, figdir / f"lgmss_{n}coil_modes.png"),
-                  f"{n}-coil configuration: open-loop mode shapes (cf. TP-3229 Figure 2), "
-                  "from the eigenvectors of eq 40 with the printed tables.")
+    fig.suptitle(
+        f"{res.n_coils}-coil configuration: open-loop mode shapes, amplitude "
+        "arbitrary (grey: equilibrium; arrow: magnetization, +x)",
+        fontsize=10,
+    )
+    return Figure(
+        save(fig, figdir / f"lgmss_{n}coil_modes.png"),
+        f"{n}-coil configuration: open-loop mode shapes (cf. TP-3229 Figure 2), "
+        "from the eigenvectors of eq 40 with the printed tables.",
+    )
 
 
 def yaw_currents(n: int, sweeps: dict, figdir: Path):
@@ -77,26 +94,46 @@ def yaw_currents(n: int, sweeps: dict, figdir: Path):
     for fields, ys in sweeps.items():
         deg = np.degrees(ys.yaw)
         for c in range(ys.currents.shape[1]):
-            ax.plot(deg, ys.currents[:, c], ls="-" if fields == "published" else "--",
-                    color=f"C{c}", lw=1.2 if fields == "published" else 0.9,
-                    label=f"coil {c + 1}" if fields == "published" else None)
+            ax.plot(
+                deg,
+                ys.currents[:, c],
+                ls="-" if fields == "published" else "--",
+                color=f"C{c}",
+                lw=1.2 if fields == "published" else 0.9,
+                label=f"coil {c + 1}" if fields == "published" else None,
+            )
     ax.set_xlabel("yaw angle theta_z, deg")
     ax.set_ylabel("I / I_max")
     ax.set_xlim(0, 360)
     ax.set_xticks(range(0, 361, 45))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=n, loc="upper center", bbox_to_anchor=(0.5, -0.14),
-              handlelength=1.2, columnspacing=0.8)
-    ax.set_title(f"{n}-coil configuration: equilibrium currents versus yaw\n"
-                 "(solid: printed tables, dashed: geometry)", fontsize=9)
-    return Figure(save(fig, figdir / f"lgmss_{n}coil_yaw.png"),
-                  f"{n}-coil configuration: equilibrium currents versus yaw (eq 57; cf. "
-                  f"TP-3229 Figure {n - 2}). They sum to zero and are sinusoidal.")
+    ax.legend(
+        fontsize=7,
+        ncol=n,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.14),
+        handlelength=1.2,
+        columnspacing=0.8,
+    )
+    ax.set_title(
+        f"{n}-coil configuration: equilibrium currents versus yaw\n"
+        "(solid: printed tables, dashed: geometry)",
+        fontsize=9,
+    )
+    return Figure(
+        save(fig, figdir / f"lgmss_{n}coil_yaw.png"),
+        f"{n}-coil configuration: equilibrium currents versus yaw (eq 57; cf. "
+        f"TP-3229 Figure {n - 2}). They sum to zero and are sinusoidal.",
+    )
 
 
-_MODE_COLOURS = {"compass-needle (pitch)": "C0", "compass-needle (yaw)": "C1",
-                 "vertical oscillation (z)": "C2", "rocking": "C3",
-                 "translational divergence (y)": "C4"}
+_MODE_COLOURS = {
+    "compass-needle (pitch)": "C0",
+    "compass-needle (yaw)": "C1",
+    "vertical oscillation (z)": "C2",
+    "rocking": "C3",
+    "translational divergence (y)": "C4",
+}
 
 
 def yaw_modes(tracked: dict, figdir: Path):
@@ -125,13 +162,20 @@ def yaw_modes(tracked: dict, figdir: Path):
         ax.grid(alpha=0.3)
     np.atleast_1d(axes)[0].set_ylabel("|eigenvalue|, rad/s")
     handles = [Line2D([], [], color=c, lw=1.5, label=lab) for lab, c in seen.items()]
-    handles += [Line2D([], [], color="k", ls="-", label="real (divergence)"),
-                Line2D([], [], color="k", ls="--", label="imaginary (oscillation)")]
+    handles += [
+        Line2D([], [], color="k", ls="-", label="real (divergence)"),
+        Line2D([], [], color="k", ls="--", label="imaginary (oscillation)"),
+    ]
     fig.legend(handles=handles, loc="outside lower center", ncol=4, fontsize=8)
-    fig.suptitle("Open-loop eigenvalues versus yaw (printed tables), modes followed by "
-                 "continuity and named at yaw 0", fontsize=10)
-    return Figure(save(fig, figdir / "lgmss_yaw_modes.png"),
-                  "Magnitudes of the five eigenvalue pairs versus yaw, printed tables, each "
-                  "mode followed by continuity (solid: real, a divergence; dashed: imaginary, "
-                  "an oscillation): 'the open-loop modes do not change significantly as a "
-                  "function of yaw orientation'.")
+    fig.suptitle(
+        "Open-loop eigenvalues versus yaw (printed tables), modes followed by "
+        "continuity and named at yaw 0",
+        fontsize=10,
+    )
+    return Figure(
+        save(fig, figdir / "lgmss_yaw_modes.png"),
+        "Magnitudes of the five eigenvalue pairs versus yaw, printed tables, each "
+        "mode followed by continuity (solid: real, a divergence; dashed: imaginary, "
+        "an oscillation): 'the open-loop modes do not change significantly as a "
+        "function of yaw orientation'.",
+    )

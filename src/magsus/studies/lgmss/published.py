@@ -4,7 +4,7 @@ built-in arrays they are set beside (cached: every part of the section reads the
 
 from __future__ import annotations
 
-from functools import cache, lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -28,19 +28,27 @@ def _published_view() -> dict:
     modes, vectors = {}, {}
     for table, rows in tp3229.MODES.items():
         n, case = tp3229.MODE_TABLE_CASE[table]
-        modes[table] = (n, case, [(label, abs(lam), "imag" if lam.imag else "real")
-                                  for lam, label, _ in rows])
+        modes[table] = (
+            n,
+            case,
+            [(label, abs(lam), "imag" if lam.imag else "real") for lam, label, _ in rows],
+        )
         vectors[table] = [
             {**vec, **dict.fromkeys(tp3229.EIGENVECTOR_UNREADABLE.get((table, k), ()))}
-            for k, (_, _, vec) in enumerate(rows)]
+            for k, (_, _, vec) in enumerate(rows)
+        ]
     return {
-        "currents": {n: (tp3229.EQUILIBRIUM_CURRENTS_SOURCE[n], cur)
-                     for n, cur in tp3229.EQUILIBRIUM_CURRENTS.items()},
-        "bx_null": {n: (tp3229.BX_NULL_SOURCE[n], cur)
-                    for n, cur in tp3229.BX_NULL_CURRENTS.items()},
-        "uncontrolled": {n: (tp3229.UNCONTROLLED_SOURCE[n],
-                             {k: vals[k] for k in _REPORTED_FIELDS})
-                         for n, vals in tp3229.UNCONTROLLED.items()},
+        "currents": {
+            n: (tp3229.EQUILIBRIUM_CURRENTS_SOURCE[n], cur)
+            for n, cur in tp3229.EQUILIBRIUM_CURRENTS.items()
+        },
+        "bx_null": {
+            n: (tp3229.BX_NULL_SOURCE[n], cur) for n, cur in tp3229.BX_NULL_CURRENTS.items()
+        },
+        "uncontrolled": {
+            n: (tp3229.UNCONTROLLED_SOURCE[n], {k: vals[k] for k in _REPORTED_FIELDS})
+            for n, vals in tp3229.UNCONTROLLED.items()
+        },
         "modes": modes,
         "eigenvectors": vectors,
     }
@@ -81,8 +89,12 @@ def run_configuration(n: int, fields: str) -> su.SuspensionAnalysis:
 
 def match_mode(modes, label: str, kind: str):
     """The '+' member of the pair with this label and kind ('real' or 'imag')."""
-    cands = [m for m in su.plus_modes(modes) if m.label == label and
-             ((abs(m.eigenvalue.imag) > abs(m.eigenvalue.real)) == (kind == "imag"))]
+    cands = [
+        m
+        for m in su.plus_modes(modes)
+        if m.label == label
+        and ((abs(m.eigenvalue.imag) > abs(m.eigenvalue.real)) == (kind == "imag"))
+    ]
     return cands[0] if cands else None
 
 

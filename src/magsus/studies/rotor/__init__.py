@@ -31,7 +31,8 @@ MODELLING_NOTE = (
     "the zero-speed App.-B balance; controller designed on the App.-A "
     "linearisation at zero speed (as the paper); two-magnet input direction "
     "(3, 1) (the ratio of Table 2's rows); four-magnet x axis mirror-symmetric "
-    "modal placement (no single direction places all four poles).")
+    "modal placement (no single direction places all four poles)."
+)
 
 
 def _not_reproduced(two: two_magnets.TwoMagnets, four: four_magnets.FourMagnets) -> list[str]:
@@ -41,33 +42,46 @@ def _not_reproduced(two: two_magnets.TwoMagnets, four: four_magnets.FourMagnets)
     hopf4, fold4 = four.centre_hopf, four.centre_folds
     miss = []
     if h2 is not None:
-        miss.append(f"the two-magnet Hopf speed, {h2.p:.0f} rpm against the published "
-                    f"{pub.TWO_HOPF_RPM:.0f} rpm ({100 * (h2.p / pub.TWO_HOPF_RPM - 1):+.0f} "
-                    "%), because the printed Table-2 "
-                    f"gains do not place the stated poles (best reading: distance "
-                    f"{best.distance:.0f} 1/s, trace {best.trace:.0f} against "
-                    f"{two.audit.design_trace:.0f} 1/s), so the published controller cannot "
-                    "be recovered and ours is a different one with the same poles")
+        miss.append(
+            f"the two-magnet Hopf speed, {h2.p:.0f} rpm against the published "
+            f"{pub.TWO_HOPF_RPM:.0f} rpm ({100 * (h2.p / pub.TWO_HOPF_RPM - 1):+.0f} "
+            "%), because the printed Table-2 "
+            f"gains do not place the stated poles (best reading: distance "
+            f"{best.distance:.0f} 1/s, trace {best.trace:.0f} against "
+            f"{two.audit.design_trace:.0f} 1/s), so the published controller cannot "
+            "be recovered and ours is a different one with the same poles"
+        )
     else:
-        miss.append(f"the two-magnet Hopf speed (published {pub.TWO_HOPF_RPM:.0f} rpm): our "
-                    "design has none before the fold")
-    miss.append(f"the two-magnet outlying equilibria, +{outer[-1] * 1e3:.2f} / "
-                f"{outer[0] * 1e3:.2f} mm against +{pub.TWO_OUTER_EQUILIBRIA[0] * 1e3:.2f} / "
-                f"{pub.TWO_OUTER_EQUILIBRIA[1] * 1e3:.2f} mm, which depend on that "
-                "controller")
+        miss.append(
+            f"the two-magnet Hopf speed (published {pub.TWO_HOPF_RPM:.0f} rpm): our "
+            "design has none before the fold"
+        )
+    miss.append(
+        f"the two-magnet outlying equilibria, +{outer[-1] * 1e3:.2f} / "
+        f"{outer[0] * 1e3:.2f} mm against +{pub.TWO_OUTER_EQUILIBRIA[0] * 1e3:.2f} / "
+        f"{pub.TWO_OUTER_EQUILIBRIA[1] * 1e3:.2f} mm, which depend on that "
+        "controller"
+    )
     if hopf4:
-        miss.append(f"the four-magnet Hopf of the centre, {hopf4[0].p:.0f} rpm "
-                    f"({hopf4[0].criticality}) against {pub.FOUR_HOPF_RPM:.0f} rpm "
-                    f"({pub.FOUR_HOPF_KIND})")
+        miss.append(
+            f"the four-magnet Hopf of the centre, {hopf4[0].p:.0f} rpm "
+            f"({hopf4[0].criticality}) against {pub.FOUR_HOPF_RPM:.0f} rpm "
+            f"({pub.FOUR_HOPF_KIND})"
+        )
     else:
-        miss.append("the four-magnet Hopf of the centre: with our mirror-symmetric x design "
-                    "the centre has no Hopf point; it folds (coalesces with an outlying "
-                    f"point) at {fold4[0]:.0f} rpm" if fold4 else
-                    "the four-magnet Hopf of the centre: none found below 30000 rpm")
-        miss[-1] += (f" against the published {pub.FOUR_HOPF_KIND} Hopf at "
-                     f"{pub.FOUR_HOPF_RPM:.0f} rpm and a coalescence of points 3 and 9 near "
-                     f"{pub.FOUR_COALESCENCE_RPM:.0f} rpm (the x-axis design decides, see the "
-                     "table; Table 3's x gains are uncontrollable as printed)")
+        miss.append(
+            "the four-magnet Hopf of the centre: with our mirror-symmetric x design "
+            "the centre has no Hopf point; it folds (coalesces with an outlying "
+            f"point) at {fold4[0]:.0f} rpm"
+            if fold4
+            else "the four-magnet Hopf of the centre: none found below 30000 rpm"
+        )
+        miss[-1] += (
+            f" against the published {pub.FOUR_HOPF_KIND} Hopf at "
+            f"{pub.FOUR_HOPF_RPM:.0f} rpm and a coalescence of points 3 and 9 near "
+            f"{pub.FOUR_COALESCENCE_RPM:.0f} rpm (the x-axis design decides, see the "
+            "table; Table 3's x gains are uncontrollable as printed)"
+        )
     return miss
 
 
@@ -83,12 +97,16 @@ def _summary(comps: list, miss: list[str], truncation_25: float, conv_row) -> st
         "placement, equilibria continued in speed through folds, Hopf points with their first "
         "Lyapunov coefficient, transients and the domain of convergence. "
         f"{n_ok} comparisons within tolerance, {n_bad} outside, {n_na} not comparable "
-        "(no published value or not a reproduction). Not reproduced: "
-        + "; ".join(miss) + ". "
+        "(no published value or not a reproduction). Not reproduced: " + "; ".join(miss) + ". "
         f"All App.-B numbers use the paper's 25 harmonics, which carry a "
         f"{100 * truncation_25:+.1f} % truncation error in the lift"
-        + (f" (converged series: Delta {conv_row[1]} mm, Hopf {conv_row[2]} rpm)"
-           if conv_row is not None and conv_row[2] is not None else "") + ".")
+        + (
+            f" (converged series: Delta {conv_row[1]} mm, Hopf {conv_row[2]} rpm)"
+            if conv_row is not None and conv_row[2] is not None
+            else ""
+        )
+        + "."
+    )
 
 
 def report_section(figdir: Path, progress) -> Any:
@@ -109,10 +127,23 @@ def report_section(figdir: Path, progress) -> Any:
     progress("rotor: four magnets")
     four, t4 = four_magnets.part(figdir, progress)
     out = Part.join(single, eddy, two, four)
-    summary = _summary(out.comparisons, _not_reproduced(t2, t4), conv.truncation[25],
-                       two_magnets.converged_row(rows2))
+    summary = _summary(
+        out.comparisons,
+        _not_reproduced(t2, t4),
+        conv.truncation[25],
+        two_magnets.converged_row(rows2),
+    )
     out.data["runtime_s"] = time.perf_counter() - t_start
-    notes = (MODELLING_NOTE,
-             f"Runtime of this section in this build: {out.data['runtime_s']:.1f} s.")
-    return Section(REPORT_TITLE, summary, tuple(out.comparisons), tuple(out.tables),
-                   tuple(out.figures), notes, out.data)
+    notes = (
+        MODELLING_NOTE,
+        f"Runtime of this section in this build: {out.data['runtime_s']:.1f} s.",
+    )
+    return Section(
+        REPORT_TITLE,
+        summary,
+        tuple(out.comparisons),
+        tuple(out.tables),
+        tuple(out.figures),
+        notes,
+        out.data,
+    )

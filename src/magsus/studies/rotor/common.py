@@ -38,15 +38,22 @@ def loci_figure(branch, path, xlim, title: str, caption: str, inset: float | Non
     from magsus.report import Figure
 
     fig, ax = new_figure()
-    upto = int(np.argmax(branch.p)) + 1          # the branch up to the fold
+    upto = int(np.argmax(branch.p)) + 1  # the branch up to the fold
     ev = branch.eigenvalues[:upto]
     col = np.repeat(branch.p[:upto], ev.shape[1])
     sc = ax.scatter(ev.real.ravel(), ev.imag.ravel(), c=col, s=4, cmap="viridis")
     ax.axvline(0, color="k", lw=0.6)
     if inset is not None:
         axi = ax.inset_axes([0.05, 0.52, 0.34, 0.36])
-        axi.scatter(ev.real.ravel(), ev.imag.ravel(), c=col, s=4, cmap="viridis",
-                    vmin=col.min(), vmax=col.max())
+        axi.scatter(
+            ev.real.ravel(),
+            ev.imag.ravel(),
+            c=col,
+            s=4,
+            cmap="viridis",
+            vmin=col.min(),
+            vmax=col.max(),
+        )
         axi.axvline(0, color="k", lw=0.6)
         axi.set_xlim(-40, 40)
         axi.set_ylim(0.6 * inset, 1.4 * inset)

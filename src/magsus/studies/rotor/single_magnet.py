@@ -18,19 +18,50 @@ def comparisons(sm, system) -> list:
     p1 = ds.poles_from_pairs(system.control.poles)
     k1 = ds.place_single_input(a1, b1, p1)[0]
     kp1 = np.array(system.control.published_gains[0])
-    out = [cmp("single magnet: equilibrium gap x0 (eq 16)", sm.x0, pub.SINGLE_X0,
-               "0.1 %", abs(sm.x0 / pub.SINGLE_X0 - 1) < 1e-3, "m")]
+    out = [
+        cmp(
+            "single magnet: equilibrium gap x0 (eq 16)",
+            sm.x0,
+            pub.SINGLE_X0,
+            "0.1 %",
+            abs(sm.x0 / pub.SINGLE_X0 - 1) < 1e-3,
+            "m",
+        )
+    ]
     for j, (name, unit) in enumerate([("C1", "V/m"), ("C2", "V s/m"), ("C3", "V/A")]):
-        out.append(cmp(f"single magnet: gain {name} by pole placement (Table 1)",
-                       float(k1[j]), float(kp1[j]), "0.05 %",
-                       abs(k1[j] / kp1[j] - 1) < 5e-4, unit))
+        out.append(
+            cmp(
+                f"single magnet: gain {name} by pole placement (Table 1)",
+                float(k1[j]),
+                float(kp1[j]),
+                "0.05 %",
+                abs(k1[j] / kp1[j] - 1) < 5e-4,
+                unit,
+            )
+        )
     dist = ds.pole_distance(ds.closed_loop_poles(a1, b1, kp1[None, :]), p1)
-    out.append(cmp("single magnet: published K places -1000, -100+-100j (distance)",
-                   dist, 0.0, "0.5 1/s", dist < 0.5, "1/s"))
+    out.append(
+        cmp(
+            "single magnet: published K places -1000, -100+-100j (distance)",
+            dist,
+            0.0,
+            "0.5 1/s",
+            dist < 0.5,
+            "1/s",
+        )
+    )
     eq2 = sm.with_gains(kp1).equilibria()[1]
-    out.append(cmp("single magnet: second equilibrium gap (saddle, negative current)",
-                   float(eq2[0]), None, "", None, "m",
-                   f"current {eq2[2]:.3f} A; one unstable real eigenvalue"))
+    out.append(
+        cmp(
+            "single magnet: second equilibrium gap (saddle, negative current)",
+            float(eq2[0]),
+            None,
+            "",
+            None,
+            "m",
+            f"current {eq2[2]:.3f} A; one unstable real eigenvalue",
+        )
+    )
     return out
 
 
@@ -53,10 +84,12 @@ def fig2_static_force(sm, system, figdir):
     ax.set_ylabel("static magnetic force - weight (N)")
     ax.set_title("Fig. 2: effect of C1 on the static force (single magnet)")
     ax.legend(fontsize=8)
-    return Figure(save(fig, figdir / "rotor_fig2_single_force.png"),
-                  "Fig. 2 analogue: static force minus weight with the feedback law at "
-                  "rest; zeros are the design point (1 mm) and the second, unstable "
-                  "equilibrium, which moves closer as C1 grows.")
+    return Figure(
+        save(fig, figdir / "rotor_fig2_single_force.png"),
+        "Fig. 2 analogue: static force minus weight with the feedback law at "
+        "rest; zeros are the design point (1 mm) and the second, unstable "
+        "equilibrium, which moves closer as C1 grows.",
+    )
 
 
 def part(figdir) -> Part:

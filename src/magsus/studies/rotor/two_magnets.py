@@ -52,46 +52,58 @@ def analyse(system, plant: Bearing) -> TwoMagnets:
     m2, des2, _ = bearing_model(system)
     audit = dy.audit_published(plant, system)
     eqs2 = dy.equilibria(m2, 0.0)
-    return TwoMagnets(system, plant, m2, des2, audit, eqs2,
-                      dy.continue_in_speed(m2, m2.x_ref, 50000.0))
+    return TwoMagnets(
+        system, plant, m2, des2, audit, eqs2, dy.continue_in_speed(m2, m2.x_ref, 50000.0)
+    )
 
 
 def audit_comparison(t: TwoMagnets):
     """Table 2: the printed gains do not place the stated poles (best reading)."""
     best = t.audit.readings[0]
-    return cmp("two magnets: published Table 2 gains, closed-loop pole distance from "
-               "-1000,-1000,-100+-100j (best reading)", round(best.distance, 1), 0.0,
-               "none (not a reproduction)", None, "1/s",
-               f"best reading '{best.reading}', poles "
-               f"{fmt_poles(best.poles)}; trace {best.trace:.0f} vs "
-               f"{t.audit.design_trace:.0f}: the printed gains cannot place them")
+    return cmp(
+        "two magnets: published Table 2 gains, closed-loop pole distance from "
+        "-1000,-1000,-100+-100j (best reading)",
+        round(best.distance, 1),
+        0.0,
+        "none (not a reproduction)",
+        None,
+        "1/s",
+        f"best reading '{best.reading}', poles "
+        f"{fmt_poles(best.poles)}; trace {best.trace:.0f} vs "
+        f"{t.audit.design_trace:.0f}: the printed gains cannot place them",
+    )
 
 
 def audit_table(t: TwoMagnets):
     """Table 2 audited: closed-loop poles of every reading of the printed gains."""
     from magsus.report import Table
 
-    return Table("Gain audit: closed-loop poles of the published two-magnet gains",
-                 ("reading", "poles (1/s)", "distance (1/s)", "trace (1/s)"),
-                 tuple((r.reading, fmt_poles(r.poles), round(float(r.distance), 1),
-                        round(float(r.trace), 1)) for r in t.audit.readings),
-                 "Design model: App.-A linearisation at the centred zero-speed "
-                 "equilibrium (eq 23). Any gain placing the stated poles has trace "
-                 f"{t.audit.design_trace:.0f} 1/s (the sum of the poles).")
+    return Table(
+        "Gain audit: closed-loop poles of the published two-magnet gains",
+        ("reading", "poles (1/s)", "distance (1/s)", "trace (1/s)"),
+        tuple(
+            (r.reading, fmt_poles(r.poles), round(float(r.distance), 1), round(float(r.trace), 1))
+            for r in t.audit.readings
+        ),
+        "Design model: App.-A linearisation at the centred zero-speed "
+        "equilibrium (eq 23). Any gain placing the stated poles has trace "
+        f"{t.audit.design_trace:.0f} 1/s (the sum of the poles).",
+    )
 
 
 def gains_table(t: TwoMagnets):
     """Table 2 replaced: our rank-one two-magnet gains."""
     from magsus.report import Table
 
-    return Table("Our two-magnet gains (E = E0 + K X, X = (ydot, y, dI1, dI3))",
-                 ("magnet", "ydot (V s/m)", "y (V/m)", "dI1 (V/A)", "dI3 (V/A)"),
-                 tuple((name, *map(float, row)) for name, row in
-                       zip(("top", "bottom"), t.design.gains)),
-                 "Rank one along the input direction (3, 1), the ratio of the rows of "
-                 "Table 2; poles exactly at the design values in the App.-A model; "
-                 "App.-B model at 0 rpm: "
-                 f"{fmt_poles(t.design.field_poles)} 1/s.")
+    return Table(
+        "Our two-magnet gains (E = E0 + K X, X = (ydot, y, dI1, dI3))",
+        ("magnet", "ydot (V s/m)", "y (V/m)", "dI1 (V/A)", "dI3 (V/A)"),
+        tuple((name, *map(float, row)) for name, row in zip(("top", "bottom"), t.design.gains)),
+        "Rank one along the input direction (3, 1), the ratio of the rows of "
+        "Table 2; poles exactly at the design values in the App.-A model; "
+        "App.-B model at 0 rpm: "
+        f"{fmt_poles(t.design.field_poles)} 1/s.",
+    )
 
 
 def equilibrium_comparisons(t: TwoMagnets) -> list:
@@ -99,20 +111,42 @@ def equilibrium_comparisons(t: TwoMagnets) -> list:
     bmax = magnetic_pressure_check(t.model)
     outer = t.outer
     n_eq = len(t.equilibria)
-    return [cmp("two magnets: largest pole flux density at the centred point (eq A.3)",
-                bmax, "< 1.5", "below saturation", bmax < 1.5, "T",
-                "the paper keeps B well below 1.5-2.0 T"),
-            cmp("two magnets: number of equilibria at 0 rpm", n_eq,
-                pub.TWO_N_EQUILIBRIA, "exact", n_eq == pub.TWO_N_EQUILIBRIA),
-            cmp("two magnets: upper outlying equilibrium y",
-                float(f"{outer[-1] * 1e3:.4g}"),
-                round(pub.TWO_OUTER_EQUILIBRIA[0] * 1e3, 6), "none (not a reproduction)",
-                None, "mm", "depends on the controller; the published gains are not "
-                "recoverable"),
-            cmp("two magnets: lower outlying equilibrium y",
-                float(f"{outer[0] * 1e3:.4g}"),
-                round(pub.TWO_OUTER_EQUILIBRIA[1] * 1e3, 6), "none (not a reproduction)",
-                None, "mm", "as above")]
+    return [
+        cmp(
+            "two magnets: largest pole flux density at the centred point (eq A.3)",
+            bmax,
+            "< 1.5",
+            "below saturation",
+            bmax < 1.5,
+            "T",
+            "the paper keeps B well below 1.5-2.0 T",
+        ),
+        cmp(
+            "two magnets: number of equilibria at 0 rpm",
+            n_eq,
+            pub.TWO_N_EQUILIBRIA,
+            "exact",
+            n_eq == pub.TWO_N_EQUILIBRIA,
+        ),
+        cmp(
+            "two magnets: upper outlying equilibrium y",
+            float(f"{outer[-1] * 1e3:.4g}"),
+            round(pub.TWO_OUTER_EQUILIBRIA[0] * 1e3, 6),
+            "none (not a reproduction)",
+            None,
+            "mm",
+            "depends on the controller; the published gains are not recoverable",
+        ),
+        cmp(
+            "two magnets: lower outlying equilibrium y",
+            float(f"{outer[0] * 1e3:.4g}"),
+            round(pub.TWO_OUTER_EQUILIBRIA[1] * 1e3, 6),
+            "none (not a reproduction)",
+            None,
+            "mm",
+            "as above",
+        ),
+    ]
 
 
 def bifurcation_comparisons(t: TwoMagnets) -> list:
@@ -120,19 +154,40 @@ def bifurcation_comparisons(t: TwoMagnets) -> list:
     h2, fold2 = t.hopf, t.folds
     out = []
     if h2 is not None:
-        out.append(cmp("two magnets: Hopf speed (located to 1e-3 rpm)", round(h2.p, 1),
-                       pub.TWO_HOPF_RPM, "none (not a reproduction)", None, "rpm",
-                       "our controller; the published gains do not place the stated "
-                       "poles, so their Hopf speed belongs to a controller we cannot "
-                       "recover (issue 7)"))
-        out.append(cmp("two magnets: Hopf criticality (first Lyapunov coefficient "
-                       f"{h2.lyapunov:.3g})", h2.criticality, pub.TWO_HOPF_KIND, "same kind",
-                       h2.criticality == pub.TWO_HOPF_KIND))
+        out.append(
+            cmp(
+                "two magnets: Hopf speed (located to 1e-3 rpm)",
+                round(h2.p, 1),
+                pub.TWO_HOPF_RPM,
+                "none (not a reproduction)",
+                None,
+                "rpm",
+                "our controller; the published gains do not place the stated "
+                "poles, so their Hopf speed belongs to a controller we cannot "
+                "recover (issue 7)",
+            )
+        )
+        out.append(
+            cmp(
+                f"two magnets: Hopf criticality (first Lyapunov coefficient {h2.lyapunov:.3g})",
+                h2.criticality,
+                pub.TWO_HOPF_KIND,
+                "same kind",
+                h2.criticality == pub.TWO_HOPF_KIND,
+            )
+        )
     if fold2:
-        out.append(cmp("two magnets: fold (centre and lower points coalesce)", fold2[0],
-                       pub.TWO_FOLD_RPM, "8 %", abs(fold2[0] / pub.TWO_FOLD_RPM - 1) < 0.08,
-                       "rpm",
-                       "after the Hopf, as published" if h2 and fold2[0] > h2.p else ""))
+        out.append(
+            cmp(
+                "two magnets: fold (centre and lower points coalesce)",
+                fold2[0],
+                pub.TWO_FOLD_RPM,
+                "8 %",
+                abs(fold2[0] / pub.TWO_FOLD_RPM - 1) < 0.08,
+                "rpm",
+                "after the Hopf, as published" if h2 and fold2[0] > h2.p else "",
+            )
+        )
     return out
 
 
@@ -166,10 +221,18 @@ def fig4_static_force(t: TwoMagnets, figdir):
         i_zero = m2.steady_currents(np.array([0.0, y_zero]))
         f_zero = float(m2.static_residual(np.array([0.0, y_zero]), 0.0)[1])
         neg = m2.steady_currents(rr)[0] < 0
-        ax.fill_between(ys * 1e3, -600, 600, where=neg, color="0.88", zorder=0,
-                        label="coil currents\nreversed (I < 0)")
-        ax.plot(y_zero * 1e3, f_zero, "kD", ms=6,
-                label=f"I1 = I3 = 0: force = -weight = {f_zero:.1f} N")
+        ax.fill_between(
+            ys * 1e3,
+            -600,
+            600,
+            where=neg,
+            color="0.88",
+            zorder=0,
+            label="coil currents\nreversed (I < 0)",
+        )
+        ax.plot(
+            y_zero * 1e3, f_zero, "kD", ms=6, label=f"I1 = I3 = 0: force = -weight = {f_zero:.1f} N"
+        )
     ax.axhline(0, color="k", lw=0.6)
     for sgn in (-1, 1):
         ax.axvline(sgn * m2.clearance * 1e3, color="k", ls=":", lw=0.8)
@@ -179,22 +242,27 @@ def fig4_static_force(t: TwoMagnets, figdir):
     ax.set_ylabel("net magnetic force - weight (N)")
     ax.set_title("Fig. 4: net force with feedback, two magnets")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    zero_txt = ("" if y_zero is None else
-                f" Every curve passes through {f_zero:.1f} N at y = {y_zero * 1e3:.4f} mm "
-                "(diamond): with the rank-one gain along (3, 1) both steady currents "
-                "vanish there together (residual "
-                f"{max(abs(i_zero[0]), abs(i_zero[1])):.0e} A), so the force is just minus "
-                "the weight, whatever the speed. Above it (grey) the currents are "
-                "negative; the force stays attractive (F ~ I^2). The upper outlying "
-                f"equilibrium (+{outer[-1] * 1e3:.3f} mm, I1 = {i_up[0]:.2f} A, I3 = "
-                f"{i_up[1]:.2f} A) lies {'inside' if i_up[0] < 0 else 'outside'} this "
-                "reversed-current region. Where the curves meet depends on the input "
-                "direction.")
-    return Figure(save(fig, figdir / "rotor_fig4_two_force.png"),
-                  "Fig. 4 analogue: static net force minus weight with our feedback, at "
-                  "four speeds; dotted: pole faces (y = +-Delta / cos theta). Three "
-                  "zeros (equilibria) at 0 rpm; with speed the centre drifts down and "
-                  "meets the lower one (fold)." + zero_txt)
+    zero_txt = (
+        ""
+        if y_zero is None
+        else f" Every curve passes through {f_zero:.1f} N at y = {y_zero * 1e3:.4f} mm "
+        "(diamond): with the rank-one gain along (3, 1) both steady currents "
+        "vanish there together (residual "
+        f"{max(abs(i_zero[0]), abs(i_zero[1])):.0e} A), so the force is just minus "
+        "the weight, whatever the speed. Above it (grey) the currents are "
+        "negative; the force stays attractive (F ~ I^2). The upper outlying "
+        f"equilibrium (+{outer[-1] * 1e3:.3f} mm, I1 = {i_up[0]:.2f} A, I3 = "
+        f"{i_up[1]:.2f} A) lies {'inside' if i_up[0] < 0 else 'outside'} this "
+        "reversed-current region. Where the curves meet depends on the input "
+        "direction."
+    )
+    return Figure(
+        save(fig, figdir / "rotor_fig4_two_force.png"),
+        "Fig. 4 analogue: static net force minus weight with our feedback, at "
+        "four speeds; dotted: pole faces (y = +-Delta / cos theta). Three "
+        "zeros (equilibria) at 0 rpm; with speed the centre drifts down and "
+        "meets the lower one (fold)." + zero_txt,
+    )
 
 
 def fig5_equilibria(t: TwoMagnets, figdir):
@@ -217,8 +285,13 @@ def fig5_equilibria(t: TwoMagnets, figdir):
     for e in t.equilibria[1:2]:
         bo = dy.continue_in_speed(m2, e.state, 50000.0)
         keep = bo.p >= 0
-        ax.plot(bo.p[keep], bo.x[keep, 1] * 1e3, "r--", lw=0.8,
-                label="upper outlying\nequilibrium (unstable)")
+        ax.plot(
+            bo.p[keep],
+            bo.x[keep, 1] * 1e3,
+            "r--",
+            lw=0.8,
+            label="upper outlying\nequilibrium (unstable)",
+        )
         up_end = (float(bo.p[keep][-1]), float(bo.x[keep, 1][-1]))
     for sgn, lab in ((1, "pole faces\n(+-Delta / cos theta)"), (-1, None)):
         ax.axhline(sgn * m2.clearance * 1e3, color="k", ls=":", lw=0.8, label=lab)
@@ -227,13 +300,20 @@ def fig5_equilibria(t: TwoMagnets, figdir):
     ax.set_ylabel("equilibrium y (mm)")
     ax.set_title("Fig. 5: equilibria versus speed, two magnets")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    return Figure(save(fig, figdir / "rotor_fig5_two_equilibria.png"),
-                  "Fig. 5 analogue: pseudo-arclength continuation of the centre through "
-                  "the fold (square) into the lower branch; star: Hopf point; dashed: "
-                  "the upper outlying equilibrium, which climbs towards the top pole "
-                  "face" + (f" (y = {up_end[1] * 1e3:.3f} mm at {up_end[0]:.0f} rpm, "
-                            f"pole face at {m2.clearance * 1e3:.3f} mm)"
-                            if up_end else "") + "; speeds clipped at 0 rpm.")
+    return Figure(
+        save(fig, figdir / "rotor_fig5_two_equilibria.png"),
+        "Fig. 5 analogue: pseudo-arclength continuation of the centre through "
+        "the fold (square) into the lower branch; star: Hopf point; dashed: "
+        "the upper outlying equilibrium, which climbs towards the top pole "
+        "face"
+        + (
+            f" (y = {up_end[1] * 1e3:.3f} mm at {up_end[0]:.0f} rpm, "
+            f"pole face at {m2.clearance * 1e3:.3f} mm)"
+            if up_end
+            else ""
+        )
+        + "; speeds clipped at 0 rpm.",
+    )
 
 
 def fig6_loci(t: TwoMagnets, figdir):
@@ -243,15 +323,19 @@ def fig6_loci(t: TwoMagnets, figdir):
     ev2 = br2.eigenvalues[:upto2]
     xl2 = (-1500.0, max(200.0, 1.15 * float(ev2.real.max())))
     n_off = int(np.sum(ev2.real < xl2[0]))
-    return loci_figure(br2, figdir / "rotor_fig6_two_loci.png", xl2,
-                       "Fig. 6: eigenvalues of the centre versus speed",
-                       "Fig. 6 analogue: eigenvalue loci of the central equilibrium "
-                       "from 0 rpm to the fold (colour = speed); inset: the critical "
-                       "pair crossing Re = 0 at the Hopf point. "
-                       f"{n_off} of {ev2.size} plotted eigenvalues (the fast current "
-                       f"pole, down to {ev2.real.min():.0f} 1/s) lie left of the "
-                       "window; none lie right of it.",
-                       inset=(h2.frequency if h2 is not None else None))
+    return loci_figure(
+        br2,
+        figdir / "rotor_fig6_two_loci.png",
+        xl2,
+        "Fig. 6: eigenvalues of the centre versus speed",
+        "Fig. 6 analogue: eigenvalue loci of the central equilibrium "
+        "from 0 rpm to the fold (colour = speed); inset: the critical "
+        "pair crossing Re = 0 at the Hopf point. "
+        f"{n_off} of {ev2.size} plotted eigenvalues (the fast current "
+        f"pole, down to {ev2.real.min():.0f} 1/s) lie left of the "
+        "window; none lie right of it.",
+        inset=(h2.frequency if h2 is not None else None),
+    )
 
 
 def limit_cycle(t: TwoMagnets):
@@ -260,11 +344,15 @@ def limit_cycle(t: TwoMagnets):
     h2 = t.hopf
     hp = dy.HopfPoint(h2.p, h2.frequency, float(h2.lyapunov), h2.x)
     chk = dy.check_limit_cycle(t.model, hp)
-    comp = cmp("two magnets: simulated limit cycle amplitude at Hopf + 300 rpm "
-               "(from inside / outside)",
-               f"{chk.from_inside:.3e} / {chk.from_outside:.3e}",
-               f"{chk.predicted:.3e} (normal form)", "25 %", chk.stable_cycle, "m",
-               "stable limit cycle: both runs settle on the predicted amplitude")
+    comp = cmp(
+        "two magnets: simulated limit cycle amplitude at Hopf + 300 rpm (from inside / outside)",
+        f"{chk.from_inside:.3e} / {chk.from_outside:.3e}",
+        f"{chk.predicted:.3e} (normal form)",
+        "25 %",
+        chk.stable_cycle,
+        "m",
+        "stable limit cycle: both runs settle on the predicted amplitude",
+    )
     checks = [chk] + [dy.check_limit_cycle(t.model, hp, d_rpm=d_) for d_ in (100.0, 1000.0)]
     checks.sort(key=lambda c: c.rpm)
     return comp, checks
@@ -284,12 +372,20 @@ def fig7_limit_cycle(t: TwoMagnets, checks: list, figdir):
         xg = solve_equilibrium(m2.rhs, xg, h2.p + d_, scale=m2.state_scale).x
         amp.append(hopf_cycle_prediction(m2.rhs, h2, h2.p + d_, xg, m2.state_scale)[1])
     fig, ax = new_figure()
-    ax.plot(np.r_[h2.p, h2.p + dr], np.r_[0.0, amp] * 1e3, "b-",
-            label="normal form (first Lyapunov coefficient)")
+    ax.plot(
+        np.r_[h2.p, h2.p + dr],
+        np.r_[0.0, amp] * 1e3,
+        "b-",
+        label="normal form (first Lyapunov coefficient)",
+    )
     for j, c in enumerate(checks):
-        ax.plot([c.rpm, c.rpm], [c.from_inside * 1e3, c.from_outside * 1e3], "ro-",
-                ms=4, label="simulation (ends of runs from inside / outside)"
-                if j == 0 else None)
+        ax.plot(
+            [c.rpm, c.rpm],
+            [c.from_inside * 1e3, c.from_outside * 1e3],
+            "ro-",
+            ms=4,
+            label="simulation (ends of runs from inside / outside)" if j == 0 else None,
+        )
     ax.plot(h2.p, 0.0, "g*", ms=10, label=f"Hopf {h2.p:.0f} rpm")
     ax.set_xlabel("spin speed (rpm)")
     ax.set_ylabel("limit cycle amplitude of y (mm)")
@@ -301,14 +397,17 @@ def fig7_limit_cycle(t: TwoMagnets, checks: list, figdir):
         f" and {c.from_outside * 1e3:.4f} mm "
         f"({100 * (c.from_outside / c.predicted - 1):+.0f} %): "
         + ("both within 25 %" if c.stable_cycle else "NOT both within 25 %")
-        for c in checks)
-    return Figure(save(fig, figdir / "rotor_fig7_limit_cycle.png"),
-                  "Fig. 7 analogue: predicted amplitude from the first Lyapunov "
-                  "coefficient (from the Hopf point, amplitude 0) and the simulated "
-                  "stable cycle (BDF with the Jacobian, 1.5 s, runs started at 0.6 "
-                  "and 1.3 times the prediction): " + sim_txt + ". Close to the "
-                  "Hopf point the cycle attracts slowly (1.5 s may not be enough "
-                  "to settle); far from it the normal form stops holding.")
+        for c in checks
+    )
+    return Figure(
+        save(fig, figdir / "rotor_fig7_limit_cycle.png"),
+        "Fig. 7 analogue: predicted amplitude from the first Lyapunov "
+        "coefficient (from the Hopf point, amplitude 0) and the simulated "
+        "stable cycle (BDF with the Jacobian, 1.5 s, runs started at 0.6 "
+        "and 1.3 times the prediction): " + sim_txt + ". Close to the "
+        "Hopf point the cycle attracts slowly (1.5 s may not be enough "
+        "to settle); far from it the normal form stops holding.",
+    )
 
 
 SENSITIVITY_CHOICES = [
@@ -323,7 +422,8 @@ SENSITIVITY_CHOICES = [
     ("10 harmonics", {"harmonics": 10}),
     ("50 harmonics", {"harmonics": 50}),
     ("100 harmonics", {"harmonics": 100}),
-    ("200 harmonics (converged)", {"harmonics": 200})]
+    ("200 harmonics (converged)", {"harmonics": 200}),
+]
 """The open choices of the sensitivity table: (label, keywords of ``bearing_model``)."""
 
 
@@ -332,13 +432,25 @@ def sensitivity_rows(system) -> list[tuple]:
     rows = []
     for label, kw in SENSITIVITY_CHOICES:
         try:
-            mm, _, _ = bearing_model(system, "placed", kw.get("direction"),
-                                     kw.get("method", "direction"), kw.get("harmonics"))
+            mm, _, _ = bearing_model(
+                system,
+                "placed",
+                kw.get("direction"),
+                kw.get("method", "direction"),
+                kw.get("harmonics"),
+            )
             bb = dy.continue_in_speed(mm, mm.x_ref, 60000.0)
             hh = central_hopf(bb)
             ff = fold_speeds(bb)
-            rows.append((label, f"{mm.gap * 1e3:.4f}", round(hh[0].p) if hh else None,
-                         hh[0].criticality if hh else "none", round(ff[0]) if ff else None))
+            rows.append(
+                (
+                    label,
+                    f"{mm.gap * 1e3:.4f}",
+                    round(hh[0].p) if hh else None,
+                    hh[0].criticality if hh else "none",
+                    round(ff[0]) if ff else None,
+                )
+            )
         except Exception as exc:  # noqa: BLE001 - a row per choice, failures reported
             rows.append((label, None, None, f"failed: {exc}", None))
     return rows
@@ -355,37 +467,49 @@ def sensitivity_table(t: TwoMagnets, rows: list[tuple]):
 
     h2 = t.hopf
     dir_hopf = [r[2] for r in rows if r[0].startswith("direction") and r[2] is not None]
-    ratio_txt = (f"a factor of {max(dir_hopf) / min(dir_hopf):.1f} ({max(dir_hopf)}/"
-                 f"{min(dir_hopf)} rpm)" if len(dir_hopf) >= 2 else
-                 "an undetermined factor (fewer than two directions have a Hopf point)")
+    ratio_txt = (
+        f"a factor of {max(dir_hopf) / min(dir_hopf):.1f} ({max(dir_hopf)}/{min(dir_hopf)} rpm)"
+        if len(dir_hopf) >= 2
+        else "an undetermined factor (fewer than two directions have a Hopf point)"
+    )
     conv_row = converged_row(rows)
-    conv_txt = ("" if conv_row is None or conv_row[2] is None or h2 is None else
-                f" With the converged series (200 harmonics) Delta becomes {conv_row[1]} mm "
-                f"and the Hopf speed {conv_row[2]} rpm ({100 * (conv_row[2] / h2.p - 1):+.1f}"
-                " % from 25 harmonics)" + (f", the fold {conv_row[4]} rpm" if conv_row[4]
-                                           else "") + ": the truncation does not explain "
-                f"the gap to {pub.TWO_HOPF_RPM:.0f} rpm.")
-    return Table("Two magnets: sensitivity of the Hopf and fold speeds to the open "
-                 "choices", ("choice", "Delta (mm)", "Hopf (rpm)", "kind", "fold (rpm)"),
-                 tuple(rows), f"Published: Hopf {pub.TWO_HOPF_RPM:.0f} rpm "
-                 f"({pub.TWO_HOPF_KIND}), fold {pub.TWO_FOLD_RPM:.0f} "
-                 "rpm. The input direction (the 'many gain matrices give the same "
-                 f"poles' freedom) moves the Hopf speed by {ratio_txt} while every "
-                 "design places the same poles." + conv_txt)
+    conv_txt = (
+        ""
+        if conv_row is None or conv_row[2] is None or h2 is None
+        else f" With the converged series (200 harmonics) Delta becomes {conv_row[1]} mm "
+        f"and the Hopf speed {conv_row[2]} rpm ({100 * (conv_row[2] / h2.p - 1):+.1f}"
+        " % from 25 harmonics)"
+        + (f", the fold {conv_row[4]} rpm" if conv_row[4] else "")
+        + ": the truncation does not explain "
+        f"the gap to {pub.TWO_HOPF_RPM:.0f} rpm."
+    )
+    return Table(
+        "Two magnets: sensitivity of the Hopf and fold speeds to the open choices",
+        ("choice", "Delta (mm)", "Hopf (rpm)", "kind", "fold (rpm)"),
+        tuple(rows),
+        f"Published: Hopf {pub.TWO_HOPF_RPM:.0f} rpm "
+        f"({pub.TWO_HOPF_KIND}), fold {pub.TWO_FOLD_RPM:.0f} "
+        "rpm. The input direction (the 'many gain matrices give the same "
+        f"poles' freedom) moves the Hopf speed by {ratio_txt} while every "
+        "design places the same poles." + conv_txt,
+    )
 
 
 def part(system, plant: Bearing, figdir, progress) -> tuple[Part, TwoMagnets, list[tuple]]:
     """The two-magnet part of the section, the analysis and the sensitivity rows."""
     t = analyse(system, plant)
     h2 = t.hopf
-    out = Part(comparisons=[audit_comparison(t), *equilibrium_comparisons(t),
-                            *bifurcation_comparisons(t)],
-               tables=[audit_table(t), gains_table(t)])
-    out.data["two_magnet"] = {"hopf_rpm": h2.p if h2 else None, "fold_rpm": t.folds,
-                              "lyapunov": h2.lyapunov if h2 else None,
-                              "gains": t.design.gains}
-    out.figures += [fig4_static_force(t, figdir), fig5_equilibria(t, figdir),
-                    fig6_loci(t, figdir)]
+    out = Part(
+        comparisons=[audit_comparison(t), *equilibrium_comparisons(t), *bifurcation_comparisons(t)],
+        tables=[audit_table(t), gains_table(t)],
+    )
+    out.data["two_magnet"] = {
+        "hopf_rpm": h2.p if h2 else None,
+        "fold_rpm": t.folds,
+        "lyapunov": h2.lyapunov if h2 else None,
+        "gains": t.design.gains,
+    }
+    out.figures += [fig4_static_force(t, figdir), fig5_equilibria(t, figdir), fig6_loci(t, figdir)]
     if h2 is not None:
         progress("rotor: two-magnet limit cycle")
         comp, checks = limit_cycle(t)

@@ -76,13 +76,27 @@ class SuspensionAnalysis(Serializable):
     turns: float | None = None
 
     _json_exclude = ("coefficients", "equilibrium", "core")
-    _json_rename = {"fields_source": "fields", "a": "a_matrix", "b": "b_matrix",
-                    "bxz": "bxz_equilibrium"}
-    _json_extra = ("equilibrium_currents", "equilibrium_method",
-                   "equilibrium_currents_inf_norm", "inf_norm", "controllable", "observable",
-                   "bx_null_currents", "coil_coefficients", "state_names",
-                   "current_unit", "equilibrium_currents_SI", "equilibrium_currents_inf_norm_SI",
-                   "force_torque_per_unit_current")
+    _json_rename = {
+        "fields_source": "fields",
+        "a": "a_matrix",
+        "b": "b_matrix",
+        "bxz": "bxz_equilibrium",
+    }
+    _json_extra = (
+        "equilibrium_currents",
+        "equilibrium_method",
+        "equilibrium_currents_inf_norm",
+        "inf_norm",
+        "controllable",
+        "observable",
+        "bx_null_currents",
+        "coil_coefficients",
+        "state_names",
+        "current_unit",
+        "equilibrium_currents_SI",
+        "equilibrium_currents_inf_norm_SI",
+        "force_torque_per_unit_current",
+    )
 
     @property
     def controllable(self) -> bool:
@@ -126,7 +140,7 @@ class SuspensionAnalysis(Serializable):
 
     @property
     def current_unit(self) -> str:
-        """"A" when the file gives the coils' turns, else "A-turn" (TP-3229 gives none)."""
+        """ "A" when the file gives the coils' turns, else "A-turn" (TP-3229 gives none)."""
         return "A" if self.turns else "A-turn"
 
     @property
@@ -153,8 +167,13 @@ class SuspensionAnalysis(Serializable):
         Tz = m By``) with the core moment ``m = v M_x`` along x (TP-3229 eqs 15-19)."""
         m = self.core.moment if self.core is not None else float("nan")
         c, s = self.coefficients, m / self.max_current
-        return {"Fx_N": s * c["Bxx"], "Fy_N": s * c["Bxy"], "Fz_N": s * c["Bxz"],
-                "Ty_Nm": -s * c["Bz"], "Tz_Nm": s * c["By"]}
+        return {
+            "Fx_N": s * c["Bxx"],
+            "Fy_N": s * c["Bxy"],
+            "Fz_N": s * c["Bxz"],
+            "Ty_Nm": -s * c["Bz"],
+            "Tz_Nm": s * c["By"],
+        }
 
     def to_statespace(self):
         """The linearized model of eqs 40 and 49 as a ``control.StateSpace``: the 10 states of
@@ -163,11 +182,15 @@ class SuspensionAnalysis(Serializable):
         eigenvalues of :attr:`modes`."""
         from magsus.interop.control import statespace
 
-        return statespace(self.a, self.b / self.max_current, output_matrix(),
-                          states=list(STATE_NAMES),
-                          inputs=[f"I{n + 1} ({self.current_unit})" for n in range(self.n_coils)],
-                          outputs=[STATE_NAMES[j] for j in (2, 3, 7, 8, 9)],
-                          name=self.system)
+        return statespace(
+            self.a,
+            self.b / self.max_current,
+            output_matrix(),
+            states=list(STATE_NAMES),
+            inputs=[f"I{n + 1} ({self.current_unit})" for n in range(self.n_coils)],
+            outputs=[STATE_NAMES[j] for j in (2, 3, 7, 8, 9)],
+            name=self.system,
+        )
 
     def summary(self) -> str:
         """A few lines for a person: equilibrium currents, modes, controllability."""
@@ -175,22 +198,26 @@ class SuspensionAnalysis(Serializable):
         eq = self.equilibrium_currents_SI
         inf = self.equilibrium_currents_inf_norm_SI
         unstable = [m for m in self.modes if m.eigenvalue.real > 1e-9]
-        return "\n".join([
-            f"{self.system}: {self.n_coils} coils ({self.fields_source} coefficients), I_max = "
-            f"{self.max_current:.6g} {unit}",
-            f"equilibrium currents (min 2-norm, {unit}): "
-            f"{np.array2string(eq, precision=5)}",
-            f"least-max equilibrium currents ({unit}): {np.array2string(inf, precision=5)}",
-            f"open-loop modes: {len(unstable)} unstable, largest growth rate "
-            f"{max((m.eigenvalue.real for m in self.modes), default=0.0):.4g} 1/s",
-            f"controllable from the coil currents: {self.controllable}; observable from the "
-            f"positions: {self.observable}"])
+        return "\n".join(
+            [
+                f"{self.system}: {self.n_coils} coils ({self.fields_source} coefficients), I_max = "
+                f"{self.max_current:.6g} {unit}",
+                f"equilibrium currents (min 2-norm, {unit}): {np.array2string(eq, precision=5)}",
+                f"least-max equilibrium currents ({unit}): {np.array2string(inf, precision=5)}",
+                f"open-loop modes: {len(unstable)} unstable, largest growth rate "
+                f"{max((m.eigenvalue.real for m in self.modes), default=0.0):.4g} 1/s",
+                f"controllable from the coil currents: {self.controllable}; observable from the "
+                f"positions: {self.observable}",
+            ]
+        )
 
 
-
-def analyze(system: LgmssSystem, fields: str = "published",
-            coeffs: CoilCoefficients | None = None,
-            bxz: float | None = None) -> SuspensionAnalysis:
+def analyze(
+    system: LgmssSystem,
+    fields: str = "published",
+    coeffs: CoilCoefficients | None = None,
+    bxz: float | None = None,
+) -> SuspensionAnalysis:
     """Equilibrium, uncontrolled fields, A and B, modes (full and reduced), ranks and the
     B_x-null problem of one configuration at zero yaw.
 
@@ -214,18 +241,37 @@ def analyze(system: LgmssSystem, fields: str = "published",
         # the rank tests form A^(n-1) B (n = 10 states): it must not overflow either
         scale = np.float64(np.linalg.norm(a)) ** (a.shape[0] - 1) * np.linalg.norm(b)
     if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b)) and np.isfinite(scale)):
-        raise ConfigError("the linearized equations of motion (eq 40) overflow to "
-                          "non-finite values: core and coil values are outside any physical "
-                          "range (SI units: kg, kg m^2, m^3, A/m, m, A/m^2)",
-                          source=system.name)
+        raise ConfigError(
+            "the linearized equations of motion (eq 40) overflow to "
+            "non-finite values: core and coil values are outside any physical "
+            "range (SI units: kg, kg m^2, m^3, A/m, m, A/m^2)",
+            source=system.name,
+        )
     modes = eigenmodes(a, core)
     m1 = eigenmodes(system_matrix(reduced_fields(unc, ()), core), core)
     m3 = eigenmodes(system_matrix(reduced_fields(unc, ("Bx",)), core), core)
     ctrb = controllability_rank(a, b)
     obsv = observability_rank(a, output_matrix())
-    return SuspensionAnalysis(system.name, co.source, co.n_coils, co, eq, unc, a, b, modes,
-                              m1, m3, ctrb, obsv, bx_null(co, bxz),
-                              system.coils.ampere_turns_max, core, choice, system.coils.turns)
+    return SuspensionAnalysis(
+        system.name,
+        co.source,
+        co.n_coils,
+        co,
+        eq,
+        unc,
+        a,
+        b,
+        modes,
+        m1,
+        m3,
+        ctrb,
+        obsv,
+        bx_null(co, bxz),
+        system.coils.ampere_turns_max,
+        core,
+        choice,
+        system.coils.turns,
+    )
 
 
 def coil_limit_verdict(res) -> dict:
@@ -234,9 +280,11 @@ def coil_limit_verdict(res) -> dict:
     core within the coil limit."""
     peak = float(res.equilibrium.inf_norm.max_current)
     ok = peak <= 1.0
-    verdict = (f"within the coil limit: the least-max equilibrium needs {peak:.4f} I_max"
-               if ok else
-               f"infeasible: even the least-max equilibrium currents need {peak:.4g} I_max, "
-               f"{peak:.3g} times the coil limit (no current set of eq 54 suspends the core "
-               "within it)")
+    verdict = (
+        f"within the coil limit: the least-max equilibrium needs {peak:.4f} I_max"
+        if ok
+        else f"infeasible: even the least-max equilibrium currents need {peak:.4g} I_max, "
+        f"{peak:.3g} times the coil limit (no current set of eq 54 suspends the core "
+        "within it)"
+    )
     return {"feasible": ok, "least_max_current": peak, "verdict": verdict}

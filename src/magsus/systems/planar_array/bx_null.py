@@ -65,12 +65,12 @@ class BxNull(Result):
         The rank found and what it means, in one sentence.
     """
 
-    STATUSES = {"independently-controllable":
-                "[K; K_x] has full row rank at the data precision: B_x can be set "
-                "independently of B_xz",
-                "not-independently-controllable":
-                "[K; K_x] is rank deficient at the data precision: B_x cannot be set "
-                "independently of B_xz"}
+    STATUSES = {
+        "independently-controllable": "[K; K_x] has full row rank at the data precision: "
+        "B_x can be set independently of B_xz",
+        "not-independently-controllable": "[K; K_x] is rank deficient at the data precision: "
+        "B_x cannot be set independently of B_xz",
+    }
     OK = frozenset({"independently-controllable"})
 
     rank: int
@@ -100,19 +100,29 @@ class BxNull(Result):
 
     @property
     def status(self) -> str:
-        return ("independently-controllable" if self.independently_controllable
-                else "not-independently-controllable")
+        return (
+            "independently-controllable"
+            if self.independently_controllable
+            else "not-independently-controllable"
+        )
 
     @property
     def message(self) -> str:
-        head = (f"[K; K_x] has rank {self.rank} of {self.rows} at the data precision "
-                f"(singular values below {self.tolerance:.2e} count as zero)")
+        head = (
+            f"[K; K_x] has rank {self.rank} of {self.rows} at the data precision "
+            f"(singular values below {self.tolerance:.2e} count as zero)"
+        )
         if self.independently_controllable:
-            return (f"{head}: B_x can be set independently of B_xz (condition number "
-                    f"{self.condition_number:.4g})")
-        sol = ("" if self.currents is None else
-               f"; the solution of the printed system (rank {self.exact_rank} at machine "
-               f"precision) needs {self.max_current:.4g} I_max")
+            return (
+                f"{head}: B_x can be set independently of B_xz (condition number "
+                f"{self.condition_number:.4g})"
+            )
+        sol = (
+            ""
+            if self.currents is None
+            else f"; the solution of the printed system (rank {self.exact_rank} at machine "
+            f"precision) needs {self.max_current:.4g} I_max"
+        )
         return f"{head}: B_x cannot be set independently of B_xz{sol}"
 
 
@@ -135,9 +145,19 @@ def bx_null(coeffs: CoilCoefficients, bxz: float = BXZ_EQUILIBRIUM) -> BxNull:
     cond = float(s[0] / s[-1]) if s[-1] > 0 else math.inf
     currents = resid = maxc = None
     if exact.rank == rows:
-        currents = (np.linalg.solve(k, b) if k.shape[0] == k.shape[1]
-                    else np.linalg.pinv(k) @ b)
+        currents = np.linalg.solve(k, b) if k.shape[0] == k.shape[1] else np.linalg.pinv(k) @ b
         resid = float(np.max(np.abs(k @ currents - b)))
         maxc = float(np.max(np.abs(currents)))
-    return BxNull(rank, rows, cond, tol, exact.rank, rank == rows, currents, maxc,
-                  bool(cond > ILL_CONDITIONED or rank < rows), resid, s)
+    return BxNull(
+        rank,
+        rows,
+        cond,
+        tol,
+        exact.rank,
+        rank == rows,
+        currents,
+        maxc,
+        bool(cond > ILL_CONDITIONED or rank < rows),
+        resid,
+        s,
+    )

@@ -116,8 +116,16 @@ def reference_tensor(six: dict[str, float], bxz: float, location_radius: float) 
         ``T[i, j, k] = d2B_i/dx_j dx_k``, T/m^2.
     """
     tyyz = -bxz / location_radius
-    return _sym3({(0, 0, 0): six["Bxxx"], (0, 0, 2): six["Bxzx"], (0, 1, 1): six["Bxyy"],
-                  (0, 2, 2): six["Bxzz"], (1, 1, 2): tyyz, (2, 2, 2): -six["Bxzx"] - tyyz})
+    return _sym3(
+        {
+            (0, 0, 0): six["Bxxx"],
+            (0, 0, 2): six["Bxzx"],
+            (0, 1, 1): six["Bxyy"],
+            (0, 2, 2): six["Bxzz"],
+            (1, 1, 2): tyyz,
+            (2, 2, 2): -six["Bxzx"] - tyyz,
+        }
+    )
 
 
 def complete_tensor(known: dict[str, float], angle: float, reference: np.ndarray) -> np.ndarray:
@@ -143,20 +151,35 @@ def complete_tensor(known: dict[str, float], angle: float, reference: np.ndarray
     rot = np.einsum("ai,bj,ck,ijk->abc", r, r, r, reference)
     tyyy = float(rot[1, 1, 1])
     tzzz = float(rot[2, 2, 2])
-    t = {(0, 0, 0): known["Bxxx"], (0, 0, 1): known["Bxyx"], (0, 0, 2): known["Bxzx"],
-         (0, 1, 1): known["Bxyy"], (0, 1, 2): known["Bxyz"], (0, 2, 2): known["Bxzz"],
-         (1, 1, 1): tyyy, (2, 2, 2): tzzz,
-         (1, 2, 2): -known["Bxyx"] - tyyy, (1, 1, 2): -known["Bxzx"] - tzzz}
+    t = {
+        (0, 0, 0): known["Bxxx"],
+        (0, 0, 1): known["Bxyx"],
+        (0, 0, 2): known["Bxzx"],
+        (0, 1, 1): known["Bxyy"],
+        (0, 1, 2): known["Bxyz"],
+        (0, 2, 2): known["Bxzz"],
+        (1, 1, 1): tyyy,
+        (2, 2, 2): tzzz,
+        (1, 2, 2): -known["Bxyx"] - tyyy,
+        (1, 1, 2): -known["Bxzx"] - tzzz,
+    }
     return _sym3(t)
 
 
-def _tensors_from_table(tab: dict[str, np.ndarray], angles: np.ndarray,
-                        location_radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _tensors_from_table(
+    tab: dict[str, np.ndarray], angles: np.ndarray, location_radius: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     n = len(angles)
     B = np.stack([tab["Bx"], tab["By"], tab["Bz"]], axis=1)
     G = np.zeros((n, 3, 3))
-    for k, (i, j) in (("Bxx", (0, 0)), ("Bxy", (0, 1)), ("Bxz", (0, 2)), ("Byy", (1, 1)),
-                      ("Byz", (1, 2)), ("Bzz", (2, 2))):
+    for k, (i, j) in (
+        ("Bxx", (0, 0)),
+        ("Bxy", (0, 1)),
+        ("Bxz", (0, 2)),
+        ("Byy", (1, 1)),
+        ("Byz", (1, 2)),
+        ("Bzz", (2, 2)),
+    ):
         G[:, i, j] = tab[k]
         G[:, j, i] = tab[k]
     # reference coil for the completion: coil 1, rotated back to azimuth 0 (exact when
@@ -164,14 +187,27 @@ def _tensors_from_table(tab: dict[str, np.ndarray], angles: np.ndarray,
     # its unprinted components are unknown)
     r0 = rotation_z(-angles[0])
     g0 = r0 @ G[0] @ r0.T
-    t1 = _sym3({(0, 0, 0): tab["Bxxx"][0], (0, 0, 1): tab["Bxyx"][0],
-                (0, 0, 2): tab["Bxzx"][0], (0, 1, 1): tab["Bxyy"][0],
-                (0, 1, 2): tab["Bxyz"][0], (0, 2, 2): tab["Bxzz"][0]})
+    t1 = _sym3(
+        {
+            (0, 0, 0): tab["Bxxx"][0],
+            (0, 0, 1): tab["Bxyx"][0],
+            (0, 0, 2): tab["Bxzx"][0],
+            (0, 1, 1): tab["Bxyy"][0],
+            (0, 1, 2): tab["Bxyz"][0],
+            (0, 2, 2): tab["Bxzz"][0],
+        }
+    )
     t1 = np.einsum("ai,bj,ck,ijk->abc", r0, r0, r0, t1)
     six = {"Bxxx": t1[0, 0, 0], "Bxzx": t1[0, 0, 2], "Bxyy": t1[0, 1, 1], "Bxzz": t1[0, 2, 2]}
     ref = reference_tensor(six, float(g0[0, 2]), location_radius)
-    T = np.stack([complete_tensor({k: float(tab[k][m]) for k in tuple(FIELD_NAMES)[9:]},
-                                  float(angles[m]), ref) for m in range(n)])
+    T = np.stack(
+        [
+            complete_tensor(
+                {k: float(tab[k][m]) for k in tuple(FIELD_NAMES)[9:]}, float(angles[m]), ref
+            )
+            for m in range(n)
+        ]
+    )
     return B, G, T
 
 
@@ -184,13 +220,17 @@ def published_coefficients(system: LgmssSystem) -> CoilCoefficients:
         When the system file has no ``[published]`` table.
     """
     if system.published is None:
-        raise ConfigError("this system has no [published] coefficient table; use "
-                          "--fields geometry", source=system.name, key="published")
+        raise ConfigError(
+            "this system has no [published] coefficient table; use --fields geometry",
+            source=system.name,
+            key="published",
+        )
     tab = {k: np.asarray(getattr(system.published, k), dtype=float) for k in FIELD_NAMES}
     angles = np.asarray(system.coils.angles_rad())
     B, G, T = _tensors_from_table(tab, angles, system.coils.location_radius)
-    return CoilCoefficients(B, G, T, "published", angles, completed=True,
-                            precision=PRINTED_HALF_UNIT)
+    return CoilCoefficients(
+        B, G, T, "published", angles, completed=True, precision=PRINTED_HALF_UNIT
+    )
 
 
 def coil_array(system: LgmssSystem):
@@ -200,16 +240,29 @@ def coil_array(system: LgmssSystem):
     c = system.coils
     h = system.core.height
     if c.equally_spaced:
-        return planar_array(c.count, c.outer_radius, c.inner_radius, c.height,
-                            c.location_radius, c.current_density_max, -h)
+        return planar_array(
+            c.count,
+            c.outer_radius,
+            c.inner_radius,
+            c.height,
+            c.location_radius,
+            c.current_density_max,
+            -h,
+        )
     zc = -h - 0.5 * c.height
-    return CoilArray(tuple(
-        Coil.from_current_density(c.inner_radius, c.outer_radius, c.height,
-                                  c.current_density_max,
-                                  position=(c.location_radius * math.cos(a),
-                                            c.location_radius * math.sin(a), zc),
-                                  axis=(0.0, 0.0, -1.0))
-        for a in c.angles_rad()))
+    return CoilArray(
+        tuple(
+            Coil.from_current_density(
+                c.inner_radius,
+                c.outer_radius,
+                c.height,
+                c.current_density_max,
+                position=(c.location_radius * math.cos(a), c.location_radius * math.sin(a), zc),
+                axis=(0.0, 0.0, -1.0),
+            )
+            for a in c.angles_rad()
+        )
+    )
 
 
 def geometry_coefficients(system: LgmssSystem) -> CoilCoefficients:
@@ -238,8 +291,9 @@ def geometry_coefficients(system: LgmssSystem) -> CoilCoefficients:
         B, G, T = _tensors_from_table(tab, angles, system.coils.location_radius)
         completed = True
     scale = float(np.max(np.abs(np.concatenate([B.ravel(), G.ravel()]))))
-    return CoilCoefficients(B, G, T, "geometry", angles, completed=completed,
-                            precision=GEOMETRY_RTOL * scale)
+    return CoilCoefficients(
+        B, G, T, "geometry", angles, completed=completed, precision=GEOMETRY_RTOL * scale
+    )
 
 
 #: largest accepted difference of a printed coefficient from the geometry's, as a fraction of
@@ -263,8 +317,14 @@ def table_geometry_check(system: LgmssSystem, tol: float = TABLE_GEOMETRY_TOL) -
     """
     pub = published_coefficients(system)
     geo = geometry_coefficients(system)
-    order_scale = {n: float(np.max(np.abs(np.concatenate(
-        [geo[k] for k in FIELD_NAMES if len(FIELD_NAMES[k]) == n])))) for n in (1, 2, 3)}
+    order_scale = {
+        n: float(
+            np.max(
+                np.abs(np.concatenate([geo[k] for k in FIELD_NAMES if len(FIELD_NAMES[k]) == n]))
+            )
+        )
+        for n in (1, 2, 3)
+    }
     worst = (0.0, next(iter(FIELD_NAMES)), 0)
     for k in FIELD_NAMES:
         g, p = geo[k], pub[k]
@@ -277,8 +337,13 @@ def table_geometry_check(system: LgmssSystem, tol: float = TABLE_GEOMETRY_TOL) -
         n = int(np.argmax(d))
         if d[n] > worst[0]:
             worst = (float(d[n]), k, n)
-    return {"consistent": bool(worst[0] <= tol), "worst_field": worst[1],
-            "worst_coil": worst[2] + 1, "difference": worst[0], "tolerance": tol}
+    return {
+        "consistent": bool(worst[0] <= tol),
+        "worst_field": worst[1],
+        "worst_coil": worst[2] + 1,
+        "difference": worst[0],
+        "tolerance": tol,
+    }
 
 
 def coefficients(system: LgmssSystem, fields: str = "published") -> CoilCoefficients:

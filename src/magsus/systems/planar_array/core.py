@@ -61,8 +61,14 @@ class CoreParameters(Serializable):
     @classmethod
     def from_system(cls, system: LgmssSystem) -> CoreParameters:
         c = system.core
-        return cls(c.mass, c.inertia, c.volume, c.magnetization, c.height,
-                   getattr(c, "bxz_equilibrium", None))
+        return cls(
+            c.mass,
+            c.inertia,
+            c.volume,
+            c.magnetization,
+            c.height,
+            getattr(c, "bxz_equilibrium", None),
+        )
 
     @property
     def moment(self) -> float:
@@ -90,17 +96,23 @@ class CoreParameters(Serializable):
         """
         eq52 = self.bxz_required(g)
         if self.bxz_equilibrium is not None:
-            return EquilibriumBxz.make(self.bxz_equilibrium, "system file",
-                                       "core.bxz_equilibrium given in the system file",
-                                       eq52)
+            return EquilibriumBxz.make(
+                self.bxz_equilibrium,
+                "system file",
+                "core.bxz_equilibrium given in the system file",
+                eq52,
+            )
         if self.is_table_a1:
             return EquilibriumBxz.make(
-                BXZ_EQUILIBRIUM, "TP-3229",
+                BXZ_EQUILIBRIUM,
+                "TP-3229",
                 f"the Table A1 core: the value TP-3229 printed and used (p. 10; eq 52 "
-                f"gives {eq52:.5f} T/m with g = {g:g} m/s^2)", eq52)
-        return EquilibriumBxz.make(eq52, "eq 52",
-                                   f"eq 52, m_c g/(v M_x) of this core with g = {g:g} m/s^2",
-                                   eq52)
+                f"gives {eq52:.5f} T/m with g = {g:g} m/s^2)",
+                eq52,
+            )
+        return EquilibriumBxz.make(
+            eq52, "eq 52", f"eq 52, m_c g/(v M_x) of this core with g = {g:g} m/s^2", eq52
+        )
 
 
 @dataclass(frozen=True)
@@ -138,7 +150,8 @@ class EquilibriumBxz(Serializable):
 def _finite_scalar(value, name: str, unit: str, positive: bool = False) -> float:
     """``value`` as a float, or a ConfigError naming the argument and its unit."""
     real = isinstance(value, numbers.Real) or (
-        isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "fiu")
+        isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "fiu"
+    )
     if not real or isinstance(value, (bool, np.bool_)):
         raise ConfigError(f"{name} must be a number, {unit} (got {value!r})")
     v = float(value)
@@ -149,8 +162,7 @@ def _finite_scalar(value, name: str, unit: str, positive: bool = False) -> float
 
 
 def _check_bxz(bxz) -> float:
-    return _finite_scalar(bxz, "bxz (B_xz required for suspension, eq 52)", "T/m",
-                          positive=True)
+    return _finite_scalar(bxz, "bxz (B_xz required for suspension, eq 52)", "T/m", positive=True)
 
 
 def resolve_bxz(core: CoreParameters, bxz: float | None = None) -> EquilibriumBxz:

@@ -48,7 +48,7 @@ def body_frame(coeffs: CoilCoefficients, yaw) -> tuple[np.ndarray, np.ndarray, n
         SI; M = 1 for a scalar yaw.
     """
     psi = np.atleast_1d(np.asarray(yaw, dtype=float))
-    r = rotation_z(psi)                       # columns: body axes in inertial coordinates
+    r = rotation_z(psi)  # columns: body axes in inertial coordinates
     B = np.einsum("mai,na->mni", r, coeffs.B)
     G = np.einsum("mai,nab,mbj->mnij", r, coeffs.G, r)
     T = np.einsum("mai,mbj,mck,nabc->mnijk", r, r, r, coeffs.T)
@@ -76,11 +76,16 @@ def control_matrix(coeffs: CoilCoefficients, yaw=0.0) -> np.ndarray:
     c, s = np.cos(psi), np.sin(psi)
     kx, ky, kz = coeffs["Bx"], coeffs["By"], coeffs["Bz"]
     kxx, kxy, kxz, kyy, kyz = (coeffs[k] for k in ("Bxx", "Bxy", "Bxz", "Byy", "Byz"))
-    k = np.stack([-s * kx + c * ky,
-                  np.broadcast_to(kz, (psi.shape[0], kz.shape[0])),
-                  c * c * kxx + 2 * c * s * kxy + s * s * kyy,
-                  -c * s * kxx + (c * c - s * s) * kxy + c * s * kyy,
-                  c * kxz + s * kyz], axis=1)
+    k = np.stack(
+        [
+            -s * kx + c * ky,
+            np.broadcast_to(kz, (psi.shape[0], kz.shape[0])),
+            c * c * kxx + 2 * c * s * kxy + s * s * kyy,
+            -c * s * kxx + (c * c - s * s) * kxy + c * s * kyy,
+            c * kxz + s * kyz,
+        ],
+        axis=1,
+    )
     return k[0] if np.ndim(yaw) == 0 else k
 
 
@@ -123,8 +128,10 @@ class InfNormSolution(Result):
     also as ``"message"``).
     """
 
-    STATUSES = {"optimal": "the linear program found the least-max currents",
-                "zero": "no field is required (b = 0): all currents are zero"}
+    STATUSES = {
+        "optimal": "the linear program found the least-max currents",
+        "zero": "no field is required (b = 0): all currents are zero",
+    }
     OK = frozenset(STATUSES)
 
     currents: np.ndarray
@@ -151,8 +158,10 @@ def solve_currents(k: np.ndarray, b: np.ndarray) -> np.ndarray:
     k = np.asarray(k, dtype=float)
     kk = k @ np.swapaxes(k, -1, -2)
     if np.any(np.linalg.cond(kk) > 1e20) or not np.all(np.isfinite(kk)):
-        raise InfeasibleError("the controlled-field matrix K of eq 54 is singular: these "
-                              "coils cannot set By, Bz, Bxx, Bxy and Bxz independently")
+        raise InfeasibleError(
+            "the controlled-field matrix K of eq 54 is singular: these "
+            "coils cannot set By, Bz, Bxx, Bxy and Bxz independently"
+        )
     rhs = np.broadcast_to(b, k.shape[:-1])[..., None]
     if k.shape[-1] == k.shape[-2]:
         return np.linalg.solve(k, rhs)[..., 0]
@@ -165,8 +174,9 @@ LP_RTOL = 1e-9
 ``max(max|b|, max_i sum_j |K_ij I_j|)`` (the rounding scale of K I)."""
 
 
-def min_inf_norm_currents(k: np.ndarray, b: np.ndarray,
-                          rtol: float = LP_RTOL) -> tuple[np.ndarray, str]:
+def min_inf_norm_currents(
+    k: np.ndarray, b: np.ndarray, rtol: float = LP_RTOL
+) -> tuple[np.ndarray, str]:
     """Currents of least maximum magnitude with ``K I = b``: the linear program
     ``min t  s.t.  K I = b, -t <= I_n <= t`` (scipy HiGHS; TP-3229 p. 9 mentions the
     minimum-infinity-norm solution without computing it).
@@ -207,8 +217,9 @@ def min_inf_norm_currents(k: np.ndarray, b: np.ndarray,
     k = np.asarray(k, dtype=float)
     b = np.asarray(b, dtype=float)
     if k.ndim != 2 or b.shape != (k.shape[0],):
-        raise ConfigError(f"K must be a matrix (M, N) and b a vector (M,); got shapes "
-                          f"{k.shape} and {b.shape}")
+        raise ConfigError(
+            f"K must be a matrix (M, N) and b a vector (M,); got shapes {k.shape} and {b.shape}"
+        )
     if not (np.all(np.isfinite(k)) and np.all(np.isfinite(b))):
         raise ConfigError("K and b of the least-max current problem must be finite")
     m, n = k.shape
@@ -216,8 +227,10 @@ def min_inf_norm_currents(k: np.ndarray, b: np.ndarray,
     dead = row == 0.0
     if np.any(dead & (b != 0.0)):
         bad = ", ".join(str(i + 1) for i in np.flatnonzero(dead & (b != 0.0)))
-        raise InfeasibleError(f"minimum-infinity-norm currents: row(s) {bad} of K are zero "
-                              "but the required field is not: no currents can produce it")
+        raise InfeasibleError(
+            f"minimum-infinity-norm currents: row(s) {bad} of K are zero "
+            "but the required field is not: no currents can produce it"
+        )
     live = ~dead
     ks = k[live] / row[live, None]
     bs = b[live] / row[live]
@@ -232,8 +245,15 @@ def min_inf_norm_currents(k: np.ndarray, b: np.ndarray,
     a_eq = np.hstack([ks, np.zeros((ml, 1))])
     eye = np.eye(n)
     a_ub = np.vstack([np.hstack([eye, -np.ones((n, 1))]), np.hstack([-eye, -np.ones((n, 1))])])
-    res = linprog(c, A_ub=a_ub, b_ub=np.zeros(2 * n), A_eq=a_eq, b_eq=bs / scale,
-                  bounds=[(None, None)] * n + [(0, None)], method="highs")
+    res = linprog(
+        c,
+        A_ub=a_ub,
+        b_ub=np.zeros(2 * n),
+        A_eq=a_eq,
+        b_eq=bs / scale,
+        bounds=[(None, None)] * n + [(0, None)],
+        method="highs",
+    )
     if not res.success:
         raise InfeasibleError(f"minimum-infinity-norm currents: {res.message}")
     cur = np.asarray(res.x[:n]) * scale
@@ -243,7 +263,8 @@ def min_inf_norm_currents(k: np.ndarray, b: np.ndarray,
         raise InfeasibleError(
             f"minimum-infinity-norm currents: the LP solution misses K I = b by "
             f"{resid / ref:.2e} (relative; accepted {rtol:.0e}): K is too ill-conditioned "
-            f"for the solver")
+            f"for the solver"
+        )
     return cur, str(res.message)
 
 
@@ -273,8 +294,9 @@ class Equilibrium(Serializable):
     bxz: float | None = None
 
 
-def equilibrium(coeffs: CoilCoefficients, bxz: float = BXZ_EQUILIBRIUM,
-                yaw: float = 0.0) -> Equilibrium:
+def equilibrium(
+    coeffs: CoilCoefficients, bxz: float = BXZ_EQUILIBRIUM, yaw: float = 0.0
+) -> Equilibrium:
     """Equilibrium currents at yaw ``theta_z`` (eqs 54, 57): By = Bz = Bxx = Bxy = 0 and
     B_xz = ``bxz`` (T/m) in suspended-element axes.
 
@@ -308,16 +330,24 @@ def equilibrium(coeffs: CoilCoefficients, bxz: float = BXZ_EQUILIBRIUM,
     two_max = float(np.max(np.abs(cur)))
     inf_max = float(np.max(np.abs(inf_cur)))
     red = 1.0 - inf_max / two_max if two_max > 0.0 else 0.0
-    inf = InfNormSolution(inf_cur, inf_max, two_max, 0.0 if abs(red) < 1e-9 else red,
-                          status="optimal" if np.any(b) else "zero", message=lp_message)
+    inf = InfNormSolution(
+        inf_cur,
+        inf_max,
+        two_max,
+        0.0 if abs(red) < 1e-9 else red,
+        status="optimal" if np.any(b) else "zero",
+        message=lp_message,
+    )
     n = coeffs.n_coils
     method = "direct inverse" if n == 5 else "minimum 2-norm (generalized inverse)"
-    return Equilibrium(cur, method, float(np.max(np.abs(k @ cur - b))),
-                       float(np.linalg.cond(k)), inf, bxz)
+    return Equilibrium(
+        cur, method, float(np.max(np.abs(k @ cur - b))), float(np.linalg.cond(k)), inf, bxz
+    )
 
 
-def uncontrolled_fields(coeffs: CoilCoefficients, currents: np.ndarray,
-                        yaw: float = 0.0) -> dict[str, float]:
+def uncontrolled_fields(
+    coeffs: CoilCoefficients, currents: np.ndarray, yaw: float = 0.0
+) -> dict[str, float]:
     """Total fields and gradients at the core for currents I/I_max (Tables 2, 5, 7, 9),
     in suspended-element axes at yaw ``theta_z``.
 

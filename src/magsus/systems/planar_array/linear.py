@@ -11,8 +11,18 @@ from magsus.systems.planar_array.coefficients import CoilCoefficients
 from magsus.systems.planar_array.core import CoreParameters
 from magsus.systems.planar_array.equilibrium import body_frame
 
-STATE_NAMES: tuple[str, ...] = ("Omega_y", "Omega_z", "theta_y", "theta_z",
-                                "V_x", "V_y", "V_z", "x", "y", "z")
+STATE_NAMES: tuple[str, ...] = (
+    "Omega_y",
+    "Omega_z",
+    "theta_y",
+    "theta_z",
+    "V_x",
+    "V_y",
+    "V_z",
+    "x",
+    "y",
+    "z",
+)
 """State names of eq 30 (rad/s, rad/s, rad, rad, m/s, m/s, m/s, m, m, m)."""
 
 POSITION_STATES: tuple[int, ...] = (2, 3, 7, 8, 9)
@@ -51,8 +61,7 @@ def system_matrix(fields: dict[str, float], core: CoreParameters) -> np.ndarray:
     ndarray (10, 10)
         1/s^2 on the acceleration rows (rad/s^2 per rad, per m; m/s^2 per rad, per m).
     """
-    f = {k: float(fields.get(k, 0.0)) for k in
-         set(FIELD_NAMES) | {"Bxxy", "Bxxz", "Bxzy"}}
+    f = {k: float(fields.get(k, 0.0)) for k in set(FIELD_NAMES) | {"Bxxy", "Bxxz", "Bxzy"}}
     bxxy = fields.get("Bxxy", f["Bxyx"])
     bxxz = fields.get("Bxxz", f["Bxzx"])
     bxzy = fields.get("Bxzy", f["Bxyz"])
@@ -63,7 +72,7 @@ def system_matrix(fields: dict[str, float], core: CoreParameters) -> np.ndarray:
     m[1, 3] = -f["Bx"]
     m[1, 7:10] = [f["Bxy"], f["Byy"], f["Byz"]]
     # force rows (eqs 20-22 and 26)
-    m[4, 2] = -f["Bxz"]                              # eq 53
+    m[4, 2] = -f["Bxz"]  # eq 53
     m[4, 3] = 2.0 * f["Bxy"]
     m[4, 7:10] = [f["Bxxx"], bxxy, bxxz]
     m[5, 2] = f["Byz"]

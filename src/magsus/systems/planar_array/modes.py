@@ -48,8 +48,13 @@ class Mode(Serializable):
         return bool(np.allclose(self.vector.imag, 0.0, atol=1e-12))
 
     _json_exclude = ("eigenvalue", "vector")
-    _json_extra = ("eigenvalue_real", "eigenvalue_imag", "eigenvector", "eigenvector_real",
-                   "eigenvector_imag")
+    _json_extra = (
+        "eigenvalue_real",
+        "eigenvalue_imag",
+        "eigenvector",
+        "eigenvector_real",
+        "eigenvector_imag",
+    )
 
     @property
     def eigenvalue_real(self) -> float:
@@ -65,9 +70,12 @@ class Mode(Serializable):
     def eigenvector(self) -> dict[str, float | dict[str, float]]:
         """State name -> component: a float when real (|imag| < 1e-12), else
         ``{"real", "imag"}``."""
-        return {s: float(v.real) if abs(v.imag) < 1e-12 else
-                {"real": float(v.real), "imag": float(v.imag)}
-                for s, v in zip(STATE_NAMES, self.vector)}
+        return {
+            s: float(v.real)
+            if abs(v.imag) < 1e-12
+            else {"real": float(v.real), "imag": float(v.imag)}
+            for s, v in zip(STATE_NAMES, self.vector)
+        }
 
     @property
     def eigenvector_real(self) -> dict[str, float]:
@@ -92,8 +100,13 @@ def normalize_vector(v: np.ndarray) -> np.ndarray:
     return w
 
 
-def label_mode(eigenvalue: complex, vector: np.ndarray, a: np.ndarray,
-               core: CoreParameters, zero_tol: float | None = None) -> tuple[str, str]:
+def label_mode(
+    eigenvalue: complex,
+    vector: np.ndarray,
+    a: np.ndarray,
+    core: CoreParameters,
+    zero_tol: float | None = None,
+) -> tuple[str, str]:
     """Name a mode from its eigenvector, as TP-3229 does (pp. 10-11).
 
     The kinetic energies ``I_c |Omega|^2`` and ``m_c |V|^2`` of the eigenvector decide
@@ -116,19 +129,26 @@ def label_mode(eigenvalue: complex, vector: np.ndarray, a: np.ndarray,
         zero_tol = 1e-7 * max(1.0, float(np.linalg.norm(a)))
     if abs(lam) < zero_tol:
         return "neutral (zero eigenvalue)", "none"
-    e = {"pitch": core.inertia * abs(v[0]) ** 2, "yaw": core.inertia * abs(v[1]) ** 2,
-         "x": core.mass * abs(v[4]) ** 2, "y": core.mass * abs(v[5]) ** 2,
-         "z": core.mass * abs(v[6]) ** 2}
+    e = {
+        "pitch": core.inertia * abs(v[0]) ** 2,
+        "yaw": core.inertia * abs(v[1]) ** 2,
+        "x": core.mass * abs(v[4]) ** 2,
+        "y": core.mass * abs(v[5]) ** 2,
+        "z": core.mass * abs(v[6]) ** 2,
+    }
     groups = {"pitch-x": e["pitch"] + e["x"], "yaw-y": e["yaw"] + e["y"], "z": e["z"]}
     group = max(groups, key=groups.get)
     oscill = abs(lam.imag) > 1e3 * abs(lam.real)
     real = abs(lam.real) > 1e3 * abs(lam.imag)
-    kind = "" if (oscill or real) else (" (growing oscillation)" if lam.real > 0 else
-                                        " (damped oscillation)")
+    kind = (
+        ""
+        if (oscill or real)
+        else (" (growing oscillation)" if lam.real > 0 else " (damped oscillation)")
+    )
     if group == "pitch-x":
         if oscill:
             return "rocking" + kind, group
-        terms = np.abs(a[0] * v)          # pitch-torque terms; column 2 is -B_x theta_y
+        terms = np.abs(a[0] * v)  # pitch-torque terms; column 2 is -B_x theta_y
         name = "compass-needle (pitch)" if int(np.argmax(terms)) == 2 else "tumbling"
     elif group == "yaw-y":
         if e["yaw"] >= e["y"]:
@@ -144,12 +164,11 @@ def eigenmodes(a: np.ndarray, core: CoreParameters) -> tuple[Mode, ...]:
     """Eigenvalues and eigenvectors of A (eq 34), labelled; sorted by descending
     |eigenvalue|, then by real part (the +root before the -root of each pair)."""
     lam, vec = np.linalg.eig(a)
-    lam = np.where(np.abs(lam.imag) < 1e-9 * np.maximum(1.0, np.abs(lam)),
-                   lam.real + 0j, lam)
-    lam = np.where(np.abs(lam.real) < 1e-9 * np.maximum(1.0, np.abs(lam)),
-                   1j * lam.imag, lam)
-    order = sorted(range(len(lam)),
-                   key=lambda k: (-round(abs(lam[k]), 9), -lam[k].real, -lam[k].imag))
+    lam = np.where(np.abs(lam.imag) < 1e-9 * np.maximum(1.0, np.abs(lam)), lam.real + 0j, lam)
+    lam = np.where(np.abs(lam.real) < 1e-9 * np.maximum(1.0, np.abs(lam)), 1j * lam.imag, lam)
+    order = sorted(
+        range(len(lam)), key=lambda k: (-round(abs(lam[k]), 9), -lam[k].real, -lam[k].imag)
+    )
     modes = []
     for k in order:
         w = normalize_vector(vec[:, k])
@@ -162,5 +181,9 @@ def plus_modes(modes) -> list[Mode]:
     """The '+' member of each eigenvalue pair +-lambda of ``modes`` (A of eq 40 has its
     eigenvalues in pairs): the one with positive real part, or, for a purely imaginary
     pair, positive imaginary part (|.| <= 1e-12 rad/s counts as zero)."""
-    return [m for m in modes if m.eigenvalue.real > 1e-12 or
-            (abs(m.eigenvalue.real) <= 1e-12 and m.eigenvalue.imag > 1e-12)]
+    return [
+        m
+        for m in modes
+        if m.eigenvalue.real > 1e-12
+        or (abs(m.eigenvalue.real) <= 1e-12 and m.eigenvalue.imag > 1e-12)
+    ]

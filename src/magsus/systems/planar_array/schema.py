@@ -75,23 +75,27 @@ class CoreConfig(StrictModel):
     height: Num
     bxz_equilibrium: Num | None = None
 
-    _pos = field_validator("diameter", "length", "mass", "inertia", "volume",
-                           "magnetization", "height")(_positive)
+    _pos = field_validator(
+        "diameter", "length", "mass", "inertia", "volume", "magnetization", "height"
+    )(_positive)
 
     @field_validator("bxz_equilibrium")
     @classmethod
     def _bxz(cls, v: float | None) -> float | None:
         if v is not None and (not math.isfinite(v) or v <= 0):
-            raise ValueError(f"must be a positive number of T/m (got {v!r}); omit it to use "
-                             "eq 52, m_c g/(v M_x)")
+            raise ValueError(
+                f"must be a positive number of T/m (got {v!r}); omit it to use eq 52, m_c g/(v M_x)"
+            )
         return v
 
     @model_validator(mode="after")
     def _above(self) -> CoreConfig:
         if self.height <= 0.5 * self.diameter:
-            raise ValueError(f"height = {self.height:g} m puts the core (diameter "
-                             f"{self.diameter:g} m, axis horizontal) into the coils: the core "
-                             "centre must be more than half its diameter above their top faces")
+            raise ValueError(
+                f"height = {self.height:g} m puts the core (diameter "
+                f"{self.diameter:g} m, axis horizontal) into the coils: the core "
+                "centre must be more than half its diameter above their top faces"
+            )
         return self
 
     @property
@@ -130,8 +134,9 @@ class CoilsConfig(StrictModel):
     angles_deg: list[Num] | None = None
     turns: Num | None = None
 
-    _pos = field_validator("outer_radius", "inner_radius", "height", "location_radius",
-                           "current_density_max")(_positive)
+    _pos = field_validator(
+        "outer_radius", "inner_radius", "height", "location_radius", "current_density_max"
+    )(_positive)
 
     @field_validator("turns")
     @classmethod
@@ -147,7 +152,8 @@ class CoilsConfig(StrictModel):
             raise ValueError(
                 f"{v} coils cannot suspend the core: at least {MIN_COILS} independent currents "
                 "are needed to control its 5 degrees of freedom (By, Bz, Bxx, Bxy, Bxz of "
-                "TP-3229 eq 54)")
+                "TP-3229 eq 54)"
+            )
         if v > MAX_COILS:
             raise ValueError(f"{v} coils: at most {MAX_COILS} coils are supported")
         return v
@@ -157,8 +163,7 @@ class CoilsConfig(StrictModel):
     def _inner(cls, v: float, info: ValidationInfo) -> float:
         ro = info.data.get("outer_radius")
         if ro is not None and v >= ro:
-            raise ValueError(
-                f"inner radius ({v:g} m) must be smaller than outer radius ({ro:g} m)")
+            raise ValueError(f"inner radius ({v:g} m) must be smaller than outer radius ({ro:g} m)")
         return v
 
     @field_validator("angles_deg")
@@ -191,9 +196,11 @@ class CoilsConfig(StrictModel):
                     worst = (d, i, j)
         if worst is not None and worst[0] < 2.0 * self.outer_radius * (1 - 1e-9):
             d, i, j = worst
-            raise ValueError(f"coils {i + 1} and {j + 1} overlap: their axes are {d:.4g} m "
-                             f"apart, less than two outer radii ({2 * self.outer_radius:.4g} "
-                             "m); increase location_radius or reduce outer_radius")
+            raise ValueError(
+                f"coils {i + 1} and {j + 1} overlap: their axes are {d:.4g} m "
+                f"apart, less than two outer radii ({2 * self.outer_radius:.4g} "
+                "m); increase location_radius or reduce outer_radius"
+            )
         return self
 
     def angles_rad(self) -> tuple[float, ...]:
@@ -207,8 +214,10 @@ class CoilsConfig(StrictModel):
         """True when the coils sit at 360*(n-1)/N degrees."""
         if self.angles_deg is None:
             return True
-        return all(abs(((a - 360.0 * k / self.count) + 180.0) % 360.0 - 180.0) < 1e-9
-                   for k, a in enumerate(self.angles_deg))
+        return all(
+            abs(((a - 360.0 * k / self.count) + 180.0) % 360.0 - 180.0) < 1e-9
+            for k, a in enumerate(self.angles_deg)
+        )
 
     @property
     def ampere_turns_max(self) -> float:
@@ -217,9 +226,13 @@ class CoilsConfig(StrictModel):
 
 
 PublishedConfig = create_model(
-    "PublishedConfig", __base__=StrictModel, __module__=__name__,
-    **{name: (list[Num], ...) for name in FIELD_NAMES})
-PublishedConfig.__doc__ = """Per-coil coefficients at maximum current as printed (Tables A2(b,c)-A5(b,c)).
+    "PublishedConfig",
+    __base__=StrictModel,
+    __module__=__name__,
+    **{name: (list[Num], ...) for name in FIELD_NAMES},
+)
+PublishedConfig.__doc__ = """Per-coil coefficients at maximum current as printed (Tables
+    A2(b,c)-A5(b,c)).
 
     One list per field name, one value per coil (coil 1 first); T, T/m, T/m^2.
     """
@@ -252,7 +265,8 @@ class LgmssSystem(StrictModel):
             if len(vals) != coils.count:
                 raise ValueError(
                     f"'{name}' has {len(vals)} values but coils.count = {coils.count}: "
-                    "give one value per coil")
+                    "give one value per coil"
+                )
             if not all(math.isfinite(x) for x in vals):
                 raise ValueError(f"'{name}' holds a value that is not finite")
         return v
@@ -296,5 +310,13 @@ def load_lgmss(name_or_path: str | Path) -> LgmssSystem:
     return load_system(LgmssSystem, name_or_path)
 
 
-__all__ = ["FIELD_NAMES", "MIN_COILS", "MAX_COILS", "CoreConfig", "CoilsConfig", "PublishedConfig",
-           "LgmssSystem", "load_lgmss"]
+__all__ = [
+    "FIELD_NAMES",
+    "MIN_COILS",
+    "MAX_COILS",
+    "CoreConfig",
+    "CoilsConfig",
+    "PublishedConfig",
+    "LgmssSystem",
+    "load_lgmss",
+]

@@ -79,7 +79,7 @@ def sinusoid_fit(yaw: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.nd
     basis = np.stack([np.ones_like(yaw), np.cos(yaw), np.sin(yaw)], axis=1)
     coef, *_ = np.linalg.lstsq(basis, values, rcond=None)
     resid = values - basis @ coef
-    return np.sqrt(np.mean(resid ** 2, axis=0)), np.hypot(coef[1], coef[2])
+    return np.sqrt(np.mean(resid**2, axis=0)), np.hypot(coef[1], coef[2])
 
 
 def batched_system_matrix(fields: dict[str, np.ndarray], core: CoreParameters) -> np.ndarray:
@@ -143,8 +143,13 @@ def batched_system_matrix(fields: dict[str, np.ndarray], core: CoreParameters) -
     return out
 
 
-def yaw_sweep(coeffs: CoilCoefficients, core: CoreParameters, yaw,
-              bxz: float | None = None, modes: bool = True) -> YawSweep:
+def yaw_sweep(
+    coeffs: CoilCoefficients,
+    core: CoreParameters,
+    yaw,
+    bxz: float | None = None,
+    modes: bool = True,
+) -> YawSweep:
     """Equilibrium currents versus yaw (eq 57 solved at every theta_z; Figures 3-6) and,
     if ``modes``, the eigenvalues of A (eq 40) at each yaw. Vectorized over ``yaw`` (rad).
 
@@ -163,8 +168,9 @@ def yaw_sweep(coeffs: CoilCoefficients, core: CoreParameters, yaw,
     except (TypeError, ValueError):
         raise ConfigError(f"yaw (theta_z) must be numbers, rad (got {yaw!r})") from None
     if psi.ndim != 1 or not np.all(np.isfinite(psi)):
-        raise ConfigError("yaw (theta_z) must be a finite number or 1-D array of finite "
-                          "numbers, rad")
+        raise ConfigError(
+            "yaw (theta_z) must be a finite number or 1-D array of finite numbers, rad"
+        )
     k = control_matrix(coeffs, psi)
     cur = solve_currents(k, required_fields(bxz))
     eig = None
@@ -195,8 +201,9 @@ def yaw_sweep(coeffs: CoilCoefficients, core: CoreParameters, yaw,
 # --------------------------------------------------------------------------------------
 # open-loop modes followed along the yaw sweep
 # --------------------------------------------------------------------------------------
-def yaw_system_matrices(coeffs: CoilCoefficients, core: CoreParameters,
-                        psi: np.ndarray, bxz: float | None = None) -> np.ndarray:
+def yaw_system_matrices(
+    coeffs: CoilCoefficients, core: CoreParameters, psi: np.ndarray, bxz: float | None = None
+) -> np.ndarray:
     """A (eq 40) at each yaw theta_z (rad), shape (M, 10, 10), built as :func:`yaw_sweep`
     builds it (equilibrium currents of eq 57, field totals rotated to suspended-element
     axes); its eigenvalues are ``yaw_sweep``'s."""
@@ -208,11 +215,26 @@ def yaw_system_matrices(coeffs: CoilCoefficients, core: CoreParameters,
     g = np.einsum("mab,mai,mbj->mij", np.einsum("mn,nab->mab", cur, coeffs.G), r, r)
     t = np.einsum("mn,nabc->mabc", cur, coeffs.T)
     t = np.einsum("mabc,mai,mbj,mck->mijk", t, r, r, r)
-    index = {"Bx": (0,), "By": (1,), "Bz": (2,), "Bxx": (0, 0), "Bxy": (0, 1),
-             "Bxz": (0, 2), "Byy": (1, 1), "Byz": (1, 2), "Bzz": (2, 2),
-             "Bxxx": (0, 0, 0), "Bxyx": (0, 1, 0), "Bxzx": (0, 2, 0), "Bxyy": (0, 1, 1),
-             "Bxyz": (0, 1, 2), "Bxzz": (0, 2, 2), "Bxxy": (0, 0, 1), "Bxxz": (0, 0, 2),
-             "Bxzy": (0, 2, 1)}
+    index = {
+        "Bx": (0,),
+        "By": (1,),
+        "Bz": (2,),
+        "Bxx": (0, 0),
+        "Bxy": (0, 1),
+        "Bxz": (0, 2),
+        "Byy": (1, 1),
+        "Byz": (1, 2),
+        "Bzz": (2, 2),
+        "Bxxx": (0, 0, 0),
+        "Bxyx": (0, 1, 0),
+        "Bxzx": (0, 2, 0),
+        "Bxyy": (0, 1, 1),
+        "Bxyz": (0, 1, 2),
+        "Bxzz": (0, 2, 2),
+        "Bxxy": (0, 0, 1),
+        "Bxxz": (0, 0, 2),
+        "Bxzy": (0, 2, 1),
+    }
     f = {name: (b, g, t)[len(ix) - 1][(slice(None),) + ix] for name, ix in index.items()}
     return batched_system_matrix(f, core)
 
@@ -268,8 +290,9 @@ class TrackedYawModes(Serializable):
         return out
 
 
-def track_yaw_modes(coeffs: CoilCoefficients, core: CoreParameters,
-                    psi: np.ndarray) -> TrackedYawModes:
+def track_yaw_modes(
+    coeffs: CoilCoefficients, core: CoreParameters, psi: np.ndarray
+) -> TrackedYawModes:
     """Follow the open-loop modes along the yaw sweep by continuity (eqs 40, 55-58).
 
     At each yaw the '+' member of every eigenvalue pair of A is matched to the previous
@@ -296,12 +319,16 @@ def track_yaw_modes(coeffs: CoilCoefficients, core: CoreParameters,
     for m in range(1, psi.size):
         prev = order[-1]
         lp, vp = lam_all[m - 1][prev], vec_all[m - 1][prev]
-        cost = (np.abs(lp[:, None] - lam_all[m][None, :]) / np.abs(lp)[:, None]
-                + 1.0 - np.abs(np.conj(vp) @ vec_all[m].T))
+        cost = (
+            np.abs(lp[:, None] - lam_all[m][None, :]) / np.abs(lp)[:, None]
+            + 1.0
+            - np.abs(np.conj(vp) @ vec_all[m].T)
+        )
         rows, cols = linear_sum_assignment(cost)
         order.append(cols[np.argsort(rows)])
     lam = np.array([lam_all[m][o] for m, o in enumerate(order)])
     labels = tuple(lab_all[0])
-    changes = tuple(int(sum(lab_all[m][order[m][j]] != labels[j] for m in range(psi.size)))
-                    for j in range(n))
+    changes = tuple(
+        int(sum(lab_all[m][order[m][j]] != labels[j] for m in range(psi.size))) for j in range(n)
+    )
     return TrackedYawModes(psi, lam, labels, changes)

@@ -39,15 +39,19 @@ def judge_W(d: dict) -> dict:
     :data:`W_RESIDUAL_TOL` and say so in the notes; note when the force scale is far from the
     one the searches assume. Returns the updated copy of a BearingAnalysis.to_dict()."""
     d = dict(d, notes=list(d.get("notes", [])))
-    for key, res_key, what in (("W", "W_residual", "the Newton W (eqs. 6.19-6.24)"),
-                               ("W_analytic", "W_analytic_residual",
-                                "the analytic W (Theorem 6.2)")):
+    for key, res_key, what in (
+        ("W", "W_residual", "the Newton W (eqs. 6.19-6.24)"),
+        ("W_analytic", "W_analytic_residual", "the analytic W (Theorem 6.2)"),
+    ):
         r = d.get(res_key)
-        if d.get(key) is not None and not (r is not None and np.isfinite(r)
-                                           and r <= W_RESIDUAL_TOL):
-            d["notes"].append(f"{what} misses eq. 6.11 by max|W'M_jW - M_hat_j| = {r:.3g} "
-                              f"(M_hat entries are 1/2; at most {W_RESIDUAL_TOL:g} is "
-                              "accepted): it is not a bias linearization and was discarded")
+        if d.get(key) is not None and not (
+            r is not None and np.isfinite(r) and r <= W_RESIDUAL_TOL
+        ):
+            d["notes"].append(
+                f"{what} misses eq. 6.11 by max|W'M_jW - M_hat_j| = {r:.3g} "
+                f"(M_hat entries are 1/2; at most {W_RESIDUAL_TOL:g} is "
+                "accepted): it is not a bias linearization and was discarded"
+            )
             d[key] = None
             d[res_key] = None
             if key == "W":
@@ -57,14 +61,14 @@ def judge_W(d: dict) -> dict:
     if d.get("W") is None and not lo <= scale <= hi:
         unit = str(d.get("M_unit", ""))
         unit = "(non-dimensional)" if unit.startswith("1") else unit
-        d["notes"].append(f"the force matrices are of order {scale:.3g} {unit}, "
-                          f"far from the unit scale the W search assumes ({lo:g} to {hi:g}: "
-                          "unit-size random starts, absolute tolerances): no W found may "
-                          "only reflect the scale; rescale the system (e.g. the "
-                          "non-dimensional form of App. A)")
+        d["notes"].append(
+            f"the force matrices are of order {scale:.3g} {unit}, "
+            f"far from the unit scale the W search assumes ({lo:g} to {hi:g}: "
+            "unit-size random starts, absolute tolerances): no W found may "
+            "only reflect the scale; rescale the system (e.g. the "
+            "non-dimensional form of App. A)"
+        )
     return d
-
-
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,12 +105,29 @@ class BearingAnalysis(Serializable):
     notes: tuple[str, ...] = field(default_factory=tuple)
     operating_point: OperatingPoint | None = None
 
-    _json_exclude = ("circuit", "actuator", "K", "realizability", "W", "W_analytic",
-                     "operating_point")
+    _json_exclude = (
+        "circuit",
+        "actuator",
+        "K",
+        "realizability",
+        "W",
+        "W_analytic",
+        "operating_point",
+    )
     _json_rename = {"name": "system"}
-    _json_extra = ("units", "directions", "n_coils", "M", "M_unit", "realizable",
-                   "bias_vector", "W_residual", "W_method", "W_analytic_residual",
-                   "inductance_unit")
+    _json_extra = (
+        "units",
+        "directions",
+        "n_coils",
+        "M",
+        "M_unit",
+        "realizable",
+        "bias_vector",
+        "W_residual",
+        "W_method",
+        "W_analytic_residual",
+        "inductance_unit",
+    )
 
     @property
     def units(self) -> str:
@@ -135,15 +156,17 @@ class BearingAnalysis(Serializable):
         """The realizability verdict, its reason, whether a bias linearization is possible
         and every condition (from :attr:`realizability`)."""
         rz = self.realizability.to_dict()
-        return {"verdict": rz["verdict"], "reason": rz["reason"],
-                "bias_linearization_possible": rz["bias_linearization_possible"],
-                "conditions": rz["conditions"]}
+        return {
+            "verdict": rz["verdict"],
+            "reason": rz["reason"],
+            "bias_linearization_possible": rz["bias_linearization_possible"],
+            "conditions": rz["conditions"],
+        }
 
     @property
     def bias_vector(self) -> np.ndarray | None:
         """The bias currents of Theorem 5.2 in full coil currents, when it holds."""
-        t52 = next((v for v in self.realizability.verdicts if v.condition == "Theorem 5.2"),
-                   None)
+        t52 = next((v for v in self.realizability.verdicts if v.condition == "Theorem 5.2"), None)
         if t52 is not None and t52.holds:
             return self.K @ np.asarray(t52.evidence["i_o"])
         return None
@@ -160,8 +183,9 @@ class BearingAnalysis(Serializable):
     @property
     def W_analytic_residual(self) -> float | None:
         """max|W'M_jW - M_hat_j| (eq. 6.11) of the analytic W."""
-        return (None if self.W_analytic is None else
-                bias_residual(self.W_analytic.W, self.actuator.M))
+        return (
+            None if self.W_analytic is None else bias_residual(self.W_analytic.W, self.actuator.M)
+        )
 
     @property
     def inductance_unit(self) -> str:
@@ -174,21 +198,21 @@ class BearingAnalysis(Serializable):
         out = super().to_dict()
         out["W"] = None if self.W is None else plain(self.W.W)
         out["W_analytic"] = None if self.W_analytic is None else plain(self.W_analytic.W)
-        if self.operating_point is not None:     # only when one was asked for (new key)
+        if self.operating_point is not None:  # only when one was asked for (new key)
             out["operating_point"] = self.operating_point.to_dict()
         return judge_W(out)
 
     def summary(self) -> str:
         """A few lines for a person: realizability, the W found, the operating point."""
         d = self.to_dict()
-        lines = [f"{self.name}: {self.n_coils} coils, directions {', '.join(self.directions)}, "
-                 f"{self.units}" + (f", failed coils {list(self.failed)}" if self.failed
-                                    else ""),
-                 f"all forces realizable: {'yes' if d['realizable']['verdict'] else 'no'}"
-                 f" ({d['realizable']['reason']})"]
+        lines = [
+            f"{self.name}: {self.n_coils} coils, directions {', '.join(self.directions)}, "
+            f"{self.units}" + (f", failed coils {list(self.failed)}" if self.failed else ""),
+            f"all forces realizable: {'yes' if d['realizable']['verdict'] else 'no'}"
+            f" ({d['realizable']['reason']})",
+        ]
         if d["W"] is not None:
-            lines.append(f"bias linearization W ({d['W_method']}): residual "
-                         f"{d['W_residual']:.2e}")
+            lines.append(f"bias linearization W ({d['W_method']}): residual {d['W_residual']:.2e}")
         op = self.operating_point
         if op is not None:
             lines.append(op.summary())
@@ -205,9 +229,12 @@ class BearingAnalysis(Serializable):
         """The rigid mass ``m x'' = K_x x + K_i u`` at the operating point
         (:meth:`OperatingPoint.to_statespace`)."""
         if self.operating_point is None:
-            raise ConfigError("no operating point: give [operating_point] in the bearing file "
-                              "(bias and wiring) or pass bias_currents / bias_flux to "
-                              "analyze", param="operating_point")
+            raise ConfigError(
+                "no operating point: give [operating_point] in the bearing file "
+                "(bias and wiring) or pass bias_currents / bias_flux to "
+                "analyze",
+                param="operating_point",
+            )
         return self.operating_point.to_statespace(mass)
 
 
@@ -220,19 +247,24 @@ def check_failed_coils(text: str | Sequence[int] | None, n: int) -> tuple[int, .
         try:
             vals = [int(t) for t in text.replace(" ", "").split(",") if t]
         except ValueError:
-            raise ConfigError(f"--failed expects comma-separated coil numbers, got {text!r}"
-                              ) from None
+            raise ConfigError(
+                f"--failed expects comma-separated coil numbers, got {text!r}"
+            ) from None
     else:
         vals = [int(v) for v in text]
     bad = [v for v in vals if not 1 <= v <= n]
     if bad:
-        raise ConfigError(f"failed coil numbers must be in 1..{n}; got "
-                          f"{', '.join(map(str, bad))}")
+        raise ConfigError(f"failed coil numbers must be in 1..{n}; got {', '.join(map(str, bad))}")
     return tuple(sorted(set(vals)))
 
 
-def analyze_bearing(bearing: RadialBearing | str, failed: Sequence[int] = (), starts: int = 40,
-                    seed: int = 0, **operating: Any) -> BearingAnalysis:
+def analyze_bearing(
+    bearing: RadialBearing | str,
+    failed: Sequence[int] = (),
+    starts: int = 40,
+    seed: int = 0,
+    **operating: Any,
+) -> BearingAnalysis:
     """M matrices, realizability, a W and the inductance of a reluctance actuator.
 
     Parameters
@@ -272,22 +304,35 @@ def analyze_bearing(bearing: RadialBearing | str, failed: Sequence[int] = (), st
     notes: list[str] = []
     if not rz.realizable:
         what = f"with coil(s) {', '.join(map(str, failed))} failed, " if failed else ""
-        raise InfeasibleError(f"{(model and model.name) or name}: {what}the actuator cannot produce all "
-                              f"forces with a finite slew rate: {rz.reason()}")
+        raise InfeasibleError(
+            f"{(model and model.name) or name}: {what}the actuator cannot produce all "
+            f"forces with a finite slew rate: {rz.reason()}"
+        )
     W = None
     try:
         Wr = find_W(red2.M, starts=starts, rng=seed)
         Wf = K @ Wr.W
         Wf = rescale_bias(Wf, 1.0 / np.linalg.norm(Wf[:, 0]))
-        W = BiasLinearization(Wf, bias_residual(Wf, act.M), Wr.method, Wr.iterations,
-                              Wr.converged, Wr.message + "; bias column scaled to unit norm")
+        W = BiasLinearization(
+            Wf,
+            bias_residual(Wf, act.M),
+            Wr.method,
+            Wr.iterations,
+            Wr.converged,
+            Wr.message + "; bias column scaled to unit norm",
+        )
     except InfeasibleError as exc:
         t61 = next(v for v in rz.verdicts if v.condition == "Theorem 6.1")
-        notes.append(f"no bias linearization: {exc}" +
-                     ("" if t61.holds is not False else f" (Theorem 6.1 fails: {t61.reason})"))
+        notes.append(
+            f"no bias linearization: {exc}"
+            + ("" if t61.holds is not False else f" (Theorem 6.1 fails: {t61.reason})")
+        )
     Wa = None
-    if circ.k == 2 and circ.n % 2 == 0 and is_symmetric_bearing(
-            circ.angles_deg, circ.area, circ.turns, circ.gap):
+    if (
+        circ.k == 2
+        and circ.n % 2 == 0
+        and is_symmetric_bearing(circ.angles_deg, circ.area, circ.turns, circ.gap)
+    ):
         try:
             Wa = analytic_W(act.M, opposed_pole_P(circ.n), failed=[f - 1 for f in failed])
         except InfeasibleError as exc:
@@ -297,5 +342,16 @@ def analyze_bearing(bearing: RadialBearing | str, failed: Sequence[int] = (), st
         if failed:
             notes.append("the operating point is that of the intact bearing (all coils on)")
         op = operating_point(bearing, **operating)
-    return BearingAnalysis((model and model.name) or name, circ, act, failed, K, rz, W, Wa,
-                           circ.inductance(), tuple(notes), op)
+    return BearingAnalysis(
+        (model and model.name) or name,
+        circ,
+        act,
+        failed,
+        K,
+        rz,
+        W,
+        Wa,
+        circ.inductance(),
+        tuple(notes),
+        op,
+    )

@@ -33,8 +33,12 @@ from magsus.systems.radial_bearing.units import UnitScales, in_unit_form
 PRINTED_SATURATION_FORCE = SEC_9_2_SATURATION_FORCE
 
 
-def bearing_setup(system: str | RadialBearing = "sym8", bias: float = 0.25,
-                  back_iron: float = 1.0, scheme: str = "NSNS") -> RadialBearing:
+def bearing_setup(
+    system: str | RadialBearing = "sym8",
+    bias: float = 0.25,
+    back_iron: float = 1.0,
+    scheme: str = "NSNS",
+) -> RadialBearing:
     """A non-dimensional radial bearing with the bias i_o and stator of the direct-optimal law
     (sections 9.1-9.2).
 
@@ -52,8 +56,9 @@ def bearing_setup(system: str | RadialBearing = "sym8", bias: float = 0.25,
     if not (np.isfinite(bias) and bias > 0):
         raise ConfigError(f"bias must be a positive number (got {bias})", param="bias")
     if not (np.isfinite(back_iron) and back_iron > 0):
-        raise ConfigError(f"back_iron must be a positive number (got {back_iron})",
-                          param="back_iron")
+        raise ConfigError(
+            f"back_iron must be a positive number (got {back_iron})", param="back_iron"
+        )
     bearing = system if isinstance(system, RadialBearing) else RadialBearing.load(system)
     bearing.require_unit_form("the direct-optimal law")
     return bearing.with_iron(back_iron, back_iron).with_bias(bias, scheme)
@@ -62,6 +67,7 @@ def bearing_setup(system: str | RadialBearing = "sym8", bias: float = 0.25,
 # ---------------------------------------------------------------------------------------------
 # analyses
 # ---------------------------------------------------------------------------------------------
+
 
 def sector_symmetry(setup: RadialBearing):
     """Rotation symmetry of an NSNS-biased symmetric bearing: ``i[R f] = -P i[f]`` for a
@@ -98,8 +104,9 @@ def bias_law_currents(setup: RadialBearing, F: np.ndarray, zeta: float = 0.5) ->
     return u @ W.T
 
 
-def power_and_flux(setup: RadialBearing, s: np.ndarray, n_dir: int = 72,
-                   hard: bool = False, smooth: bool = False) -> dict[str, Any]:
+def power_and_flux(
+    setup: RadialBearing, s: np.ndarray, n_dir: int = 72, hard: bool = False, smooth: bool = False
+) -> dict[str, Any]:
     """Resistive power i'i and peak stator flux versus |f| (Figs 9.6, 9.7, 9.13).
 
     For each force magnitude the minimum, mean and maximum over ``n_dir`` directions are
@@ -112,8 +119,10 @@ def power_and_flux(setup: RadialBearing, s: np.ndarray, n_dir: int = 72,
     laws = {}
     p = trace_rays(setup.M, setup.bias, D, s)
     if not p.ok:
-        raise InfeasibleError("direct-optimal continuation failed: " + next(
-            m for st, m in zip(p.status, p.message) if st != "ok"))
+        raise InfeasibleError(
+            "direct-optimal continuation failed: "
+            + next(m for st, m in zip(p.status, p.message) if st != "ok")
+        )
     laws["direct"] = p.currents
     laws["bias_linearization"] = bias_law_currents(setup, F)
     if hard:
@@ -127,9 +136,11 @@ def power_and_flux(setup: RadialBearing, s: np.ndarray, n_dir: int = 72,
         laws["direct_hard"] = np.stack(cur)
     own_flux = {}
     if smooth:
-        from magsus.inverse.smooth_saturation import SaturatingBearing
+        from magsus.inverse.saturating_bearing import SaturatingBearing
 
-        Pb = SaturatingBearing(setup.angles, setup.bias, setup.back_iron_width, setup.back_iron_width)
+        Pb = SaturatingBearing(
+            setup.angles, setup.bias, setup.back_iron_width, setup.back_iron_width
+        )
         Y = []
         for d in D:
             sp = trace_smooth(Pb, s, d, diagnostics=False)
@@ -139,7 +150,7 @@ def power_and_flux(setup: RadialBearing, s: np.ndarray, n_dir: int = 72,
         Y = np.stack(Y)
         nn = setup.bias.size
         laws["direct_smooth"] = Y[..., :nn]
-        own_flux["direct_smooth"] = np.abs(Y[..., nn:4 * nn]).max(axis=-1)
+        own_flux["direct_smooth"] = np.abs(Y[..., nn : 4 * nn]).max(axis=-1)
     power, flux = {"force": s}, {"force": s}
     for name, I in laws.items():
         P = np.sum(I**2, axis=-1)
@@ -175,9 +186,16 @@ def peak_flux_at_unit_force(setup: RadialBearing, n_dir: int = 720) -> float:
     return float(setup.stator.peak(p.currents[:, -1]).max())
 
 
-POWER_FLUX_COLUMNS = ("|f|", "power direct", "power direct+hard", "power direct+B-H",
-                      "power bias lin.", "peak b direct", "peak b direct+B-H",
-                      "peak b bias lin.")
+POWER_FLUX_COLUMNS = (
+    "|f|",
+    "power direct",
+    "power direct+hard",
+    "power direct+B-H",
+    "power bias lin.",
+    "peak b direct",
+    "peak b direct+B-H",
+    "peak b bias lin.",
+)
 
 
 def power_flux_rows(pf: dict, forces=(0.0, 0.25, 0.5, 0.75, 1.0)) -> tuple[tuple, ...]:
@@ -194,17 +212,24 @@ def power_flux_rows(pf: dict, forces=(0.0, 0.25, 0.5, 0.75, 1.0)) -> tuple[tuple
     rows = []
     for f in forces:
         j = int(np.argmin(np.abs(s - f)))
-        rows.append((float(s[j]),
-                     get(P, "direct", "mean", j), get(P, "direct_hard", "mean", j),
-                     get(P, "direct_smooth", "mean", j),
-                     get(P, "bias_linearization", "mean", j),
-                     get(B, "direct", "max", j), get(B, "direct_smooth", "max", j),
-                     get(B, "bias_linearization", "max", j)))
+        rows.append(
+            (
+                float(s[j]),
+                get(P, "direct", "mean", j),
+                get(P, "direct_hard", "mean", j),
+                get(P, "direct_smooth", "mean", j),
+                get(P, "bias_linearization", "mean", j),
+                get(B, "direct", "max", j),
+                get(B, "direct_smooth", "max", j),
+                get(B, "bias_linearization", "max", j),
+            )
+        )
     return tuple(rows)
 
 
-def max_force_hard(setup: RadialBearing, n_dir: int = 72, s_search: float = 2.0,
-                   refine: bool = True) -> dict[str, Any]:
+def max_force_hard(
+    setup: RadialBearing, n_dir: int = 72, s_search: float = 2.0, refine: bool = True
+) -> dict[str, Any]:
     """Largest |f| per direction with every |b| <= 1 (the hard-limit path ends where the
     KKT system of eq. 9.23 becomes singular: the feasible set shrinks to a point).
 
@@ -224,10 +249,12 @@ def max_force_hard(setup: RadialBearing, n_dir: int = 72, s_search: float = 2.0,
         hp = trace_hard(setup.M, setup.bias, C, d, [s_search], h_max=0.1)
         if hp.ok:
             return float("inf")
-        if hp.status != "singular":     # only a singular end marks the largest feasible |f|
+        if hp.status != "singular":  # only a singular end marks the largest feasible |f|
             ang_d = float(np.degrees(np.arctan2(d[1], d[0])))
-            raise InfeasibleError(f"hard-limit continuation failed in direction "
-                                  f"{ang_d:.6g} deg ({hp.status}): {hp.message}")
+            raise InfeasibleError(
+                f"hard-limit continuation failed in direction "
+                f"{ang_d:.6g} deg ({hp.status}): {hp.message}"
+            )
         return hp.s_reached
 
     out = np.array([reach(d) for d in D])
@@ -238,16 +265,18 @@ def max_force_hard(setup: RadialBearing, n_dir: int = 72, s_search: float = 2.0,
         from scipy.optimize import minimize_scalar
 
         t0, dt = np.deg2rad(ang[j]), 2 * np.pi / n_dir
-        r = minimize_scalar(lambda t: reach([np.cos(t), np.sin(t)]),
-                            bounds=(t0 - dt, t0 + dt), method="bounded",
-                            options={"xatol": 1e-7})
+        r = minimize_scalar(
+            lambda t: reach([np.cos(t), np.sin(t)]),
+            bounds=(t0 - dt, t0 + dt),
+            method="bounded",
+            options={"xatol": 1e-7},
+        )
         if r.fun < worst:
             worst, wang = float(r.fun), float(np.degrees(r.x))
     return {"angles_deg": ang, "force": out, "minimum": worst, "worst_angle_deg": wang}
 
 
-def load_capacity_vs_bias(setup: RadialBearing, c_values, n_dir: int = 72,
-                          with_rule: bool = False):
+def load_capacity_vs_bias(setup: RadialBearing, c_values, n_dir: int = 72, with_rule: bool = False):
     """First-saturation force of the unsaturated direct law versus bias level c (Fig 9.8).
 
     One continuation for the unit bias ``i_o / c_setup`` gives every level by the similarity
@@ -264,7 +293,7 @@ def load_capacity_vs_bias(setup: RadialBearing, c_values, n_dir: int = 72,
     p = trace_rays(setup.M, unit, D, s)
     if not p.ok:
         raise InfeasibleError("reference continuation failed for the bias sweep")
-    peak = setup.stator.peak(p.currents)                   # (m, p)
+    peak = setup.stator.peak(p.currents)  # (m, p)
     out = np.full(c_values.size, np.nan)
     for q, c in enumerate(c_values):
         hit = peak >= 1.0 / c
@@ -282,7 +311,7 @@ def load_capacity_vs_bias(setup: RadialBearing, c_values, n_dir: int = 72,
     if not with_rule:
         return out
     rule = np.empty(c_values.size)
-    for q, c in enumerate(c_values):            # flux at |f| = 1 for level c: c * peak(1/c^2)
+    for q, c in enumerate(c_values):  # flux at |f| = 1 for level c: c * peak(1/c^2)
         pk = np.array([np.interp(1.0 / c**2, s, peak[r]) for r in range(D.shape[0])])
         rule[q] = 1.0 / (c * pk.max()) ** 2
     return out, rule
@@ -327,26 +356,43 @@ class DirectAnalysis(Serializable):
         if sc is None:
             return None
         F, current, b = sc.force_N, sc.current_A, sc.flux_T
-        return {"scales": sc.to_dict(), "bias_currents_A": self.bias_vector * current,
-                "saturation_force_N": self.saturation_force["minimum"] * F,
-                "max_force_N": self.max_force["minimum"] * F,
-                "force_N": np.asarray(self.power["force"]) * F,
-                "power_A2": {k: {s: np.asarray(v[s]) * current**2 for s in ("min", "mean", "max")}
-                             for k, v in self.power.items() if isinstance(v, dict)},
-                "peak_flux_T": {k: {s: np.asarray(v[s]) * b for s in ("min", "mean", "max")}
-                                for k, v in self.peak_flux.items() if isinstance(v, dict)}}
+        return {
+            "scales": sc.to_dict(),
+            "bias_currents_A": self.bias_vector * current,
+            "saturation_force_N": self.saturation_force["minimum"] * F,
+            "max_force_N": self.max_force["minimum"] * F,
+            "force_N": np.asarray(self.power["force"]) * F,
+            "power_A2": {
+                k: {s: np.asarray(v[s]) * current**2 for s in ("min", "mean", "max")}
+                for k, v in self.power.items()
+                if isinstance(v, dict)
+            },
+            "peak_flux_T": {
+                k: {s: np.asarray(v[s]) * b for s in ("min", "mean", "max")}
+                for k, v in self.peak_flux.items()
+                if isinstance(v, dict)
+            },
+        }
 
     def to_dict(self) -> dict[str, Any]:
         out = super().to_dict()
-        if self.scales is not None:        # SI bearings only: the non-dimensional JSON stays
+        if self.scales is not None:  # SI bearings only: the non-dimensional JSON stays
             out["si"] = plain(self.si)
         return out
 
 
-def direct_analysis(system: str | RadialBearing = "sym8", bias: float = 0.25,
-                    saturation: str = "hard", back_iron: float = 1.0, n_dir: int = 72,
-                    s_max: float = 1.0, n_samples: int = 11, table_check: int = 100,
-                    progress=None, b_sat: float | None = None) -> DirectAnalysis:
+def direct_analysis(
+    system: str | RadialBearing = "sym8",
+    bias: float = 0.25,
+    saturation: str = "hard",
+    back_iron: float = 1.0,
+    n_dir: int = 72,
+    s_max: float = 1.0,
+    n_samples: int = 11,
+    table_check: int = 100,
+    progress=None,
+    b_sat: float | None = None,
+) -> DirectAnalysis:
     """Direct-optimal current law of a radial bearing, with the numbers a designer needs.
 
     Parameters
@@ -376,8 +422,9 @@ def direct_analysis(system: str | RadialBearing = "sym8", bias: float = 0.25,
         Largest force magnitude of the power / flux samples and of the look-up table.
     """
     if saturation not in ("hard", "none", "smooth"):
-        raise ConfigError(f"saturation must be hard, smooth or none (got {saturation!r})",
-                          param="saturation")
+        raise ConfigError(
+            f"saturation must be hard, smooth or none (got {saturation!r})", param="saturation"
+        )
     if not (s_max > 0 and np.isfinite(s_max)):
         raise ConfigError("s_max must be positive")
     say = progress or (lambda msg: None)
@@ -387,22 +434,28 @@ def direct_analysis(system: str | RadialBearing = "sym8", bias: float = 0.25,
     system = bearing.name
     say("direct law: saturation onset")
     on = saturation_onset(setup.M, setup.bias, setup.stator.Vs, n_dir=n_dir)
-    sat = {"angles_deg": np.degrees(np.arctan2(on.directions[:, 1], on.directions[:, 0])),
-           "force": on.force, "minimum": on.worst_force,
-           "worst_angle_deg": on.info["worst_angle_deg"],
-           "section": [setup.stator.labels[r] if r >= 0 else None for r in on.section]}
+    sat = {
+        "angles_deg": np.degrees(np.arctan2(on.directions[:, 1], on.directions[:, 0])),
+        "force": on.force,
+        "minimum": on.worst_force,
+        "worst_angle_deg": on.info["worst_angle_deg"],
+        "section": [setup.stator.labels[r] if r >= 0 else None for r in on.section],
+    }
     hard = saturation == "hard"
     if saturation == "smooth":
-        return _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say,
-                                scales)
+        return _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say, scales)
     if hard:
         say("direct law: maximum load with hard flux limits")
         mf = max_force_hard(setup, n_dir)
         mf["definition"] = "largest |f| with |b| <= 1 in every section (hard limits)"
     else:
-        mf = {"angles_deg": sat["angles_deg"], "force": on.force, "minimum": on.worst_force,
-              "worst_angle_deg": sat["worst_angle_deg"],
-              "definition": "first |f| at which the unsaturated law reaches b_sat"}
+        mf = {
+            "angles_deg": sat["angles_deg"],
+            "force": on.force,
+            "minimum": on.worst_force,
+            "worst_angle_deg": sat["worst_angle_deg"],
+            "definition": "first |f| at which the unsaturated law reaches b_sat",
+        }
     say("direct law: power and peak flux")
     s = np.linspace(0, s_max, n_samples)
     n_pf = directions_with_poles(setup, n_dir)
@@ -410,24 +463,49 @@ def direct_analysis(system: str | RadialBearing = "sym8", bias: float = 0.25,
     say("direct law: look-up table")
     sym = sector_symmetry(setup)
     n_th = 720 if hard and sym is not None else (144 if hard else 360)
-    t = build_table(setup.M, setup.bias, s_max, n_s=201 if hard else 101, n_theta=n_th,
-                    C=setup.limits if hard else None, n_check=table_check, symmetry=sym)
+    t = build_table(
+        setup.M,
+        setup.bias,
+        s_max,
+        n_s=201 if hard else 101,
+        n_theta=n_th,
+        C=setup.limits if hard else None,
+        n_check=table_check,
+        symmetry=sym,
+    )
     err = dict(t.error, n_s=int(t.s.size), n_theta=int(t.angles[0].size), s_max=s_max)
     # the number of directions actually sampled (n_dir rounded up to put the poles on the
     # grid, see directions_with_poles)
     pf["power"]["n_directions"] = pf["peak_flux"]["n_directions"] = n_pf
-    return DirectAnalysis(system, setup.bias, saturation, back_iron, sat, mf,
-                          pf["power"], pf["peak_flux"], err, _gains(setup),
-                          _printed_note(setup, on), scales)
+    return DirectAnalysis(
+        system,
+        setup.bias,
+        saturation,
+        back_iron,
+        sat,
+        mf,
+        pf["power"],
+        pf["peak_flux"],
+        err,
+        _gains(setup),
+        _printed_note(setup, on),
+        scales,
+    )
 
 
 def _printed_note(setup, on) -> tuple[str, ...]:
     """The section 9.2 comparison, for the case the dissertation printed."""
-    if not (setup.name in ("sym8", "bearing-sym8") and setup.bias_level == 0.25 and setup.back_iron_width == 1.0):
+    if not (
+        setup.name in ("sym8", "bearing-sym8")
+        and setup.bias_level == 0.25
+        and setup.back_iron_width == 1.0
+    ):
         return ()
-    return (f"section 9.2 prints {PRINTED_SATURATION_FORCE} for this case; the first |f| "
-            f"reaching b_sat is {on.worst_force:.6f} (the printed value is the eq. 8.21 rule "
-            "(b_sat / b_max at |f| = 1)^2, see docs/direct.md)",)
+    return (
+        f"section 9.2 prints {PRINTED_SATURATION_FORCE} for this case; the first |f| "
+        f"reaching b_sat is {on.worst_force:.6f} (the printed value is the eq. 8.21 rule "
+        "(b_sat / b_max at |f| = 1)^2, see docs/direct.md)",
+    )
 
 
 def _gains(setup):
@@ -440,7 +518,7 @@ def _gains(setup):
 def _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say, scales=None):
     """direct_analysis for --saturation smooth (extended formulation, section 9.3)."""
     from magsus.inverse.lookup import ForceTable, table_error
-    from magsus.inverse.smooth_saturation import SaturatingBearing
+    from magsus.inverse.saturating_bearing import SaturatingBearing
 
     P = SaturatingBearing(setup.angles, setup.bias, setup.back_iron_width, setup.back_iron_width)
     say("direct law: smooth saturation (extended formulation)")
@@ -453,38 +531,57 @@ def _smooth_analysis(setup, on, sat, n_dir, s_max, n_samples, table_check, say, 
         Y.append(sp.y)
         last = np.flatnonzero(np.isfinite(sp.y[:, 0]))[-1]
         reached.append(float(sp.f[last]))
-    Y = np.stack(Y)                                        # (m, p, 7n)
+    Y = np.stack(Y)  # (m, p, 7n)
     n = setup.bias.size
     I = Y[..., :n]
-    B = np.abs(Y[..., n:4 * n]).max(axis=-1)
+    B = np.abs(Y[..., n : 4 * n]).max(axis=-1)
     if not all(r >= s_max for r in reached):
-        raise InfeasibleError("smooth-saturation continuation stopped before |f| = "
-                              f"{s_max} in some direction (min {min(reached):.4g})")
-    mf = {"angles_deg": sat["angles_deg"], "force": np.array(reached),
-          "minimum": float(min(reached)),
-          "definition": f"|f| reached by the smooth-saturation continuation (searched up to "
-                        f"{s_max})"}
+        raise InfeasibleError(
+            "smooth-saturation continuation stopped before |f| = "
+            f"{s_max} in some direction (min {min(reached):.4g})"
+        )
+    mf = {
+        "angles_deg": sat["angles_deg"],
+        "force": np.array(reached),
+        "minimum": float(min(reached)),
+        "definition": f"|f| reached by the smooth-saturation continuation (searched up to {s_max})",
+    }
     idx = np.linspace(0, n_s - 1, min(n_samples, n_s)).round().astype(int)
     F = s[None, :, None] * D[:, None, :]
     lin = trace_rays(setup.M, setup.bias, D, s).currents
     bl = bias_law_currents(setup, F)
     power, flux = {"force": s[idx]}, {"force": s[idx]}
-    for name, cur, pk in (("direct_smooth", I, B),
-                          ("direct", lin, setup.stator.peak(lin)),
-                          ("bias_linearization", bl, setup.stator.peak(bl))):
+    for name, cur, pk in (
+        ("direct_smooth", I, B),
+        ("direct", lin, setup.stator.peak(lin)),
+        ("bias_linearization", bl, setup.stator.peak(bl)),
+    ):
         P2 = np.sum(cur**2, axis=-1)[:, idx]
         pk = pk[:, idx]
         power[name] = {"min": P2.min(0), "mean": P2.mean(0), "max": P2.max(0)}
         flux[name] = {"min": pk.min(0), "mean": pk.mean(0), "max": pk.max(0)}
     say("direct law: smooth-saturation look-up table")
-    table = ForceTable(s, (2 * np.pi * np.arange(n_dir) / n_dir,), I, setup.bias.copy(),
-                       saturation="smooth")
-    err = table_error(table, setup.M, setup.bias, n_check=max(1, table_check // 10),
-                      smooth=P)
+    table = ForceTable(
+        s, (2 * np.pi * np.arange(n_dir) / n_dir,), I, setup.bias.copy(), saturation="smooth"
+    )
+    err = table_error(table, setup.M, setup.bias, n_check=max(1, table_check // 10), smooth=P)
     err = dict(err, n_s=n_s, n_theta=n_dir, s_max=s_max)
-    notes = ("smooth saturation: silicon-iron B-H curve of eq. 9.14 in every pole, back-iron "
-             "and journal section (b_sat = 1.65 T, iron lengths 75/60/40 g_o, illustrative); "
-             "peak_flux is the nonlinear model's own flux in units of b_sat",
-             ) + _printed_note(setup, on)
-    return DirectAnalysis(setup.name, setup.bias, "smooth", setup.back_iron_width, sat, mf, power,
-                          flux, err, _gains(setup), notes, scales)
+    notes = (
+        "smooth saturation: silicon-iron B-H curve of eq. 9.14 in every pole, back-iron "
+        "and journal section (b_sat = 1.65 T, iron lengths 75/60/40 g_o, illustrative); "
+        "peak_flux is the nonlinear model's own flux in units of b_sat",
+    ) + _printed_note(setup, on)
+    return DirectAnalysis(
+        setup.name,
+        setup.bias,
+        "smooth",
+        setup.back_iron_width,
+        sat,
+        mf,
+        power,
+        flux,
+        err,
+        _gains(setup),
+        notes,
+        scales,
+    )

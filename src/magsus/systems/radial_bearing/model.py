@@ -64,14 +64,26 @@ class RadialBearing(Serializable):
     bias: np.ndarray | None = None
     bias_level: float | None = None
 
-    _json_exclude = ("circuit", "source", "config", "back_iron_width", "journal_width",
-                     "bias", "bias_level")
+    _json_exclude = (
+        "circuit",
+        "source",
+        "config",
+        "back_iron_width",
+        "journal_width",
+        "bias",
+        "bias_level",
+    )
     _json_extra = ("n", "angles_deg", "M")
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def load(cls, name_or_path: str | Path, *, back_iron_width: float = 0.5,
-             journal_width: float | None = 0.5) -> RadialBearing:
+    def load(
+        cls,
+        name_or_path: str | Path,
+        *,
+        back_iron_width: float = 0.5,
+        journal_width: float | None = 0.5,
+    ) -> RadialBearing:
         """A bearing from a built-in name (``bearing-sym8`` or ``sym8``, ...) or a TOML file.
 
         Raises
@@ -80,18 +92,26 @@ class RadialBearing(Serializable):
             Naming the file and the key that is wrong.
         """
         circuit, config = load_actuator(str(name_or_path))
-        return cls(circuit, str(name_or_path), str(name_or_path), config,
-                   float(back_iron_width), journal_width)
+        return cls(
+            circuit,
+            str(name_or_path),
+            str(name_or_path),
+            config,
+            float(back_iron_width),
+            journal_width,
+        )
 
-    def with_iron(self, back_iron_width: float, journal_width: float | None = None
-                  ) -> RadialBearing:
+    def with_iron(
+        self, back_iron_width: float, journal_width: float | None = None
+    ) -> RadialBearing:
         """The same bearing with other back-iron and journal widths (relative to the legs;
         ``journal_width`` defaults to ``back_iron_width``)."""
         w = float(back_iron_width)
         if not (np.isfinite(w) and w > 0):
             raise ConfigError(f"back_iron_width must be a positive number (got {w:g})")
-        return dataclasses.replace(self, back_iron_width=w,
-                                   journal_width=w if journal_width is None else journal_width)
+        return dataclasses.replace(
+            self, back_iron_width=w, journal_width=w if journal_width is None else journal_width
+        )
 
     def with_bias(self, level: float, scheme: str = "NSNS") -> RadialBearing:
         """The same bearing biased by ``i_o = level * pattern`` (Meeker 1996 section 9.1).
@@ -109,38 +129,44 @@ class RadialBearing(Serializable):
             saturates the stator on its own (flux in units of b_sat, App. A).
         """
         if not (np.isfinite(level) and level > 0):
-            raise ConfigError(f"bias_level must be a positive number (got {level})",
-                              param="bias_level")
+            raise ConfigError(
+                f"bias_level must be a positive number (got {level})", param="bias_level"
+            )
         if self.k != 2 or self.circuit.angles_deg is None:
-            raise ConfigError(f"{self.name}: a bias pattern needs a radial bearing "
-                              "(2 force directions, pole angles)")
+            raise ConfigError(
+                f"{self.name}: a bias pattern needs a radial bearing "
+                "(2 force directions, pole angles)"
+            )
         n = self.n
         if n % 2 or n < 6:
-            raise ConfigError(f"{self.name}: NSNS/NNSS biasing needs an even number of poles "
-                              f">= 6 (got {n})")
+            raise ConfigError(
+                f"{self.name}: NSNS/NNSS biasing needs an even number of poles >= 6 (got {n})"
+            )
         j = np.arange(n)
         if scheme.upper() == "NSNS":
             pattern = (-1.0) ** j
         elif scheme.upper() == "NNSS":
             pattern = np.where((j // 2) % 2 == 0, 1.0, -1.0)
         else:
-            raise ConfigError(f"bias scheme must be NSNS or NNSS (got {scheme!r})",
-                              param="scheme")
+            raise ConfigError(f"bias scheme must be NSNS or NNSS (got {scheme!r})", param="scheme")
         io = level * pattern
         with np.errstate(over="ignore", invalid="ignore"):  # a huge bias: reported below
             f0 = np.abs(np.einsum("a,jab,b->j", io, self.M, io)).max()
             scale = np.float64(max(1.0, level)) ** 2
         if f0 > 1e-9 * scale:
-            raise InfeasibleError(f"{self.name}: the {scheme} bias produces a force "
-                                  f"({f0:.3g}); the bearing is not symmetric enough for this "
-                                  "bias scheme")
+            raise InfeasibleError(
+                f"{self.name}: the {scheme} bias produces a force "
+                f"({f0:.3g}); the bearing is not symmetric enough for this "
+                "bias scheme"
+            )
         with np.errstate(over="ignore", invalid="ignore"):
             b0 = float(np.max(np.abs(self.stator.Vs @ io)))
         if not b0 < 1.0:  # flux in units of b_sat (App A): no force is left before saturation
             raise InfeasibleError(
                 f"the bias currents alone already saturate the stator (|V_s i_o| = {b0:.3g} "
                 f">= b_sat = 1 with bias {level:g} and back-iron width "
-                f"{self.back_iron_width:g}): choose a smaller bias or a wider back iron")
+                f"{self.back_iron_width:g}): choose a smaller bias or a wider back iron"
+            )
         return dataclasses.replace(self, bias=io, bias_level=float(level))
 
     # ------------------------------------------------------------------ derived values
@@ -199,8 +225,9 @@ class RadialBearing(Serializable):
     def stator(self) -> StatorFluxMap:
         """V_s of eq. 8.16: flux density in every pole leg, back-iron and journal section."""
         area = np.asarray(self.circuit.area, dtype=float)
-        return stator_flux_map(self.V, self.back_iron_width, self.journal_width,
-                               pole_width=area / area.max())
+        return stator_flux_map(
+            self.V, self.back_iron_width, self.journal_width, pole_width=area / area.max()
+        )
 
     @property
     def limits(self) -> np.ndarray:
@@ -233,8 +260,12 @@ class RadialBearing(Serializable):
             return f"poles[{pole}].{key}"
         return key
 
-    def require_unit_form(self, what: str, keys: tuple[str, ...] = ("area", "turns", "gap"),
-                          relative_area: bool = False) -> None:
+    def require_unit_form(
+        self,
+        what: str,
+        keys: tuple[str, ...] = ("area", "turns", "gap"),
+        relative_area: bool = False,
+    ) -> None:
         """ConfigError unless the bearing is in the non-dimensional form of App. A.
 
         The fault search and the direct-optimal law work in the units of App. A: currents in
@@ -247,13 +278,16 @@ class RadialBearing(Serializable):
         what : str
             The analysis, for the message (e.g. "the fault search").
         """
-        area_rule = ("the pole areas relative to the largest (largest area = 1)"
-                     if relative_area else "")
+        area_rule = (
+            "the pole areas relative to the largest (largest area = 1)" if relative_area else ""
+        )
         unit_keys = [k for k in keys if not (relative_area and k == "area")]
-        need = (f"{what} works in the non-dimensional form of App. A (currents in "
-                "g_o b_sat/(mu0 N), flux in b_sat, forces in a b_sat^2/mu0): give the bearing "
-                f'with units = "nondimensional", {" = ".join(unit_keys)} = 1 on every pole'
-                + (f" and {area_rule}" if area_rule else ""))
+        need = (
+            f"{what} works in the non-dimensional form of App. A (currents in "
+            "g_o b_sat/(mu0 N), flux in b_sat, forces in a b_sat^2/mu0): give the bearing "
+            f'with units = "nondimensional", {" = ".join(unit_keys)} = 1 on every pole'
+            + (f" and {area_rule}" if area_rule else "")
+        )
         if not self.is_nondimensional:
             raise ConfigError(f"{need}; this file is in SI units", source=self.source)
         for key in unit_keys:
@@ -261,25 +295,36 @@ class RadialBearing(Serializable):
             bad = np.flatnonzero(np.abs(v - 1.0) > 1e-12)
             if bad.size:
                 j = int(bad[0])
-                raise ConfigError(f"{need}; pole {j + 1} has {key} = {v[j]:g}",
-                                  source=self.source, key=self.config_key(j, key))
+                raise ConfigError(
+                    f"{need}; pole {j + 1} has {key} = {v[j]:g}",
+                    source=self.source,
+                    key=self.config_key(j, key),
+                )
         if relative_area:
             a = np.asarray(self.circuit.area, dtype=float)
             if abs(a.max() - 1.0) > 1e-12:
                 j = int(np.argmax(a))
-                raise ConfigError(f"{need}; the largest pole area is {a[j]:g} (pole {j + 1})",
-                                  source=self.source, key=self.config_key(j, "area"))
+                raise ConfigError(
+                    f"{need}; the largest pole area is {a[j]:g} (pole {j + 1})",
+                    source=self.source,
+                    key=self.config_key(j, "area"),
+                )
 
 
-def load_bearing(name_or_path: str | Path, *, back_iron_width: float = 0.5,
-                 journal_width: float | None = 0.5) -> RadialBearing:
+def load_bearing(
+    name_or_path: str | Path, *, back_iron_width: float = 0.5, journal_width: float | None = 0.5
+) -> RadialBearing:
     """:meth:`RadialBearing.load`: a built-in name or a TOML file."""
-    return RadialBearing.load(name_or_path, back_iron_width=back_iron_width,
-                              journal_width=journal_width)
+    return RadialBearing.load(
+        name_or_path, back_iron_width=back_iron_width, journal_width=journal_width
+    )
 
 
-def sym8_model(back_iron_width: float = 0.5, journal_width: float | None = 0.5
-               ) -> RadialBearing:
+def sym8_model(back_iron_width: float = 0.5, journal_width: float | None = 0.5) -> RadialBearing:
     """The non-dimensional symmetric 8-pole bearing of Appendix A (pole 1 at 22.5 deg)."""
-    return RadialBearing(symmetric_radial_bearing(8), "symmetric 8-pole (App. A, non-dimensional)",
-                         back_iron_width=back_iron_width, journal_width=journal_width)
+    return RadialBearing(
+        symmetric_radial_bearing(8),
+        "symmetric 8-pole (App. A, non-dimensional)",
+        back_iron_width=back_iron_width,
+        journal_width=journal_width,
+    )

@@ -113,17 +113,23 @@ class OperatingPoint(Result):
         si = self.units == "SI"
         n, f, t, m = ("A", "N", "T", "N/m") if si else ("(App. A units)",) * 4
         kx = self.position_stiffness_N_per_m
-        lines = [f"bias currents {np.array2string(self.bias_currents_A, precision=4)} {n}; "
-                 f"peak bias flux {np.abs(self.bias_flux_T).max():.4g} {t}",
-                 f"position stiffness (dF/dx, + = destabilizing pull) "
-                 f"{np.array2string(kx, precision=5)} {m}",
-                 f"current gain dF/du {np.array2string(self.current_gain_N_per_A, precision=5)}"
-                 f" {'N/' + self.input_unit if si else ''}".rstrip()]
+        lines = [
+            f"bias currents {np.array2string(self.bias_currents_A, precision=4)} {n}; "
+            f"peak bias flux {np.abs(self.bias_flux_T).max():.4g} {t}",
+            f"position stiffness (dF/dx, + = destabilizing pull) "
+            f"{np.array2string(kx, precision=5)} {m}",
+            f"current gain dF/du {np.array2string(self.current_gain_N_per_A, precision=5)}"
+            f" {'N/' + self.input_unit if si else ''}".rstrip(),
+        ]
         if self.load_capacity_N is not None:
-            where = ("" if self.load_capacity_direction_deg is None else
-                     f" (weakest towards {self.load_capacity_direction_deg:.1f} deg)")
-            lines.append(f"load capacity {self.load_capacity_N:.5g} {f} at b_sat "
-                         f"{self.b_sat_T:g} {t}{where}")
+            where = (
+                ""
+                if self.load_capacity_direction_deg is None
+                else f" (weakest towards {self.load_capacity_direction_deg:.1f} deg)"
+            )
+            lines.append(
+                f"load capacity {self.load_capacity_N:.5g} {f} at b_sat {self.b_sat_T:g} {t}{where}"
+            )
         else:
             lines.append(self.message)
         if self.copper_loss_W is not None:
@@ -154,10 +160,15 @@ class OperatingPoint(Result):
         b[k:, :] = self.current_gain_N_per_A / mass
         c = np.hstack([np.eye(k), np.zeros((k, k))])
         dirs = list(self.directions) or [f"q{j + 1}" for j in range(k)]
-        return statespace(a, b, c, states=[f"{d} (m)" for d in dirs] +
-                          [f"d{d}/dt (m/s)" for d in dirs],
-                          inputs=[f"u{j + 1} ({self.input_unit})" for j in range(m_in)],
-                          outputs=[f"{d} (m)" for d in dirs], name="bearing axis")
+        return statespace(
+            a,
+            b,
+            c,
+            states=[f"{d} (m)" for d in dirs] + [f"d{d}/dt (m/s)" for d in dirs],
+            inputs=[f"u{j + 1} ({self.input_unit})" for j in range(m_in)],
+            outputs=[f"{d} (m)" for d in dirs],
+            name="bearing axis",
+        )
 
 
 # ------------------------------------------------------------------------------- bias
@@ -165,8 +176,10 @@ def pattern_signs(pattern: str, n: int) -> np.ndarray:
     """+1 (N) / -1 (S) per pole from a pattern repeated over ``n`` poles ("NSNS", "NNSS")."""
     p = pattern.strip().upper()
     if not p or set(p) - {"N", "S"} or n % len(p):
-        raise ConfigError(f"bias_pattern {pattern!r} must be N/S letters whose count divides "
-                          f"the {n} poles", param="bias_pattern")
+        raise ConfigError(
+            f"bias_pattern {pattern!r} must be N/S letters whose count divides the {n} poles",
+            param="bias_pattern",
+        )
     return np.array([1.0 if c == "N" else -1.0 for c in p * (n // len(p))])
 
 
@@ -192,8 +205,9 @@ def current_gain(M: np.ndarray, bias: np.ndarray, W: np.ndarray) -> np.ndarray:
     return 2.0 * np.einsum("a,jab,bm->jm", bias, M, W)
 
 
-def bias_linearization_columns(M: np.ndarray, bias: np.ndarray, tol: float = 1e-12,
-                               max_iter: int = 50) -> np.ndarray:
+def bias_linearization_columns(
+    M: np.ndarray, bias: np.ndarray, tol: float = 1e-12, max_iter: int = 50
+) -> np.ndarray:
     """The control columns ``W_c`` (n, k) of the bias linearization with bias ``i_b``.
 
     Solves ``2 i_b' M_j W_c = e_j'`` and ``W_c' M_j W_c = 0`` (j = 1..k; Meeker eq. 6.11 with
@@ -208,15 +222,17 @@ def bias_linearization_columns(M: np.ndarray, bias: np.ndarray, tol: float = 1e-
     """
     M = np.asarray(M, dtype=float)
     k, n, _ = M.shape
-    G = 2.0 * np.einsum("jab,b->ja", M, bias)                  # rows 2 i_b' M_j
+    G = 2.0 * np.einsum("jab,b->ja", M, bias)  # rows 2 i_b' M_j
     if np.linalg.matrix_rank(G, tol=1e-10 * max(np.abs(G).max(), 1e-300)) < k:
-        raise InfeasibleError("the bias currents give no force in some direction: no current "
-                              "law of the form i_b + W u can control every axis (rank of "
-                              "2 M_j i_b below the number of directions)")
-    W = np.linalg.pinv(G) @ np.eye(k)                         # (n, k)
+        raise InfeasibleError(
+            "the bias currents give no force in some direction: no current "
+            "law of the form i_b + W u can control every axis (rank of "
+            "2 M_j i_b below the number of directions)"
+        )
+    W = np.linalg.pinv(G) @ np.eye(k)  # (n, k)
     pairs = [(p, q) for p in range(k) for q in range(p, k)]
-    w0 = float(np.abs(W).max())                   # the natural size of W, A/N
-    quad = np.abs(M).max() * w0 * w0              # and of W'M W, 1/N
+    w0 = float(np.abs(W).max())  # the natural size of W, A/N
+    quad = np.abs(M).max() * w0 * w0  # and of W'M W, 1/N
     for _ in range(max_iter):
         lin = (G @ W - np.eye(k)).ravel()
         qr = np.array([W[:, p] @ M[j] @ W[:, q] for j in range(k) for p, q in pairs])
@@ -225,20 +241,22 @@ def bias_linearization_columns(M: np.ndarray, bias: np.ndarray, tol: float = 1e-
         if not np.abs(W).max() < 1e6 * w0:
             break
         r = np.concatenate([lin, qr / quad])
-        J = np.zeros((r.size, n * k))            # unknowns: W column-major, W[:, c] block c
+        J = np.zeros((r.size, n * k))  # unknowns: W column-major, W[:, c] block c
         for j in range(k):
             for c in range(k):
-                J[j * k + c, c * n:(c + 1) * n] = G[j]
+                J[j * k + c, c * n : (c + 1) * n] = G[j]
         row = k * k
         for j in range(k):
             for p, q in pairs:
-                J[row, p * n:(p + 1) * n] += M[j] @ W[:, q] / quad
-                J[row, q * n:(q + 1) * n] += M[j] @ W[:, p] / quad
+                J[row, p * n : (p + 1) * n] += M[j] @ W[:, q] / quad
+                J[row, q * n : (q + 1) * n] += M[j] @ W[:, p] / quad
                 row += 1
         step = np.linalg.lstsq(J, -r, rcond=None)[0]
         W = W + step.reshape(k, n).T
-    raise InfeasibleError("no bias linearization with these bias currents: Newton's method on "
-                          "W' M_j W = M_hat_j (eq. 6.11, bias column fixed) did not converge")
+    raise InfeasibleError(
+        "no bias linearization with these bias currents: Newton's method on "
+        "W' M_j W = M_hat_j (eq. 6.11, bias column fixed) did not converge"
+    )
 
 
 # ---------------------------------------------------------------------- capacity
@@ -248,7 +266,7 @@ def _directions(k: int, n_dir: int) -> np.ndarray:
     if k == 2:
         t = 2 * np.pi * np.arange(n_dir) / n_dir
         return np.column_stack((np.cos(t), np.sin(t)))
-    m = max(200, n_dir)                                    # Fibonacci points on the sphere
+    m = max(200, n_dir)  # Fibonacci points on the sphere
     z = 1 - 2 * (np.arange(m) + 0.5) / m
     phi = np.pi * (3 - np.sqrt(5)) * np.arange(m)
     d = np.column_stack((np.sqrt(1 - z * z) * np.cos(phi), np.sqrt(1 - z * z) * np.sin(phi), z))
@@ -270,7 +288,7 @@ def _capacity(bearing, bias, W, aim, Vs, b_sat, n_dir):
     a = Vs @ bias
 
     def along(dirs):
-        step = (W @ (aim @ dirs.T)).T                      # coil currents per unit s, (p, n)
+        step = (W @ (aim @ dirs.T)).T  # coil currents per unit s, (p, n)
         s = _ray_limit(a, step @ Vs.T, b_sat)
         i = bias + s[:, None] * step
         F = np.einsum("pa,jab,pb->pj", i, M, i) - np.einsum("a,jab,b->j", bias, M, bias)
@@ -289,8 +307,7 @@ def _capacity(bearing, bias, W, aim, Vs, b_sat, n_dir):
         def f(t):
             return float(along(np.array([[np.cos(t), np.sin(t)]]))[0][0])
 
-        r = minimize_scalar(f, bounds=(t0 - dt, t0 + dt), method="bounded",
-                            options={"xatol": 1e-9})
+        r = minimize_scalar(f, bounds=(t0 - dt, t0 + dt), method="bounded", options={"xatol": 1e-9})
         if r.fun < best[0]:
             d = np.array([[np.cos(r.x), np.sin(r.x)]])
             c2, i2, _ = along(d)
@@ -299,12 +316,17 @@ def _capacity(bearing, bias, W, aim, Vs, b_sat, n_dir):
 
 
 # ------------------------------------------------------------------- the analysis
-def operating_point(bearing: RadialBearing, *, bias_currents: Sequence[float] | None = None,
-                    bias_flux: float | None = None, bias_pattern: str | None = None,
-                    wiring: str | Sequence[Sequence[float]] | None = None,
-                    b_sat: float | None = None,
-                    coil_resistance: float | Sequence[float] | None = None,
-                    n_directions: int = N_DIRECTIONS) -> OperatingPoint:
+def operating_point(
+    bearing: RadialBearing,
+    *,
+    bias_currents: Sequence[float] | None = None,
+    bias_flux: float | None = None,
+    bias_pattern: str | None = None,
+    wiring: str | Sequence[Sequence[float]] | None = None,
+    b_sat: float | None = None,
+    coil_resistance: float | Sequence[float] | None = None,
+    n_directions: int = N_DIRECTIONS,
+) -> OperatingPoint:
     """The operating point of ``bearing`` (module docstring); arguments override the file's
     ``[operating_point]`` table.
 
@@ -322,45 +344,59 @@ def operating_point(bearing: RadialBearing, *, bias_currents: Sequence[float] | 
     """
     cfg = bearing.config.operating_point if bearing.config is not None else None
     if bias_currents is None and bias_flux is None and cfg is not None:
-        bias_currents, bias_flux, bias_pattern = (cfg.bias_currents, cfg.bias_flux,
-                                                  cfg.bias_pattern)
+        bias_currents, bias_flux, bias_pattern = (
+            cfg.bias_currents,
+            cfg.bias_flux,
+            cfg.bias_pattern,
+        )
     if wiring is None:
         wiring = cfg.wiring if cfg is not None else "bias-linearization"
     if b_sat is None:
-        b_sat = cfg.b_sat if cfg is not None and cfg.b_sat is not None else (
-            1.0 if bearing.is_nondimensional else None)
+        b_sat = (
+            cfg.b_sat
+            if cfg is not None and cfg.b_sat is not None
+            else (1.0 if bearing.is_nondimensional else None)
+        )
     if coil_resistance is None and cfg is not None:
         coil_resistance = cfg.coil_resistance
     n = bearing.n
     if bias_currents is not None:
         bias = np.asarray(bias_currents, dtype=float)
         if bias.shape != (n,) or not np.all(np.isfinite(bias)):
-            raise ConfigError(f"bias_currents must be {n} finite currents, one per coil (A)",
-                              param="bias_currents")
+            raise ConfigError(
+                f"bias_currents must be {n} finite currents, one per coil (A)",
+                param="bias_currents",
+            )
     elif bias_flux is not None:
         if not (np.isfinite(bias_flux) and bias_flux > 0):
-            raise ConfigError(f"bias_flux must be a positive flux density, T (got {bias_flux})",
-                              param="bias_flux")
+            raise ConfigError(
+                f"bias_flux must be a positive flux density, T (got {bias_flux})", param="bias_flux"
+            )
         bias = bias_for_flux(bearing, bias_flux, bias_pattern or "NSNS")
     else:
-        raise ConfigError("an operating point needs bias_currents (A) or bias_flux (T) with "
-                          "bias_pattern: give them in [operating_point] or as arguments",
-                          source=bearing.source, key="operating_point")
+        raise ConfigError(
+            "an operating point needs bias_currents (A) or bias_flux (T) with "
+            "bias_pattern: give them in [operating_point] or as arguments",
+            source=bearing.source,
+            key="operating_point",
+        )
     M = bearing.M
     f0 = np.einsum("a,jab,b->j", bias, M, bias)
     if isinstance(wiring, str):
         if wiring != "bias-linearization":
-            raise ConfigError(f"wiring must be 'bias-linearization' or a matrix (got "
-                              f"{wiring!r})", param="wiring")
+            raise ConfigError(
+                f"wiring must be 'bias-linearization' or a matrix (got {wiring!r})", param="wiring"
+            )
         W = bias_linearization_columns(M, bias)
         kind, unit, aim = "bias-linearization", "N", np.eye(bearing.k)
     else:
         W = np.asarray(wiring, dtype=float)
         if W.ndim != 2 or W.shape[0] != n or not np.all(np.isfinite(W)):
-            raise ConfigError(f"a wiring matrix needs {n} rows (one per coil) of finite "
-                              "numbers", param="wiring")
+            raise ConfigError(
+                f"a wiring matrix needs {n} rows (one per coil) of finite numbers", param="wiring"
+            )
         kind, unit = "matrix", "A"
-        aim = np.linalg.pinv(current_gain(M, bias, W))     # u per unit force, (m, k)
+        aim = np.linalg.pinv(current_gain(M, bias, W))  # u per unit force, (m, k)
     Ki = current_gain(M, bias, W)
     Kx = position_stiffness(bearing, bias)
     bflux = bearing.V @ bias
@@ -378,18 +414,38 @@ def operating_point(bearing: RadialBearing, *, bias_currents: Sequence[float] | 
         peak0 = float(np.max(np.abs(Vs @ bias)))
         if not peak0 < b_sat:
             status = "saturated"
-            message = (f"the bias alone drives a stator section to {peak0:.4g} T >= b_sat = "
-                       f"{b_sat:g} T: no force is left before saturation")
+            message = (
+                f"the bias alone drives a stator section to {peak0:.4g} T >= b_sat = "
+                f"{b_sat:g} T: no force is left before saturation"
+            )
         else:
             cap, d, at, err = _capacity(bearing, bias, W, aim, Vs, float(b_sat), n_directions)
             angle = float(np.degrees(np.arctan2(d[1], d[0]))) if bearing.k == 2 else None
-            message = (f"load capacity {cap:.6g} {'N' if not bearing.is_nondimensional else ''}"
-                       .rstrip() + (f" towards {angle:.2f} deg" if angle is not None else ""))
+            message = (
+                f"load capacity {cap:.6g} {'N' if not bearing.is_nondimensional else ''}".rstrip()
+                + (f" towards {angle:.2f} deg" if angle is not None else "")
+            )
     return OperatingPoint(
-        status, message, bias, bflux, f0, Kx, Ki, kind, W, unit,
-        None if b_sat is None else float(b_sat), cap, angle, at,
-        err if kind == "matrix" else None, loss, tuple(bearing.circuit.directions or ()),
-        "nondimensional" if bearing.is_nondimensional else "SI", tuple(notes))
+        status,
+        message,
+        bias,
+        bflux,
+        f0,
+        Kx,
+        Ki,
+        kind,
+        W,
+        unit,
+        None if b_sat is None else float(b_sat),
+        cap,
+        angle,
+        at,
+        err if kind == "matrix" else None,
+        loss,
+        tuple(bearing.circuit.directions or ()),
+        "nondimensional" if bearing.is_nondimensional else "SI",
+        tuple(notes),
+    )
 
 
 def _notes(Kx: np.ndarray, f0: np.ndarray, bearing: RadialBearing) -> list[str]:
@@ -399,10 +455,12 @@ def _notes(Kx: np.ndarray, f0: np.ndarray, bearing: RadialBearing) -> list[str]:
     if ev.size > 1 and np.max(np.abs(ev)) > 0:
         spread = (ev.max() - ev.min()) / np.max(np.abs(ev))
         if spread > STIFFNESS_ANISOTROPY:
-            out.append(f"the position stiffness is uneven: its eigenvalues are "
-                       f"{', '.join(f'{v:.4g}' for v in ev)} (spread {100 * spread:.1f} %): "
-                       "the pull depends on the direction of the displacement with this bias "
-                       "pattern")
+            out.append(
+                f"the position stiffness is uneven: its eigenvalues are "
+                f"{', '.join(f'{v:.4g}' for v in ev)} (spread {100 * spread:.1f} %): "
+                "the pull depends on the direction of the displacement with this bias "
+                "pattern"
+            )
     scale = np.abs(bearing.M).max() * 1e-9
     if np.any(np.abs(f0) > scale * max(1.0, np.abs(f0).max())):
         out.append("the bias currents alone make a force at the centre (force_N)")

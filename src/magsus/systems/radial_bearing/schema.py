@@ -39,6 +39,7 @@ MIN_POLE_SEPARATION_DEG = 1e-6
 MAX_GAP_GRADIENT = 1e6
 """Largest |dg_j/dx_q| of a ``gap_gradient`` entry (m/m, or m/rad for a rotation)."""
 
+
 def _positive(v: float | None, what: str) -> float | None:
     """Validator body shared by the pole and actuator models: ``v`` absent or > 0."""
     if v is not None and not v > 0:
@@ -68,8 +69,10 @@ class PoleModel(StrictModel):
     @classmethod
     def _angle(cls, v):
         if v is not None and not abs(v) <= MAX_ANGLE_DEG:
-            raise ValueError(f"a pole angle must be between -{MAX_ANGLE_DEG:g} and "
-                             f"{MAX_ANGLE_DEG:g} degrees (got {v:g})")
+            raise ValueError(
+                f"a pole angle must be between -{MAX_ANGLE_DEG:g} and "
+                f"{MAX_ANGLE_DEG:g} degrees (got {v:g})"
+            )
         return v
 
     @field_validator("gap_gradient")
@@ -77,20 +80,25 @@ class PoleModel(StrictModel):
     def _gradient(cls, v):
         if v is not None:
             if not v:
-                raise ValueError("gap_gradient is empty: give dg/dx_q for at least one rotor "
-                                 "coordinate (eq. 3.27)")
+                raise ValueError(
+                    "gap_gradient is empty: give dg/dx_q for at least one rotor "
+                    "coordinate (eq. 3.27)"
+                )
             big = [g for g in v if not abs(g) <= MAX_GAP_GRADIENT]
             if big:
-                raise ValueError(f"|dg/dx| = {abs(big[0]):g} is outside any physical range "
-                                 f"(at most {MAX_GAP_GRADIENT:g}: a gap changes by about the "
-                                 "displacement, or by lever arm x rotation)")
+                raise ValueError(
+                    f"|dg/dx| = {abs(big[0]):g} is outside any physical range "
+                    f"(at most {MAX_GAP_GRADIENT:g}: a gap changes by about the "
+                    "displacement, or by lever arm x rotation)"
+                )
         return v
 
     @model_validator(mode="after")
     def _one_geometry(self):
         if (self.angle_deg is None) == (self.gap_gradient is None):
-            raise ValueError("give exactly one of angle_deg (radial bearing) or "
-                             "gap_gradient (general gap map)")
+            raise ValueError(
+                "give exactly one of angle_deg (radial bearing) or gap_gradient (general gap map)"
+            )
         return self
 
 
@@ -130,8 +138,10 @@ class OperatingPointModel(StrictModel):
                 raise ValueError("bias_currents is empty: give one current per coil (A)")
             big = [c for c in v if not abs(c) <= MAX_CURRENT]
             if big:
-                raise ValueError(f"|{big[0]:g}| A is outside any physical range (at most "
-                                 f"{MAX_CURRENT:g} A per coil)")
+                raise ValueError(
+                    f"|{big[0]:g}| A is outside any physical range (at most "
+                    f"{MAX_CURRENT:g} A per coil)"
+                )
         return v
 
     @field_validator("bias_flux")
@@ -153,23 +163,30 @@ class OperatingPointModel(StrictModel):
     def _wiring(cls, v):
         if isinstance(v, str):
             if v != "bias-linearization":
-                raise ValueError("must be \"bias-linearization\" or a matrix with one row per "
-                                 f"coil and one column per control input (got {v!r})")
+                raise ValueError(
+                    'must be "bias-linearization" or a matrix with one row per '
+                    f"coil and one column per control input (got {v!r})"
+                )
             return v
         if not v or not v[0] or any(len(r) != len(v[0]) for r in v):
-            raise ValueError("a wiring matrix needs one row per coil, every row with the same "
-                             "number of columns (one per control input)")
+            raise ValueError(
+                "a wiring matrix needs one row per coil, every row with the same "
+                "number of columns (one per control input)"
+            )
         if any(not abs(x) <= 1e6 for r in v for x in r):
-            raise ValueError("wiring entries are amperes per ampere of control input: "
-                             "at most 1e6 in size")
+            raise ValueError(
+                "wiring entries are amperes per ampere of control input: at most 1e6 in size"
+            )
         return v
 
     @field_validator("b_sat")
     @classmethod
     def _bsat(cls, v):
         if v is not None and not B_SAT_RANGE[0] <= v <= B_SAT_RANGE[1]:
-            raise ValueError(f"must be between {B_SAT_RANGE[0]:g} and {B_SAT_RANGE[1]:g} T "
-                             f"(silicon iron saturates near 1.6 T; got {v:g})")
+            raise ValueError(
+                f"must be between {B_SAT_RANGE[0]:g} and {B_SAT_RANGE[1]:g} T "
+                f"(silicon iron saturates near 1.6 T; got {v:g})"
+            )
         return v
 
     @field_validator("coil_resistance")
@@ -183,14 +200,18 @@ class OperatingPointModel(StrictModel):
     @model_validator(mode="after")
     def _one_bias(self):
         if (self.bias_currents is None) == (self.bias_flux is None):
-            raise ValueError("give either bias_currents (A, one per coil) or bias_flux (T) "
-                             "with bias_pattern")
+            raise ValueError(
+                "give either bias_currents (A, one per coil) or bias_flux (T) with bias_pattern"
+            )
         if self.bias_flux is not None and self.bias_pattern is None:
-            raise ValueError("bias_flux needs bias_pattern (e.g. \"NSNS\": the sign of the "
-                             "bias current of each pole)")
+            raise ValueError(
+                'bias_flux needs bias_pattern (e.g. "NSNS": the sign of the '
+                "bias current of each pole)"
+            )
         if self.bias_currents is not None and self.bias_pattern is not None:
-            raise ValueError("bias_pattern scales a pattern to bias_flux; with bias_currents "
-                             "leave it out")
+            raise ValueError(
+                "bias_pattern scales a pattern to bias_flux; with bias_currents leave it out"
+            )
         return self
 
 
@@ -240,24 +261,31 @@ class ReluctanceActuatorModel(StrictModel):
         if v is None:
             return v
         if not v:
-            raise ValueError("directions is empty: name at least one rotor coordinate, e.g. "
-                             '["x", "y"]')
+            raise ValueError(
+                'directions is empty: name at least one rotor coordinate, e.g. ["x", "y"]'
+            )
         blank = [j + 1 for j, d in enumerate(v) if not d.strip()]
         if blank:
-            raise ValueError(f"direction {blank[0]} has an empty name: every rotor coordinate "
-                             "needs a label (x, y, beta, ...)")
+            raise ValueError(
+                f"direction {blank[0]} has an empty name: every rotor coordinate "
+                "needs a label (x, y, beta, ...)"
+            )
         dup = sorted({d for d in v if v.count(d) > 1})
         if dup:
-            raise ValueError(f"direction {dup[0]!r} is named more than once: each direction is "
-                             "one rotor coordinate and needs its own label")
+            raise ValueError(
+                f"direction {dup[0]!r} is named more than once: each direction is "
+                "one rotor coordinate and needs its own label"
+            )
         return v
 
     @field_validator("poles")
     @classmethod
     def _pole_count(cls, v):
         if len(v) > MAX_POLES:
-            raise ValueError(f"{len(v)} poles: at most {MAX_POLES} poles are supported (the "
-                             "analysis time grows steeply with the pole count)")
+            raise ValueError(
+                f"{len(v)} poles: at most {MAX_POLES} poles are supported (the "
+                "analysis time grows steeply with the pole count)"
+            )
         return v
 
     @model_validator(mode="after")
@@ -276,53 +304,77 @@ class ReluctanceActuatorModel(StrictModel):
                 raise ValueError(
                     f"poles {i + 1} and {j + 1} are at the same angle "
                     f"({self.poles[i].angle_deg:g} and {self.poles[j].angle_deg:g} deg, "
-                    f"{d[i, j]:.3g} deg apart): two poles cannot share a place")
-            if self.directions and len(self.directions) == 2 and \
-                    list(self.directions) != ["x", "y"]:
-                raise ValueError(f"directions = {list(self.directions)!r}: a radial bearing "
-                                 '(angle_deg poles) has the directions ["x", "y"] in this '
-                                 "order (gaps g_j = g_o - x cos Theta_j - y sin Theta_j, "
-                                 "eq. 3.16)")
-        k = (len(self.directions) if self.directions else
-             (2 if all(radial) else len(self.poles[0].gap_gradient or [])))
+                    f"{d[i, j]:.3g} deg apart): two poles cannot share a place"
+                )
+            if (
+                self.directions
+                and len(self.directions) == 2
+                and list(self.directions) != ["x", "y"]
+            ):
+                raise ValueError(
+                    f"directions = {list(self.directions)!r}: a radial bearing "
+                    '(angle_deg poles) has the directions ["x", "y"] in this '
+                    "order (gaps g_j = g_o - x cos Theta_j - y sin Theta_j, "
+                    "eq. 3.16)"
+                )
+        k = (
+            len(self.directions)
+            if self.directions
+            else (2 if all(radial) else len(self.poles[0].gap_gradient or []))
+        )
         if not all(radial):
             for j, p in enumerate(self.poles):
                 if len(p.gap_gradient or []) != k:
-                    raise ValueError(f"pole {j + 1}: gap_gradient needs {k} entries "
-                                     "(one per direction)")
+                    raise ValueError(
+                        f"pole {j + 1}: gap_gradient needs {k} entries (one per direction)"
+                    )
         if all(radial) and self.directions and len(self.directions) != 2:
             raise ValueError("a radial bearing (angle_deg poles) has directions x, y only")
         if len(self.poles) < k + 1:
-            raise ValueError(f"{len(self.poles)} poles cannot produce all forces in {k} "
-                             f"directions: at least k + 1 = {k + 1} poles are needed "
-                             "(Meeker 1996, Corollary 5.1)")
+            raise ValueError(
+                f"{len(self.poles)} poles cannot produce all forces in {k} "
+                f"directions: at least k + 1 = {k + 1} poles are needed "
+                "(Meeker 1996, Corollary 5.1)"
+            )
         for j, p in enumerate(self.poles):
             for key in ("area", "turns", "gap"):
                 if getattr(p, key) is None and getattr(self, key) is None:
-                    raise ValueError(f"pole {j + 1}: no {key} (give it per pole or at the "
-                                     "top level)")
+                    raise ValueError(
+                        f"pole {j + 1}: no {key} (give it per pole or at the top level)"
+                    )
         op = self.operating_point
         n = len(self.poles)
         if op is not None:
             if op.bias_currents is not None and len(op.bias_currents) != n:
-                raise ValueError(f"operating_point.bias_currents has {len(op.bias_currents)} "
-                                 f"values for {n} coils: give one per coil")
+                raise ValueError(
+                    f"operating_point.bias_currents has {len(op.bias_currents)} "
+                    f"values for {n} coils: give one per coil"
+                )
             if op.bias_pattern is not None and n % len(op.bias_pattern):
-                raise ValueError(f"operating_point.bias_pattern {op.bias_pattern!r} does not "
-                                 f"repeat evenly over {n} poles: give one letter per pole or "
-                                 "a pattern whose length divides the pole count")
+                raise ValueError(
+                    f"operating_point.bias_pattern {op.bias_pattern!r} does not "
+                    f"repeat evenly over {n} poles: give one letter per pole or "
+                    "a pattern whose length divides the pole count"
+                )
             if not isinstance(op.wiring, str) and len(op.wiring) != n:
-                raise ValueError(f"operating_point.wiring has {len(op.wiring)} rows for {n} "
-                                 "coils: give one row per coil")
+                raise ValueError(
+                    f"operating_point.wiring has {len(op.wiring)} rows for {n} "
+                    "coils: give one row per coil"
+                )
             if isinstance(op.coil_resistance, list) and len(op.coil_resistance) != n:
-                raise ValueError(f"operating_point.coil_resistance has "
-                                 f"{len(op.coil_resistance)} values for {n} coils")
+                raise ValueError(
+                    f"operating_point.coil_resistance has "
+                    f"{len(op.coil_resistance)} values for {n} coils"
+                )
         return self
 
     def build(self) -> ReluctanceActuator:
         """The :class:`ReluctanceActuator` described."""
-        val = lambda p, key: float(getattr(p, key) if getattr(p, key) is not None  # noqa: E731
-                                   else getattr(self, key))
+
+        def val(p, key):
+            own = getattr(p, key)
+            return float(own if own is not None else getattr(self, key))
+
         area = np.array([val(p, "area") for p in self.poles])
         turns = np.array([val(p, "turns") for p in self.poles])
         gap = np.array([val(p, "gap") for p in self.poles])
@@ -356,9 +408,12 @@ def load_actuator(name_or_path: str) -> tuple[ReluctanceActuator, ReluctanceActu
         M = act.M()
         finite = bool(np.all(np.isfinite(M)))
     if not finite:
-        raise ConfigError("the force matrices M_j (eq. 3.14) overflow to non-finite values: "
-                          "area, turns and gap are outside any physical range (SI units: "
-                          "m^2, turns, m)", source=str(name_or_path))
+        raise ConfigError(
+            "the force matrices M_j (eq. 3.14) overflow to non-finite values: "
+            "area, turns and gap are outside any physical range (SI units: "
+            "m^2, turns, m)",
+            source=str(name_or_path),
+        )
     problem = force_scale_problem(act, M)
     if problem:
         raise ConfigError(problem, source=str(name_or_path))

@@ -39,7 +39,7 @@ class UnitScales(Serializable):
     @property
     def M_N_per_A2(self) -> float:
         """Scale of the force matrices, N/A^2 (``F / I^2``)."""
-        return self.force_N / self.current_A ** 2
+        return self.force_N / self.current_A**2
 
     _json_extra = ("M_N_per_A2",)
 
@@ -57,24 +57,32 @@ def unit_form(bearing: RadialBearing, b_sat: float) -> tuple[RadialBearing, Unit
     if bearing.is_nondimensional:
         raise ConfigError("the bearing is already in the non-dimensional form of App. A")
     if not bearing.angles_deg:
-        raise ConfigError("the non-dimensional form of App. A is for radial bearings (pole "
-                          "angles)", source=bearing.source)
+        raise ConfigError(
+            "the non-dimensional form of App. A is for radial bearings (pole angles)",
+            source=bearing.source,
+        )
     if not (b_sat is not None and np.isfinite(b_sat) and b_sat > 0):
-        raise ConfigError(f"b_sat must be a positive flux density, T (got {b_sat}): the "
-                          "non-dimensional form measures flux in b_sat", param="b_sat")
+        raise ConfigError(
+            f"b_sat must be a positive flux density, T (got {b_sat}): the "
+            "non-dimensional form measures flux in b_sat",
+            param="b_sat",
+        )
     c = bearing.circuit
     for key, unit in (("gap", "m"), ("turns", "")):
         v = np.asarray(getattr(c, key), dtype=float)
         if np.max(np.abs(v / v[0] - 1)) > 1e-12:
             j = int(np.argmax(np.abs(v / v[0] - 1)))
-            raise ConfigError(f"the non-dimensional form of App. A needs one {key} for every "
-                              f"pole; pole {j + 1} has {v[j]:g} {unit}, pole 1 {v[0]:g} {unit}"
-                              .replace("  ", " "), source=bearing.source,
-                              key=bearing.config_key(j, key))
+            raise ConfigError(
+                f"the non-dimensional form of App. A needs one {key} for every "
+                f"pole; pole {j + 1} has {v[j]:g} {unit}, pole 1 {v[0]:g} {unit}".replace(
+                    "  ", " "
+                ),
+                source=bearing.source,
+                key=bearing.config_key(j, key),
+            )
     area = np.asarray(c.area, dtype=float)
     g0, turns, amax = float(c.gap[0]), float(c.turns[0]), float(area.max())
-    nd = radial_bearing(list(bearing.angles_deg), area / amax, 1.0, 1.0, mu0=1.0,
-                        name=c.name)
+    nd = radial_bearing(list(bearing.angles_deg), area / amax, 1.0, 1.0, mu0=1.0, name=c.name)
     scales = UnitScales(g0 * b_sat / (MU0 * turns), amax * b_sat**2 / MU0, float(b_sat), g0)
     return dataclasses.replace(bearing, circuit=nd, config=None, bias=None, bias_level=None), scales
 
@@ -87,8 +95,9 @@ def b_sat_of(bearing: RadialBearing, b_sat: float | None = None) -> float | None
     return None if cfg is None or cfg.b_sat is None else float(cfg.b_sat)
 
 
-def in_unit_form(bearing: RadialBearing, b_sat: float | None = None, what: str = "this analysis"
-                 ) -> tuple[RadialBearing, UnitScales | None]:
+def in_unit_form(
+    bearing: RadialBearing, b_sat: float | None = None, what: str = "this analysis"
+) -> tuple[RadialBearing, UnitScales | None]:
     """The bearing in the non-dimensional form of App. A and the scales back to SI (None for
     a bearing that is non-dimensional already). An SI bearing needs ``b_sat`` (argument or
     ``[operating_point] b_sat``): flux is measured in it."""
@@ -96,9 +105,12 @@ def in_unit_form(bearing: RadialBearing, b_sat: float | None = None, what: str =
         return bearing, None
     b = b_sat_of(bearing, b_sat)
     if b is None:
-        raise ConfigError(f"b_sat (T) is needed: {what} works in the non-dimensional form of "
-                          "App. A, with flux in units of the saturation flux density, and this "
-                          "file is in SI units; give b_sat (in [operating_point] or as an "
-                          'argument), or write the bearing with units = "nondimensional"',
-                          source=bearing.source, param="b_sat")
+        raise ConfigError(
+            f"b_sat (T) is needed: {what} works in the non-dimensional form of "
+            "App. A, with flux in units of the saturation flux density, and this "
+            "file is in SI units; give b_sat (in [operating_point] or as an "
+            'argument), or write the bearing with units = "nondimensional"',
+            source=bearing.source,
+            param="b_sat",
+        )
     return unit_form(bearing, b)

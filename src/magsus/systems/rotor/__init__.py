@@ -16,15 +16,19 @@ module             what it holds
 """
 
 from magsus.systems.rotor.analysis import (
-    MAX_BASIN,
-    MAX_RPM,
-    MAX_SIMULATE,
+    SINGLE_STATE_SCALE,
     RotorAnalysis,
     analyze,
     bearing_model,
+    fmt_poles,
+    linearization,
+)
+from magsus.systems.rotor.checks import (
+    MAX_BASIN,
+    MAX_RPM,
+    MAX_SIMULATE,
     check_request,
     check_unbalance,
-    fmt_poles,
     no_balance_reason,
     uncontrollable_reason,
 )
@@ -65,12 +69,14 @@ __all__ = [
     "MAX_BASIN",
     "MAX_RPM",
     "MAX_SIMULATE",
-    "RotorAnalysis",
-    "analyze",
-    "bearing_model",
     "check_request",
     "check_unbalance",
-    "fmt_poles",
     "no_balance_reason",
     "uncontrollable_reason",
+    "RotorAnalysis",
+    "SINGLE_STATE_SCALE",
+    "analyze",
+    "bearing_model",
+    "fmt_poles",
+    "linearization",
 ]

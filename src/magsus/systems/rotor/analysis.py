@@ -16,6 +16,12 @@ from magsus.errors import ConfigError, InfeasibleError
 from magsus.results import Result, plain
 from magsus.systems.rotor import design as ds
 from magsus.systems.rotor import dynamics as dy
+from magsus.systems.rotor.checks import (
+    check_request,
+    check_unbalance,
+    no_balance_reason,
+    uncontrollable_reason,
+)
 from magsus.systems.rotor.models import Bearing, SingleMagnet
 from magsus.systems.rotor.schema import RotorSystem, load_rotor_system
 from magsus.systems.rotor.transients import basin_of_attraction, forced_response, transient
@@ -43,155 +49,20 @@ def fmt_poles(poles) -> str:
         if abs(z.imag) < 1e-9 * max(1.0, abs(z)):
             out.append(_num(z.real))
             continue
-        j = next((j for j in range(ev.size) if not used[j]
-                  and abs(ev[j] - np.conj(z)) <= 1e-6 * max(1.0, abs(z))), None)
+        j = next(
+            (
+                j
+                for j in range(ev.size)
+                if not used[j] and abs(ev[j] - np.conj(z)) <= 1e-6 * max(1.0, abs(z))
+            ),
+            None,
+        )
         if j is None:
             out.append(f"{_num(z.real)} {'+' if z.imag > 0 else '-'} {_num(abs(z.imag))}j")
         else:
             used[j] = True
             out.append(f"{_num(z.real)} +- {_num(abs(z.imag))}j")
     return ", ".join(out)
-
-
-MAX_BASIN = 100
-"""Largest basin grid: N x N = 10^4 transients. Measured ~12.7 s for N = 30 on two cores
-(~12 ms per transient), so N = 100 takes an estimated ~2.5 min; the former cap 1000 meant
-~3 h."""
-
-MAX_RPM = 1e6
-"""Largest speed, rpm (speed and the sweep's upper limit): at 1e6 rpm the surface of even a
-1 cm rotor moves at 520 m/s (the 0.15 m rotor of the paper: 7.9 km/s), beyond the bursting
-speed of steel; 1e300 rpm overflows Omega^2."""
-_RPM_WHY = ("at 1e6 rpm the surface of even a 1 cm rotor moves at 520 m/s, beyond the bursting "
-            "speed of steel")
-
-MAX_SIMULATE = 10.0
-"""Longest simulated time, s: the built-in closed loops settle within ~0.1 s (slowest design
-pole -100 1/s) and the paper's transients last under 1.5 s; longer runs only repeat a steady state
-or a limit cycle (and 1e300 s made the integrator fail, reported as "diverged")."""
-
-def check_request(speed: float = 0.0, simulate: float | None = None, basin: int | None = None,
-                  workers: int | None = None, unbalance: float | None = None) -> None:
-    """ConfigError for a request outside the physical and practical ranges, before any work:
-    speed at most :data:`MAX_RPM`, simulated time at most :data:`MAX_SIMULATE`, basin grid
-    at most :data:`MAX_BASIN`, workers at most the CPUs."""
-    from magsus.parallel import default_workers
-
-    if not np.isfinite(speed) or speed < 0:
-        raise ConfigError(f"speed must be a non-negative number of rpm, got {speed}",
-                          param="speed")
-    if speed > MAX_RPM:
-        raise ConfigError(f"speed {speed:g} rpm is beyond any rotor: at most {MAX_RPM:g} rpm "
-                          f"({_RPM_WHY})", param="speed")
-    if simulate is not None and not (np.isfinite(simulate) and simulate > 0):
-        raise ConfigError(f"simulate needs a positive, finite time in seconds, got {simulate}",
-                          param="simulate")
-    if simulate is not None and simulate > MAX_SIMULATE:
-        raise ConfigError(f"simulate {simulate:g} s: at most {MAX_SIMULATE:g} s (the built-in "
-                          "designs settle within ~0.1 s and the paper's transients last under "
-                          "1.5 s; a longer run only repeats a steady state or a limit cycle)",
-                          param="simulate")
-    if basin is not None and not 2 <= basin <= MAX_BASIN:
-        raise ConfigError(f"basin needs 2 <= N <= {MAX_BASIN} (N x N transients, ~12 ms each: "
-                          f"N = {MAX_BASIN} takes minutes, N = 1000 would take hours), got "
-                          f"{basin}", param="basin")
-    if workers is not None and workers < 1:
-        raise ConfigError("workers needs a positive count", param="workers")
-    if workers is not None and workers > default_workers():
-        n = default_workers()
-        raise ConfigError(f"workers {workers}: this machine has {n} CPU{'s' if n > 1 else ''}; "
-                          f"give at most {n}", param="workers")
-    if unbalance is not None and not (np.isfinite(unbalance) and unbalance >= 0):
-        raise ConfigError(f"unbalance needs a non-negative, finite m e in kg m, got {unbalance}",
-                          param="unbalance")
-
-
-def check_unbalance(system: RotorSystem, unbalance: float | None, source: str = "") -> None:
-    """ConfigError when the unbalance m e (kg m) exceeds M D/2 of the rotor (its centre of
-    mass would lie outside it)."""
-    r = system.rotor
-    if unbalance is not None and r.diameter is not None:
-        top = r.mass * r.diameter / 2
-        if unbalance > top:
-            raise ConfigError(
-                f"unbalance {unbalance:g} kg m is outside any physical range: the "
-                f"unbalance m e of the {r.mass:g} kg rotor of diameter {r.diameter:g} m in "
-                f"{source or system.name} is at most M D/2 = {top:.3g} kg m (its centre of "
-                "mass lies inside the rotor)", param="unbalance")
-
-
-def _bias_currents(system: RotorSystem) -> tuple[float, float]:
-    """Bias currents E0/R of the top and bottom magnets, A (eqs 17, 22)."""
-    v, r = system.voltages, system.magnet.resistance
-    return v[0] / r, v[1 if system.layout == "two-magnet" else 2] / r
-
-
-def no_balance_reason(system: RotorSystem) -> str:
-    """Why no nominal gap balances the weight: the weight M g against the net lift
-    (top minus bottom magnet, App. B force of the bias currents E0/R) at the two ends of the
-    gap range searched by :func:`magsus.systems.rotor.models.balance_gap` (eqs 22, 25)."""
-    from dataclasses import replace
-
-    from magsus.systems.rotor.models import Bearing
-    from magsus.systems.rotor.schema import GAP_RANGE
-
-    if system.layout == "single-magnet":
-        return ("the single-magnet balance (eq 16) has no positive gap: check rotor.mass, "
-                "gravity, voltages and the magnet values (SI units)")
-    w = system.rotor.mass * system.gravity
-    i_top, i_bot = _bias_currents(system)
-    lifts = []
-    with np.errstate(all="ignore"):
-        model = Bearing.from_system(system, gap=1e-3)
-        for g in GAP_RANGE:
-            fa, _ = replace(model, gap=g).magnet_forces(np.array([g, g]),
-                                                        np.array([i_top, i_bot]), 0.0)
-            lifts.append(float(fa[0] - fa[1]))
-    lo, hi = GAP_RANGE
-    cur = f"bias currents E0/R = {i_top:.3g} A (top), {i_bot:.3g} A (bottom)"
-    keys = ("check rotor.mass, gravity, voltages, magnet.turns, magnet.resistance and the "
-            "lengths (SI units: kg, m, V, ohm)")
-    if not all(np.isfinite(lifts)):
-        return f"the magnet forces are not finite (overflow) for these values; {keys}"
-    if lifts[0] < w:
-        return (f"the weight M g = {w:.4g} N exceeds the largest net lift the magnets can "
-                f"give, {lifts[0]:.4g} N (top minus bottom magnet at a {lo * 1e6:g} um gap, "
-                f"{cur}); {keys}")
-    if lifts[1] > w:
-        return (f"the magnets lift {lifts[1]:.4g} N even at a {hi * 1e3:g} mm gap, more than "
-                f"the weight M g = {w:.4g} N ({cur}): the rotor would need a gap beyond the "
-                f"model's range; {keys}")
-    return f"the lift balance has no root between {lo * 1e6:g} um and {hi * 1e3:g} mm; {keys}"
-
-
-def uncontrollable_reason(system: RotorSystem, direction, method: str) -> str:
-    """Why the zero-speed design model (App. A linearisation, eq 23) is not controllable
-    for this system and input direction."""
-    if system.layout == "single-magnet":
-        return (f"the linearisation of eq 13 loses rank for these values (voltages "
-                f"{list(system.voltages)} V): check them")
-    v = direction if direction is not None else (system.control.input_direction_y
-                                                 or (3.0, 1.0))
-    i_top, i_bot = _bias_currents(system)
-    if method == "direction":
-        # with dI = (v1, v2) w the combination z = v2 I_top - v1 I_bot gets no input; its
-        # back-emf term is ~ (v2 I_top + v1 I_bot) ydot, so z is decoupled when that vanishes
-        c = v[1] * i_top + v[0] * i_bot
-        if abs(c) <= 1e-6 * np.hypot(*v) * np.hypot(i_top, i_bot):
-            return (f"the input direction ({v[0]:g}, {v[1]:g}) is proportional to "
-                    f"(I_top, -I_bottom) = ({i_top:.4g}, {-i_bot:.4g}) A: the current "
-                    "combination the input cannot reach then has no back-emf coupling to the "
-                    "motion, so no gain moves its pole; choose another direction "
-                    "(direction= in Python, --direction on the command line, or "
-                    "control.input_direction_y in the file)")
-    e = system.voltages
-    if system.layout == "four-magnet" and e[1] == 0 and e[3] == 0:
-        return ("the right and left magnets have no bias (voltages[1] = voltages[3] = 0): "
-                "the force ~ I^2 has no first-order change with the current about I = 0, so "
-                "the x axis cannot be controlled (eq 27); give them a bias voltage")
-    return (f"the zero-speed linearisation (eq 23) loses rank for these values (voltages "
-            f"{list(system.voltages)} V, gap {system.gap}, pole angle "
-            f"{system.magnet.pole_angle_deg:g} deg, method {method}): check them")
 
 
 @dataclass(frozen=True)
@@ -208,12 +79,14 @@ class RotorAnalysis(Result):
         That equilibrium's verdict and the number of equilibria, in one sentence.
     """
 
-    STATUSES = {"stable": "the central equilibrium is asymptotically stable at this speed",
-                "unstable": "the central equilibrium has an eigenvalue with positive real "
-                            "part at this speed",
-                "marginal": "the central equilibrium has an eigenvalue on the imaginary "
-                            "axis and none to its right: the linearisation does not decide",
-                "no-equilibrium": "no equilibrium inside the clearance at this speed"}
+    STATUSES = {
+        "stable": "the central equilibrium is asymptotically stable at this speed",
+        "unstable": "the central equilibrium has an eigenvalue with positive real "
+        "part at this speed",
+        "marginal": "the central equilibrium has an eigenvalue on the imaginary "
+        "axis and none to its right: the linearisation does not decide",
+        "no-equilibrium": "no equilibrium inside the clearance at this speed",
+    }
     OK = frozenset({"stable"})
 
     system: str
@@ -249,10 +122,11 @@ class RotorAnalysis(Result):
 
     def summary(self) -> str:
         """A few lines for a person: gains, poles, equilibria and their stability."""
-        lines = [f"{self.system}: gains {self.gains_source}, speed {self.speed_rpm:g} rpm"
-                 + (f", nominal gap {self.nominal_gap * 1e3:.4f} mm" if self.nominal_gap
-                    else ""),
-                 f"closed-loop poles (design model): {fmt_poles(self.closed_loop_poles)} 1/s"]
+        lines = [
+            f"{self.system}: gains {self.gains_source}, speed {self.speed_rpm:g} rpm"
+            + (f", nominal gap {self.nominal_gap * 1e3:.4f} mm" if self.nominal_gap else ""),
+            f"closed-loop poles (design model): {fmt_poles(self.closed_loop_poles)} 1/s",
+        ]
         for k, e in enumerate(self.equilibria):
             lines.append(f"equilibrium {k + 1}: {e.message}")
         for h in self.hopf:
@@ -260,6 +134,7 @@ class RotorAnalysis(Result):
         lines += [f"fold at {f:.1f} rpm" for f in self.folds]
         lines += [f"note: {n}" for n in self.notes]
         return "\n".join(lines)
+
     _json_rename = {"forced": "forced_response"}
     _json_extra = ("status", "message")
 
@@ -272,9 +147,11 @@ class RotorAnalysis(Result):
         if not self.equilibria:
             return f"no equilibrium inside the clearance at {self.speed_rpm:g} rpm"
         n = len(self.equilibria)
-        return (f"the central equilibrium at {self.speed_rpm:g} rpm is "
-                f"{self.equilibria[0].message}; {n} equilibri{'um' if n == 1 else 'a'} inside "
-                "the clearance")
+        return (
+            f"the central equilibrium at {self.speed_rpm:g} rpm is "
+            f"{self.equilibria[0].message}; {n} equilibri{'um' if n == 1 else 'a'} inside "
+            "the clearance"
+        )
 
     def to_dict(self) -> dict:
         # not field-like: the optional parts are written only when computed, folds, sweep
@@ -286,8 +163,14 @@ class RotorAnalysis(Result):
         out["folds"] = plain([{"speed_rpm": f} for f in self.folds])
         if self.sweep is not None:
             br = self.sweep
-            out["sweep"] = plain({"speed_rpm": br.p, "y": br.x[:, 1], "stable": br.stable,
-                                  "stop_reason": br.stop_reason})
+            out["sweep"] = plain(
+                {
+                    "speed_rpm": br.p,
+                    "y": br.x[:, 1],
+                    "stable": br.stable,
+                    "stop_reason": br.stop_reason,
+                }
+            )
         if self.transient is not None:
             tr = self.transient
             out["transient"] = plain({"t": tr.t, "y": tr.x[1], "outcome": tr.outcome})
@@ -313,24 +196,30 @@ def _single_jacobian(m: SingleMagnet, x: np.ndarray) -> np.ndarray:
     return jacobian_fd(lambda s, p: m.rhs(s), x, 0.0, scale=list(SINGLE_STATE_SCALE))
 
 
-def linearization(result: RotorAnalysis, equilibrium: int = 0
-                  ) -> tuple[np.ndarray, np.ndarray, list[str], list[str]]:
+def linearization(
+    result: RotorAnalysis, equilibrium: int = 0
+) -> tuple[np.ndarray, np.ndarray, list[str], list[str]]:
     """``(A, B, states, inputs)`` of the closed loop about equilibrium ``equilibrium`` of an
     analysis: A the difference Jacobian its eigenvalues come from, B = d(dX/dt)/dE the
     response to a change of the magnet voltages on top of the feedback law (V)."""
     m = result.model
     if m is None or not result.equilibria:
-        raise ConfigError("the analysis has no equilibrium to linearize about",
-                          param="equilibrium")
+        raise ConfigError("the analysis has no equilibrium to linearize about", param="equilibrium")
     if not 0 <= equilibrium < len(result.equilibria):
-        raise ConfigError(f"equilibrium must be between 0 and {len(result.equilibria) - 1}",
-                          param="equilibrium")
+        raise ConfigError(
+            f"equilibrium must be between 0 and {len(result.equilibria) - 1}", param="equilibrium"
+        )
     x = np.asarray(result.equilibria[equilibrium].state, dtype=float)
     h = 1e-6
     if isinstance(m, SingleMagnet):
         a = _single_jacobian(m, x)
-        b = ((m.__class__(**{**m.__dict__, "e0": m.e0 + h}).rhs(x)
-              - m.__class__(**{**m.__dict__, "e0": m.e0 - h}).rhs(x)) / (2 * h))[:, None]
+        b = (
+            (
+                m.__class__(**{**m.__dict__, "e0": m.e0 + h}).rhs(x)
+                - m.__class__(**{**m.__dict__, "e0": m.e0 - h}).rhs(x)
+            )
+            / (2 * h)
+        )[:, None]
         return a, b, ["x (m)", "dx/dt (m/s)", "I (A)"], ["E (V)"]
     rpm = result.speed_rpm
     a = m.jacobian(x, rpm)
@@ -361,15 +250,27 @@ def _single(system: RotorSystem, gains: str) -> RotorAnalysis:
         ev = np.linalg.eigvals(_single_jacobian(m, x))
         eqs.append(_SingleEq(x, ev[np.lexsort((ev.imag, ev.real))]))
     cond = m.stability_conditions()
-    return RotorAnalysis(system.name, gains, k, poles, ds.closed_loop_poles(a, b, k), 0.0,
-                         tuple(eqs), nominal_gap=sm.x0,
-                         extra={"stability_conditions_eq20": list(cond),
-                                "A": a, "B": b}, model=m)
+    return RotorAnalysis(
+        system.name,
+        gains,
+        k,
+        poles,
+        ds.closed_loop_poles(a, b, k),
+        0.0,
+        tuple(eqs),
+        nominal_gap=sm.x0,
+        extra={"stability_conditions_eq20": list(cond), "A": a, "B": b},
+        model=m,
+    )
 
 
-def bearing_model(system: RotorSystem, gains: str = "placed", direction=None,
-                  method: str = "direction", harmonics: int | None = None
-                  ) -> tuple[Bearing, Any, np.ndarray]:
+def bearing_model(
+    system: RotorSystem,
+    gains: str = "placed",
+    direction=None,
+    method: str = "direction",
+    harmonics: int | None = None,
+) -> tuple[Bearing, Any, np.ndarray]:
     """The closed-loop bearing with our design (``"placed"``) or the printed gains
     (``"published"``, used as printed: E = E0 + K X in the state order of eq 9/24).
     Returns (model, design or audit, design poles)."""
@@ -380,19 +281,28 @@ def bearing_model(system: RotorSystem, gains: str = "placed", direction=None,
             raise ConfigError("this system has no published gains", source=system.name)
         audit = dy.audit_published(plant, system)
         return plant.with_gains(dy.published_gains(system)), audit, poles
-    dir_y = direction if direction is not None else (system.control.input_direction_y
-                                                     or (3.0, 1.0))
-    des = dy.design_controller(plant, poles, method=method, direction_y=dir_y,
-                               direction_x=system.control.input_direction_x)
+    dir_y = direction if direction is not None else (system.control.input_direction_y or (3.0, 1.0))
+    des = dy.design_controller(
+        plant, poles, method=method, direction_y=dir_y, direction_x=system.control.input_direction_x
+    )
     return plant.with_gains(des.gains), des, poles
 
 
-def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 0.0,
-            sweep: tuple[float, float] | None = None, simulate: float | None = None,
-            basin: int | None = None, basin_half_width: float | None = None,
-            direction=None, method: str = "direction", workers: int | None = None,
-            unbalance: float | None = None,
-            progress: Callable[[str, float, float], None] | None = None) -> RotorAnalysis:
+def analyze(
+    system: str | RotorSystem,
+    *,
+    gains: str = "placed",
+    speed: float = 0.0,
+    sweep: tuple[float, float] | None = None,
+    simulate: float | None = None,
+    basin: int | None = None,
+    basin_half_width: float | None = None,
+    direction=None,
+    method: str = "direction",
+    workers: int | None = None,
+    unbalance: float | None = None,
+    progress: Callable[[str, float, float], None] | None = None,
+) -> RotorAnalysis:
     """Run the rotor study for one system.
 
     Parameters
@@ -421,24 +331,34 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
         raise ConfigError(f"gains must be 'placed' or 'published', got {gains!r}", param="gains")
     check_request(speed, simulate, basin, workers, unbalance)
     check_unbalance(sysm, unbalance)
-    if sweep is not None and not (len(sweep) == 2 and np.all(np.isfinite(sweep))
-                                  and 0 <= sweep[0] < sweep[1]):
-        raise ConfigError(f"sweep must be LO:HI with 0 <= LO < HI rpm (finite), got "
-                          f"{sweep[0]}:{sweep[1]}" if len(sweep) == 2 else
-                          f"sweep must be LO:HI in rpm, got {sweep}")
-    if direction is not None and not (len(direction) == 2
-                                      and np.all(np.isfinite(direction))
-                                      and np.any(np.asarray(direction, float) != 0)):
-        raise ConfigError(f"input direction must be two finite numbers, not both zero, got "
-                          f"{direction}")
+    if sweep is not None and not (
+        len(sweep) == 2 and np.all(np.isfinite(sweep)) and 0 <= sweep[0] < sweep[1]
+    ):
+        raise ConfigError(
+            f"sweep must be LO:HI with 0 <= LO < HI rpm (finite), got {sweep[0]}:{sweep[1]}"
+            if len(sweep) == 2
+            else f"sweep must be LO:HI in rpm, got {sweep}"
+        )
+    if direction is not None and not (
+        len(direction) == 2
+        and np.all(np.isfinite(direction))
+        and np.any(np.asarray(direction, float) != 0)
+    ):
+        raise ConfigError(
+            f"input direction must be two finite numbers, not both zero, got {direction}"
+        )
     if sysm.layout == "single-magnet":
         if speed or sweep or simulate or basin or unbalance:
-            raise ConfigError("the single-magnet model has no speed, sweep, simulation or "
-                              "basin (no eddy currents); use two-magnet or four-magnet")
+            raise ConfigError(
+                "the single-magnet model has no speed, sweep, simulation or "
+                "basin (no eddy currents); use two-magnet or four-magnet"
+            )
         if direction is not None or method != "direction":
-            raise ConfigError("the single-magnet model has one input: direction and "
-                              "method apply to the two- and four-magnet designs only",
-                              param=("direction", "method"))
+            raise ConfigError(
+                "the single-magnet model has one input: direction and "
+                "method apply to the two- and four-magnet designs only",
+                param=("direction", "method"),
+            )
         return _single(sysm, gains)
     try:
         model, des, poles = bearing_model(sysm, gains, direction, method)
@@ -459,7 +379,8 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
             f"are {fmt_poles(cl)}, not the stated "
             f"{fmt_poles(poles)}; no reading (state order, sign) places "
             f"them (best distance {audit.readings[0].distance:.0f} 1/s; trace of A+BK "
-            f"{audit.readings[0].trace:.0f} versus the design sum {audit.design_trace:.0f}).")
+            f"{audit.readings[0].trace:.0f} versus the design sum {audit.design_trace:.0f})."
+        )
     else:
         audit = None
         cl = des.circuit_poles
@@ -472,10 +393,12 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
         start = dy.equilibria(model, lo)
         if not start:
             raise ConfigError(f"no equilibrium at {lo} rpm to start the sweep from")
-        cb = (lambda p: progress("sweep", min(max(p - lo, 0.0), hi - lo), hi - lo)) \
-            if progress else None
-        br = dy.continue_in_speed(model, start[0].state, hi, rpm0=lo, rpm_min=lo - 1.0,
-                                  progress=cb)
+        cb = (
+            (lambda p: progress("sweep", min(max(p - lo, 0.0), hi - lo), hi - lo))
+            if progress
+            else None
+        )
+        br = dy.continue_in_speed(model, start[0].state, hi, rpm0=lo, rpm_min=lo - 1.0, progress=cb)
         hopf = tuple(dy.hopf_points(br))
         folds = tuple(b.p for b in br.bifurcations if b.kind == "fold")
     tr = None
@@ -484,8 +407,9 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
             raise ConfigError("simulate needs a positive time in seconds", param="simulate")
         if not eqs:
             raise ConfigError(f"no equilibrium at {speed} rpm to simulate around")
-        tr = transient(model, eqs[0].state, speed, (1e-5, 1e-5), simulate,
-                       stop_at_convergence=False)
+        tr = transient(
+            model, eqs[0].state, speed, (1e-5, 1e-5), simulate, stop_at_convergence=False
+        )
     bas = None
     if basin:
         if basin < 2:
@@ -494,16 +418,35 @@ def analyze(system: str | RotorSystem, *, gains: str = "placed", speed: float = 
             raise ConfigError(f"no equilibrium at {speed} rpm for a basin")
         hw = basin_half_width or 0.2 * model.clearance
         cb = (lambda k, n: progress("basin", k, n)) if progress else None
-        bas = basin_of_attraction(model, eqs[0].state, speed, hw, basin, workers=workers,
-                                  progress=cb)
+        bas = basin_of_attraction(
+            model, eqs[0].state, speed, hw, basin, workers=workers, progress=cb
+        )
     forced = None
     if unbalance is not None:
         if unbalance < 0 or speed <= 0:
-            raise ConfigError("unbalance needs a non-negative m e (kg m) and speed > 0",
-                              param=("unbalance", "speed"))
+            raise ConfigError(
+                "unbalance needs a non-negative m e (kg m) and speed > 0",
+                param=("unbalance", "speed"),
+            )
         if not eqs:
             raise ConfigError(f"no equilibrium at {speed} rpm for a forced response")
         forced = forced_response(model, eqs[0].state, speed, unbalance)
-    return RotorAnalysis(sysm.name, gains, model.gains, poles, cl, float(speed), eqs, hopf,
-                         folds, audit, model.gap, br, tr, bas, forced, tuple(notes),
-                         model=model)
+    return RotorAnalysis(
+        sysm.name,
+        gains,
+        model.gains,
+        poles,
+        cl,
+        float(speed),
+        eqs,
+        hopf,
+        folds,
+        audit,
+        model.gap,
+        br,
+        tr,
+        bas,
+        forced,
+        tuple(notes),
+        model=model,
+    )

@@ -1,5 +1,5 @@
-"""Zero-speed controller design for the rotor models through :mod:`magsus.dynamics.control` (Hebbale &
-Taylor eqs 12-20, 23-24, 27): pole placement (single input; multi-input by a chosen input
+"""Zero-speed controller design for the rotor models through :mod:`magsus.dynamics.control`
+(Hebbale & Taylor eqs 12-20, 23-24, 27): pole placement (single input; multi-input by a chosen input
 direction or by python-control's ``place``), LQR, and the audit of the published gains.
 
 Sign convention: the paper's voltages are ``E = E0 + K X``; magsus.dynamics.control (like
@@ -92,11 +92,11 @@ class GainAudit(Result):
         The best reading and its pole distance, in one sentence.
     """
 
-    STATUSES = {"places-design-poles":
-                "a reading of the gains puts the closed-loop poles within the tolerance of "
-                "the design poles",
-                "misses-design-poles":
-                "no reading (state order, feedback sign) places the design poles"}
+    STATUSES = {
+        "places-design-poles": "a reading of the gains puts the closed-loop poles within the "
+        "tolerance of the design poles",
+        "misses-design-poles": "no reading (state order, feedback sign) places the design poles",
+    }
     OK = frozenset({"places-design-poles"})
 
     design_poles: np.ndarray
@@ -117,14 +117,15 @@ class GainAudit(Result):
             return "no reading of the gains was tried"
         best = self.readings[0]
         verb = "places" if self.places_design_poles else "misses"
-        return (f"the best reading ({best.reading}) {verb} the design poles: largest pole "
-                f"distance {best.distance:.4g} 1/s (tolerance {self.tolerance:g} 1/s); "
-                f"trace of A + B K {best.trace:.5g} against the design sum "
-                f"{self.design_trace:.5g}")
+        return (
+            f"the best reading ({best.reading}) {verb} the design poles: largest pole "
+            f"distance {best.distance:.4g} 1/s (tolerance {self.tolerance:g} 1/s); "
+            f"trace of A + B K {best.trace:.5g} against the design sum "
+            f"{self.design_trace:.5g}"
+        )
 
 
-def audit_gains(a, b, k_published, design_poles, swaps=(), tolerance: float = 5.0
-                ) -> GainAudit:
+def audit_gains(a, b, k_published, design_poles, swaps=(), tolerance: float = 5.0) -> GainAudit:
     """Closed-loop poles the printed gains really give, under the printed state order and
     the alternatives in ``swaps`` (list of ``(name, permutation)`` of the state order) and
     both signs of the feedback.
@@ -175,11 +176,17 @@ def audit_gains(a, b, k_published, design_poles, swaps=(), tolerance: float = 5.
         kk = sign * kk
         ev = closed_loop_poles(a, b, kk)
         label = f"{name}, E = E0 {'+' if sign > 0 else '-'} K X"
-        out.append(GainReading(label, ev, pole_distance(ev, design_poles),
-                               float(np.trace(a + b @ kk))))
+        out.append(
+            GainReading(label, ev, pole_distance(ev, design_poles), float(np.trace(a + b @ kk)))
+        )
     out.sort(key=lambda r: r.distance)
-    return GainAudit(np.asarray(design_poles), tuple(out), out[0].distance <= tolerance,
-                     tolerance, float(np.sum(np.asarray(design_poles).real)))
+    return GainAudit(
+        np.asarray(design_poles),
+        tuple(out),
+        out[0].distance <= tolerance,
+        tolerance,
+        float(np.sum(np.asarray(design_poles).real)),
+    )
 
 
 def place_opposed_pair(a, b, poles) -> np.ndarray:
@@ -227,17 +234,18 @@ def place_opposed_pair(a, b, poles) -> np.ndarray:
     poles = np.asarray(poles, complex)
     real = np.where(np.abs(poles.imag) < 1e-12)[0]
     if real.size == 0:
-        raise InfeasibleError("the opposed-pair design needs one real pole for the "
-                              "common-mode current")
+        raise InfeasibleError(
+            "the opposed-pair design needs one real pole for the common-mode current"
+        )
     kc = real[np.argmin(poles[real].real)]
     pd = np.delete(poles, kc)
     t = np.eye(4)
     t[2:, 2:] = [[1.0, -1.0], [1.0, 1.0]]
-    s = np.array([[0.5, 0.5], [-0.5, 0.5]])      # (u+, u-) = s (u_d, u_c)
+    s = np.array([[0.5, 0.5], [-0.5, 0.5]])  # (u+, u-) = s (u_d, u_c)
     az = t @ a @ np.linalg.inv(t)
     bz = t @ b @ s
     kd = place_single_input(az[:3, :3], bz[:3, 0], pd)
-    kcm = (poles[kc].real - az[3, 3]) / bz[3, 1]   # pole of c: az33 + bz31 kcm
+    kcm = (poles[kc].real - az[3, 3]) / bz[3, 1]  # pole of c: az33 + bz31 kcm
     kz = np.zeros((2, 4))
     kz[0, :3] = kd
     kz[1, 3] = kcm

@@ -35,17 +35,33 @@ from magsus.systems.rotor.transients import (
 )
 
 __all__ = [
-    "Y_STATES", "X_STATES", "Design", "design_controller", "published_gains",
-    "audit_published", "LinearStability", "Equilibrium", "equilibria", "inside_clearance",
-    "continue_in_speed", "HopfPoint", "hopf_points", "speed_sweep", "LimitCycleCheck",
+    "Y_STATES",
+    "X_STATES",
+    "Design",
+    "design_controller",
+    "published_gains",
+    "audit_published",
+    "LinearStability",
+    "Equilibrium",
+    "equilibria",
+    "inside_clearance",
+    "continue_in_speed",
+    "HopfPoint",
+    "hopf_points",
+    "speed_sweep",
+    "LimitCycleCheck",
     "check_limit_cycle",
     # re-exported from magsus.systems.rotor.transients
-    "transient", "_BasinTask", "basin_of_attraction", "ForcedResponse", "unbalance_force",
+    "transient",
+    "_BasinTask",
+    "basin_of_attraction",
+    "ForcedResponse",
+    "unbalance_force",
     "forced_response",
 ]
 
-Y_STATES = [0, 1, 4, 6]   # (ydot, y, I1, I3) inside the four-magnet state (eq 9)
-X_STATES = [2, 3, 5, 7]   # (xdot, x, I2, I4)
+Y_STATES = [0, 1, 4, 6]  # (ydot, y, I1, I3) inside the four-magnet state (eq 9)
+X_STATES = [2, 3, 5, 7]  # (xdot, x, I2, I4)
 
 
 @dataclass(frozen=True)
@@ -77,10 +93,16 @@ class Design(Serializable):
     controllable: bool
 
 
-def design_controller(model: Bearing, poles, *, method: str = "direction",
-                      direction_y=(3.0, 1.0), direction_x=None,
-                      lqr_weights: tuple | None = None,
-                      design_force: str = "circuit") -> Design:
+def design_controller(
+    model: Bearing,
+    poles,
+    *,
+    method: str = "direction",
+    direction_y=(3.0, 1.0),
+    direction_x=None,
+    lqr_weights: tuple | None = None,
+    design_force: str = "circuit",
+) -> Design:
     """Zero-speed state feedback from the App.-A linearisation (Hebbale & Taylor eq 23).
 
     The design model is ``dZ/dt = A Z + B dE`` of eq 23 (:meth:`Bearing.design_model`:
@@ -92,7 +114,8 @@ def design_controller(model: Bearing, poles, *, method: str = "direction",
     axis, the paper's method; Table 2's rows are in ratio 3:1, our default), ``"place"``
     (python-control's multi-input ``place``) or ``"lqr"``. For four magnets each axis is
     designed separately (the system decouples at zero speed) and ``poles`` are per axis;
-    with ``direction_x=None`` the x axis gets :func:`~magsus.systems.rotor.design.place_opposed_pair`.
+    with ``direction_x=None`` the x axis gets
+    :func:`~magsus.systems.rotor.design.place_opposed_pair`.
     ``design_force="field"`` designs on the App.-B linearisation instead (a sensitivity
     check; the paper uses App. A).
 
@@ -208,11 +231,12 @@ class LinearStability(Result):
         The largest real part (and the unstable count), in one sentence.
     """
 
-    STATUSES = {"stable": "every eigenvalue has a negative real part: asymptotically "
-                          "stable",
-                "unstable": "at least one eigenvalue has a positive real part",
-                "marginal": "no eigenvalue has a positive real part but one lies on the "
-                            "imaginary axis: the linearisation does not decide"}
+    STATUSES = {
+        "stable": "every eigenvalue has a negative real part: asymptotically stable",
+        "unstable": "at least one eigenvalue has a positive real part",
+        "marginal": "no eigenvalue has a positive real part but one lies on the "
+        "imaginary axis: the linearisation does not decide",
+    }
     OK = frozenset({"stable"})
 
     _json_extra = ("stable", "n_unstable", "status", "message")
@@ -237,8 +261,10 @@ class LinearStability(Result):
         if self.stable:
             return f"stable: every eigenvalue has a negative real part (largest {top:.4g} 1/s)"
         if self.n_unstable:
-            return (f"unstable: {self.n_unstable} eigenvalue(s) with positive real part "
-                    f"(largest {top:.4g} 1/s)")
+            return (
+                f"unstable: {self.n_unstable} eigenvalue(s) with positive real part "
+                f"(largest {top:.4g} 1/s)"
+            )
         return "marginal: no eigenvalue has a positive real part, but the largest is 0"
 
 
@@ -261,7 +287,7 @@ def _equilibria_positions_1d(model: Bearing, rpm: float, n_grid: int = 8001) -> 
     res = lambda y: float(model.static_residual(np.array([0.0, y]), rpm)[1])  # noqa: E731
     for j in np.nonzero(np.sign(fy[:-1]) != np.sign(fy[1:]))[0]:
         out.append(brentq(res, ys[j], ys[j + 1], xtol=1e-15))
-    if fy[0] == 0.0 or fy[-1] == 0.0:   # exact zeros on the grid ends
+    if fy[0] == 0.0 or fy[-1] == 0.0:  # exact zeros on the grid ends
         out += [ys[k] for k in (0, -1) if fy[k] == 0.0]
     # the centred point is an equilibrium at rest by construction (eqs 22, 25); make sure a
     # root pair closer than the grid spacing cannot hide it
@@ -280,8 +306,12 @@ def _equilibria_positions_2d(model: Bearing, rpm: float, n_grid: int = 13) -> li
     for xs, ys in seeds:
         if abs(xs) + abs(ys) > 1.3 * lim:
             continue
-        sol = root(lambda r: np.array(model.static_residual(r, rpm)) / 100.0,
-                   np.array([xs, ys]), method="hybr", options={"xtol": 1e-13})
+        sol = root(
+            lambda r: np.array(model.static_residual(r, rpm)) / 100.0,
+            np.array([xs, ys]),
+            method="hybr",
+            options={"xtol": 1e-13},
+        )
         if not sol.success:
             continue
         r = sol.x
@@ -310,8 +340,7 @@ def equilibria(model: Bearing, rpm: float = 0.0) -> list[Equilibrium]:
     out = []
     for r in pos:
         x = model.state_at_rest(r)
-        res = cont.solve_equilibrium(lambda s, p: model.rhs(s, p), x, rpm,
-                                     scale=model.state_scale)
+        res = cont.solve_equilibrium(lambda s, p: model.rhs(s, p), x, rpm, scale=model.state_scale)
         x = res.x if res.converged else x
         ev = np.linalg.eigvals(model.jacobian(x, rpm))
         out.append(Equilibrium(x, ev[np.lexsort((ev.imag, ev.real))], float(rpm)))
@@ -320,26 +349,46 @@ def equilibria(model: Bearing, rpm: float = 0.0) -> list[Equilibrium]:
 
 def inside_clearance(model: Bearing) -> Callable[[np.ndarray], bool]:
     """Predicate: all gaps open (with 1% margin) and finite state."""
+
     def ok(x):
         if not np.all(np.isfinite(x)):
             return False
         r = np.array([0.0, x[1]]) if model.layout == "two-magnet" else np.array([x[3], x[1]])
         g = model.gaps(r)
         return bool(np.all(g > 0.01 * model.gap) and np.all(g < 1.99 * model.gap))
+
     return ok
 
 
-def continue_in_speed(model: Bearing, start: np.ndarray, rpm_max: float = 50000.0, *,
-                      rpm0: float = 0.0, rpm_min: float = -1.0, ds_: float = 0.05,
-                      ds_max: float = 0.3, p_tol: float = 1e-3,
-                      progress: Callable | None = None) -> cont.Branch:
+def continue_in_speed(
+    model: Bearing,
+    start: np.ndarray,
+    rpm_max: float = 50000.0,
+    *,
+    rpm0: float = 0.0,
+    rpm_min: float = -1.0,
+    ds_: float = 0.05,
+    ds_max: float = 0.3,
+    p_tol: float = 1e-3,
+    progress: Callable | None = None,
+) -> cont.Branch:
     """Pseudo-arclength continuation of one equilibrium in speed (rpm) through folds, with
     folds and Hopf points located (Brent on the test functions) and Hopf points classified
     by the first Lyapunov coefficient."""
     return cont.continue_equilibria(
-        lambda x, p: model.rhs(x, p), start, rpm0, rpm_max, p_min=rpm_min,
-        scale=model.state_scale, pscale=1e4, ds=ds_, ds_max=ds_max,
-        inside=inside_clearance(model), p_tol=p_tol, progress=progress)
+        lambda x, p: model.rhs(x, p),
+        start,
+        rpm0,
+        rpm_max,
+        p_min=rpm_min,
+        scale=model.state_scale,
+        pscale=1e4,
+        ds=ds_,
+        ds_max=ds_max,
+        inside=inside_clearance(model),
+        p_tol=p_tol,
+        progress=progress,
+    )
 
 
 @dataclass(frozen=True)
@@ -373,9 +422,9 @@ def hopf_points(branch: cont.Branch) -> list[HopfPoint]:
     return out
 
 
-def speed_sweep(model: Bearing, rpm_max: float = 50000.0, p_tol: float = 1e-3,
-                progress: Callable | None = None) -> tuple[cont.Branch, list[HopfPoint],
-                                                          list[float]]:
+def speed_sweep(
+    model: Bearing, rpm_max: float = 50000.0, p_tol: float = 1e-3, progress: Callable | None = None
+) -> tuple[cont.Branch, list[HopfPoint], list[float]]:
     """Continue the central equilibrium from zero speed to ``rpm_max`` (or back after a
     fold); return the branch, the Hopf points of the central equilibrium (before the first
     fold) and the fold speeds."""
@@ -407,12 +456,14 @@ class LimitCycleCheck(Result):
         The amplitudes against the prediction, in one sentence.
     """
 
-    STATUSES = {"stable-cycle": "both runs settle within 25 % of the predicted amplitude: "
-                                "a stable limit cycle as the normal form predicts",
-                "no-cycle-predicted": "the normal form predicts no cycle at this speed "
-                                      "(predicted amplitude NaN)",
-                "off-prediction": "a cycle is predicted but at least one run ends more than "
-                                  "25 % away from its amplitude"}
+    STATUSES = {
+        "stable-cycle": "both runs settle within 25 % of the predicted amplitude: "
+        "a stable limit cycle as the normal form predicts",
+        "no-cycle-predicted": "the normal form predicts no cycle at this speed "
+        "(predicted amplitude NaN)",
+        "off-prediction": "a cycle is predicted but at least one run ends more than "
+        "25 % away from its amplitude",
+    }
     OK = frozenset({"stable-cycle"})
 
     rpm: float
@@ -427,8 +478,11 @@ class LimitCycleCheck(Result):
     def stable_cycle(self) -> bool:
         """Both runs end between their starts, near the prediction (within 25 %)."""
         p = self.predicted
-        return bool(np.isfinite(p) and abs(self.from_inside / p - 1) < 0.25
-                    and abs(self.from_outside / p - 1) < 0.25)
+        return bool(
+            np.isfinite(p)
+            and abs(self.from_inside / p - 1) < 0.25
+            and abs(self.from_outside / p - 1) < 0.25
+        )
 
     @property
     def status(self) -> str:
@@ -438,16 +492,20 @@ class LimitCycleCheck(Result):
 
     @property
     def message(self) -> str:
-        runs = (f"runs from inside and outside end at y amplitudes {self.from_inside:.3g} m "
-                f"and {self.from_outside:.3g} m after {self.t_end:g} s at {self.rpm:.6g} rpm")
+        runs = (
+            f"runs from inside and outside end at y amplitudes {self.from_inside:.3g} m "
+            f"and {self.from_outside:.3g} m after {self.t_end:g} s at {self.rpm:.6g} rpm"
+        )
         if not np.isfinite(self.predicted):
             return f"no limit cycle predicted at this speed; {runs}"
-        return (f"{runs}, against the predicted {self.predicted:.3g} m"
-                + ("" if self.stable_cycle else " (not within 25 %)"))
+        return f"{runs}, against the predicted {self.predicted:.3g} m" + (
+            "" if self.stable_cycle else " (not within 25 %)"
+        )
 
 
-def check_limit_cycle(model: Bearing, hopf: HopfPoint, d_rpm: float = 300.0,
-                      t_end: float = 1.5, factors=(0.6, 1.3)) -> LimitCycleCheck:
+def check_limit_cycle(
+    model: Bearing, hopf: HopfPoint, d_rpm: float = 300.0, t_end: float = 1.5, factors=(0.6, 1.3)
+) -> LimitCycleCheck:
     """Simulate the full nonlinear model (BDF with the Jacobian) just above a Hopf point
     and compare the y amplitude with the normal-form prediction (paper Fig. 7).
 
@@ -486,17 +544,24 @@ def check_limit_cycle(model: Bearing, hopf: HopfPoint, d_rpm: float = 300.0,
     f = lambda x, p: model.rhs(x, p)  # noqa: E731
     x_eq = cont.solve_equilibrium(f, hopf.state, rpm, scale=model.state_scale).x
     bif = cont.Bifurcation("hopf", hopf.rpm, hopf.state, hopf.frequency, hopf.lyapunov)
-    cvec = cont.hopf_cycle_prediction(f, bif, rpm, x_eq, model.state_scale,
-                                      complex_vector=True)
+    cvec = cont.hopf_cycle_prediction(f, bif, rpm, x_eq, model.state_scale, complex_vector=True)
     pred = float(np.abs(cvec[1]))
     if not np.isfinite(pred):
         cvec = np.zeros_like(cvec)
         cvec[1] = 1e-5
     amps = []
     for fac in factors:
-        x0 = x_eq + fac * cvec.real   # on the predicted cycle, scaled
-        tr = sim.simulate(f, x0, t_end, rpm, jac=lambda x, p: model.jacobian(x, p),
-                          method="BDF", scale=model.state_scale, rtol=1e-6,
-                          inside=model.gap_margin)
+        x0 = x_eq + fac * cvec.real  # on the predicted cycle, scaled
+        tr = sim.simulate(
+            f,
+            x0,
+            t_end,
+            rpm,
+            jac=lambda x, p: model.jacobian(x, p),
+            method="BDF",
+            scale=model.state_scale,
+            rtol=1e-6,
+            inside=model.gap_margin,
+        )
         amps.append(sim.cycle_amplitude(tr.t, tr.x, 1, 0.8 * tr.t[-1]))
     return LimitCycleCheck(float(rpm), float(pred), amps[0], amps[1], t_end)

@@ -71,8 +71,9 @@ def surface_speed(rpm, diameter: float):
     return np.asarray(rpm, dtype=float) * (2 * np.pi / 60.0) * diameter / 2
 
 
-def harmonic_amplitudes(n: int, diameter: float, a: float, b: float) -> tuple[np.ndarray,
-                                                                              np.ndarray]:
+def harmonic_amplitudes(
+    n: int, diameter: float, a: float, b: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Wave numbers ``k_i = 2 i / D`` (1/m) and amplitudes ``B_i / B0`` of the two-pole field,
     i = 1..n (eq B.1)."""
     i = np.arange(1, n + 1, dtype=float)
@@ -100,7 +101,7 @@ def interface_fields(k, bi, gap, speed, mu_r: float, sigma: float):
     """
     s = slip(k, speed, mu_r, sigma)
     r = np.sqrt(1 + 1j * s) / mu_r
-    kd = np.clip(k * gap, -700.0, 700.0)   # beyond this the field at the rotor is ~0
+    kd = np.clip(k * gap, -700.0, 700.0)  # beyond this the field at the rotor is ~0
     gamma = np.cosh(kd) + r * np.sinh(kd)
     by = bi / gamma
     return -1j * r * by, by
@@ -156,8 +157,7 @@ class EddyModel:
     harmonics: int = 25
 
     def __post_init__(self):
-        k, bi = harmonic_amplitudes(self.harmonics, self.diameter, self.pole_near,
-                                    self.pole_far)
+        k, bi = harmonic_amplitudes(self.harmonics, self.diameter, self.pole_near, self.pole_far)
         object.__setattr__(self, "_k", k)
         object.__setattr__(self, "_bi", bi)
 
@@ -186,9 +186,9 @@ class EddyModel:
         ei = 1.0 / e
         by = bi / (0.5 * (e + ei) + r * (0.5 * (e - ei)))
         y = by[..., :-1] * np.conj(by[..., 1:])
-        q = y * rr                                 # Pyy - Pxx
-        a = -1j * r0 * y                           # bx_i conj(by_i+1)
-        b = -1j * r1 * np.conj(y)                  # bx_i+1 conj(by_i)
+        q = y * rr  # Pyy - Pxx
+        a = -1j * r0 * y  # bx_i conj(by_i+1)
+        b = -1j * r1 * np.conj(y)  # bx_i+1 conj(by_i)
         c = self.width * self.period / (4 * MU0)
         ca = c * np.sum(a.imag - b.imag + q.real, axis=-1)
         cp = c * np.sum(q.imag - a.real - b.real, axis=-1)
@@ -243,6 +243,5 @@ class EddyModel:
         gamma = np.cosh(k * g) + sq / self.mu_r * np.sinh(k * g)
         g2 = np.abs(gamma) ** 2
         fx = -1 / (4 * MU0) / self.mu_r * np.sum(bi**2 / g2 * s / sq.real, axis=-1)
-        fy = -1 / (4 * MU0) * np.sum(bi**2 / g2 * (1 - np.sqrt(1 + s**2) / self.mu_r**2),
-                                     axis=-1)
+        fy = -1 / (4 * MU0) * np.sum(bi**2 / g2 * (1 - np.sqrt(1 + s**2) / self.mu_r**2), axis=-1)
         return fx, fy

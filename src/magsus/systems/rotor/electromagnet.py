@@ -16,8 +16,14 @@ import numpy as np
 from magsus.constants import MU0
 
 
-def circuit_constants(turns: float, area: float, core_path: float, core_mur: float,
-                      rotor_path: float, rotor_mur: float) -> tuple[float, float]:
+def circuit_constants(
+    turns: float,
+    area: float,
+    core_path: float,
+    core_mur: float,
+    rotor_path: float,
+    rotor_mur: float,
+) -> tuple[float, float]:
     """System constants ``alpha = mu0 N^2 A`` (H m, eq 15) and
     ``beta = L1/mu_r1 + L2/mu_r2`` (m, nomenclature)."""
     return MU0 * turns**2 * area, core_path / core_mur + rotor_path / rotor_mur
@@ -49,8 +55,7 @@ def inductance(gap, alpha: float, beta: float):
     return alpha / (2 * np.asarray(gap) + beta)
 
 
-def current_rate(voltage, current, gap, gap_rate, resistance: float, alpha: float,
-                 beta: float):
+def current_rate(voltage, current, gap, gap_rate, resistance: float, alpha: float, beta: float):
     """dI/dt from the voltage balance ``E = I R + d(lambda)/dt`` (eqs 2, 21), A/s.
 
     With ``lambda = L(gap) I`` and ``dL/dgap = -2 alpha / (2 gap + beta)^2``::
@@ -63,12 +68,15 @@ def current_rate(voltage, current, gap, gap_rate, resistance: float, alpha: floa
     back emf ``I dL/dt``.
     """
     h = 2 * np.asarray(gap) + beta
-    return h / alpha * (np.asarray(voltage) - resistance * np.asarray(current)) \
+    return (
+        h / alpha * (np.asarray(voltage) - resistance * np.asarray(current))
         + 2 * np.asarray(current) * np.asarray(gap_rate) / h
+    )
 
 
-def equilibrium_gap(voltage: float, resistance: float, weight: float, alpha: float,
-                    beta: float) -> float:
+def equilibrium_gap(
+    voltage: float, resistance: float, weight: float, alpha: float, beta: float
+) -> float:
     """Gap at which the magnet at current ``E0/R`` carries ``weight`` (eq 16), m:
     ``x0 = (E0/R sqrt(alpha / (M g)) - beta) / 2``."""
     return 0.5 * (voltage / resistance * np.sqrt(alpha / weight) - beta)

@@ -61,12 +61,18 @@ class SingleMagnet:
     @classmethod
     def from_system(cls, system: RotorSystem, gains=None) -> SingleMagnet:
         if system.layout != "single-magnet":
-            raise ConfigError(f"expected a single-magnet system, got {system.layout}",
-                              source=system.name)
+            raise ConfigError(
+                f"expected a single-magnet system, got {system.layout}", source=system.name
+            )
         m, r = system.magnet, system.rotor
-        alpha, beta = em.circuit_constants(m.turns, m.pole_area, m.core_path_length,
-                                           m.core_relative_permeability, r.path_length,
-                                           r.relative_permeability)
+        alpha, beta = em.circuit_constants(
+            m.turns,
+            m.pole_area,
+            m.core_path_length,
+            m.core_relative_permeability,
+            r.path_length,
+            r.relative_permeability,
+        )
         g = tuple(float(v) for v in (gains if gains is not None else (0.0, 0.0, 0.0)))
         return cls(r.mass, system.gravity, system.voltages[0], m.resistance, alpha, beta, g)
 
@@ -85,8 +91,9 @@ class SingleMagnet:
     @property
     def x0(self) -> float:
         """Equilibrium gap, m (eq 16)."""
-        return float(em.equilibrium_gap(self.e0, self.resistance, self.weight, self.alpha,
-                                        self.beta))
+        return float(
+            em.equilibrium_gap(self.e0, self.resistance, self.weight, self.alpha, self.beta)
+        )
 
     @property
     def x_ref(self) -> np.ndarray:
@@ -116,9 +123,13 @@ class SingleMagnet:
         """
         g, r, e0, al = self.gravity, self.resistance, self.e0, self.alpha
         sq = np.sqrt(self.weight / al)
-        a = np.array([[0.0, 1.0, 0.0],
-                      [4 * g * r / e0 * sq, 0.0, -2 * g * r / e0],
-                      [0.0, 2 * sq, -e0 / al / sq]])
+        a = np.array(
+            [
+                [0.0, 1.0, 0.0],
+                [4 * g * r / e0 * sq, 0.0, -2 * g * r / e0],
+                [0.0, 2 * sq, -e0 / al / sq],
+            ]
+        )
         b = np.array([[0.0], [0.0], [e0 / (al * r) / sq]])
         return a, b
 
@@ -157,8 +168,10 @@ class SingleMagnet:
 
 
 # ----------------------------------------------------------------------------- bearings
-_AXES = {"two-magnet": np.array([[0.0, 1.0], [0.0, -1.0]]),
-         "four-magnet": np.array([[0.0, 1.0], [1.0, 0.0], [0.0, -1.0], [-1.0, 0.0]])}
+_AXES = {
+    "two-magnet": np.array([[0.0, 1.0], [0.0, -1.0]]),
+    "four-magnet": np.array([[0.0, 1.0], [1.0, 0.0], [0.0, -1.0], [-1.0, 0.0]]),
+}
 
 
 @dataclass(frozen=True)
@@ -207,31 +220,65 @@ class Bearing:
     def __post_init__(self):
         object.__setattr__(self, "axes", _AXES[self.layout])
         object.__setattr__(self, "e0", np.asarray(self.e0, dtype=float))
-        object.__setattr__(self, "gains", np.asarray(self.gains, dtype=float).reshape(
-            self.n_magnets, self.n_states))
+        object.__setattr__(
+            self,
+            "gains",
+            np.asarray(self.gains, dtype=float).reshape(self.n_magnets, self.n_states),
+        )
 
     # -- construction
     @classmethod
-    def from_system(cls, system: RotorSystem, gains=None, force_model: ForceModel = "field",
-                    harmonics: int | None = None, gap: float | None = None) -> Bearing:
+    def from_system(
+        cls,
+        system: RotorSystem,
+        gains=None,
+        force_model: ForceModel = "field",
+        harmonics: int | None = None,
+        gap: float | None = None,
+    ) -> Bearing:
         """Build the model; the nominal gap defaults to the system's ``gap`` or, for
         ``"balance"``, the zero-speed lift balance of :func:`balance_gap`."""
         if system.layout not in _AXES:
-            raise ConfigError(f"expected a two- or four-magnet system, got {system.layout}",
-                              source=system.name)
+            raise ConfigError(
+                f"expected a two- or four-magnet system, got {system.layout}", source=system.name
+            )
         m, r = system.magnet, system.rotor
-        alpha, beta = em.circuit_constants(m.turns, m.pole_area, m.core_path_length,
-                                           m.core_relative_permeability, r.path_length,
-                                           r.relative_permeability)
-        eddy = EddyModel(r.diameter, m.pole_corner_near, m.pole_corner_far, m.pole_width,
-                         r.relative_permeability, r.conductivity,
-                         harmonics or system.eddy.harmonics)
+        alpha, beta = em.circuit_constants(
+            m.turns,
+            m.pole_area,
+            m.core_path_length,
+            m.core_relative_permeability,
+            r.path_length,
+            r.relative_permeability,
+        )
+        eddy = EddyModel(
+            r.diameter,
+            m.pole_corner_near,
+            m.pole_corner_far,
+            m.pole_width,
+            r.relative_permeability,
+            r.conductivity,
+            harmonics or system.eddy.harmonics,
+        )
         n_mag = len(system.voltages)
         n_states = 4 if n_mag == 2 else 8
         k = np.zeros((n_mag, n_states)) if gains is None else np.asarray(gains, float)
-        model = cls(system.layout, r.mass, system.gravity, 1e-3, np.array(system.voltages),
-                    m.resistance, alpha, beta, m.turns, float(np.cos(np.radians(
-                        m.pole_angle_deg))), eddy, r.diameter, k, force_model)
+        model = cls(
+            system.layout,
+            r.mass,
+            system.gravity,
+            1e-3,
+            np.array(system.voltages),
+            m.resistance,
+            alpha,
+            beta,
+            m.turns,
+            float(np.cos(np.radians(m.pole_angle_deg))),
+            eddy,
+            r.diameter,
+            k,
+            force_model,
+        )
         if gap is None:
             gap = balance_gap(model) if system.gap == "balance" else float(system.gap)
         return replace(model, gap=float(gap))
@@ -297,7 +344,7 @@ class Bearing:
         else:
             r = s[[3, 1]]
             rd = s[[2, 0]]
-        return r, rd, s[2 * self.n_dof:]
+        return r, rd, s[2 * self.n_dof :]
 
     def gap_margin(self, state, margin: float = 0.02) -> float:
         """Smallest gap over the nominal gap, minus ``margin`` (positive while every gap is
@@ -342,7 +389,7 @@ class Bearing:
         # surface motion of a clockwise rotor at magnet k: e_p = (a_y, -a_x)
         fy = ax[:, 1] @ fa - ax[:, 0] @ fp
         if self.layout == "two-magnet":
-            return np.zeros_like(fy), fy   # x constrained: drag coupling neglected (paper)
+            return np.zeros_like(fy), fy  # x constrained: drag coupling neglected (paper)
         fx = ax[:, 0] @ fa + ax[:, 1] @ fp
         return fx, fy
 
@@ -369,7 +416,7 @@ class Bearing:
         if self.layout == "four-magnet":
             out[2] = fx / self.mass
             out[3] = s[2]
-        out[2 * self.n_dof:] = di
+        out[2 * self.n_dof :] = di
         return out
 
     def jacobian(self, state, rpm=0.0):
@@ -377,11 +424,11 @@ class Bearing:
         difference scheme in each state variable"), one vectorised evaluation."""
         from magsus.dynamics.continuation import jacobian_fd
 
-        return jacobian_fd(lambda x, p: self.rhs(x, p), np.asarray(state, float), rpm,
-                           scale=self.state_scale)
+        return jacobian_fd(
+            lambda x, p: self.rhs(x, p), np.asarray(state, float), rpm, scale=self.state_scale
+        )
 
-    def design_model(self, force_model: ForceModel = "circuit"
-                     ) -> tuple[np.ndarray, np.ndarray]:
+    def design_model(self, force_model: ForceModel = "circuit") -> tuple[np.ndarray, np.ndarray]:
         """Zero-speed open-loop ``A`` (n x n) and ``B`` (n x n_magnets) of eq 23 about the
         centred state, with the magnetic-circuit force (App. A) as the paper designs its
         controller, or with the App.-B force (``force_model="field"``) for comparison."""
@@ -389,11 +436,17 @@ class Bearing:
 
         circ = replace(self, force_model=force_model)
         x = self.x_ref
-        a = jacobian_fd(lambda s, p: circ.rhs(s, 0.0, voltages=self.e0.reshape(
-            (-1,) + (1,) * (np.ndim(s) - 1))), x, 0.0, scale=self.state_scale)
+        a = jacobian_fd(
+            lambda s, p: circ.rhs(
+                s, 0.0, voltages=self.e0.reshape((-1,) + (1,) * (np.ndim(s) - 1))
+            ),
+            x,
+            0.0,
+            scale=self.state_scale,
+        )
         b = np.zeros((self.n_states, self.n_magnets))
         h = circ.inductance()
-        b[2 * self.n_dof:, :] = np.diag(1.0 / h)
+        b[2 * self.n_dof :, :] = np.diag(1.0 / h)
         return a, b
 
     def inductance(self) -> np.ndarray:
@@ -407,16 +460,18 @@ class Bearing:
         r = np.asarray(r, dtype=float)
         nd = self.n_dof
         kk = self.gains
-        ki = kk[:, 2 * nd:]
+        ki = kk[:, 2 * nd :]
         if self.layout == "two-magnet":
             kr = kk[:, [1]]
             pos = r[1:2]
         else:
             kr = kk[:, [1, 3]]
             pos = np.stack([r[1], r[0]])
-        rhs = self.e0.reshape((-1,) + (1,) * (r.ndim - 1)) - np.tensordot(
-            ki, self.i0, axes=(1, 0)).reshape((-1,) + (1,) * (r.ndim - 1)) \
+        rhs = (
+            self.e0.reshape((-1,) + (1,) * (r.ndim - 1))
+            - np.tensordot(ki, self.i0, axes=(1, 0)).reshape((-1,) + (1,) * (r.ndim - 1))
             + np.tensordot(kr, pos, axes=(1, 0))
+        )
         mat = self.resistance * np.eye(self.n_magnets) - ki
         sol = np.linalg.solve(mat, rhs.reshape(self.n_magnets, -1))
         return sol.reshape(rhs.shape)
@@ -461,21 +516,22 @@ def balance_gap(model: Bearing, rpm: float = 0.0) -> float:
             raise InfeasibleError(
                 "the lift balance that sets the nominal gap is not finite (overflow) between "
                 f"{lo * 1e3:g} and {hi * 1e3:g} mm: the mass, voltages, resistance or magnet "
-                "values are outside any physical range (SI units)")
+                "values are outside any physical range (SI units)"
+            )
         if r_lo * r_hi > 0:
             raise InfeasibleError("no nominal gap balances the weight with the given voltages")
         try:
             return float(brentq(resid, lo, hi, xtol=1e-13, rtol=1e-12))
         except ValueError as exc:  # brentq met a non-finite force inside the bracket
-            raise InfeasibleError(f"the lift balance that sets the nominal gap failed "
-                                  f"({exc})") from None
+            raise InfeasibleError(
+                f"the lift balance that sets the nominal gap failed ({exc})"
+            ) from None
 
 
 def magnetic_pressure_check(model: Bearing) -> float:
     """Largest pole flux density at the centred equilibrium, T (eq A.3; the paper keeps it
     well below saturation, 1.5-2 T)."""
-    return float(np.max(np.abs(em.flux_density(model.gap, model.i0, model.turns,
-                                               model.beta))))
+    return float(np.max(np.abs(em.flux_density(model.gap, model.i0, model.turns, model.beta))))
 
 
 __all__ = ["SingleMagnet", "Bearing", "balance_gap", "magnetic_pressure_check"]

@@ -21,13 +21,17 @@ Kind = Literal["single-magnet", "two-magnet", "four-magnet"]
 
 N_MAGNETS = {"single-magnet": 1, "two-magnet": 2, "four-magnet": 4}
 N_STATES = {"single-magnet": 3, "two-magnet": 4, "four-magnet": 8}
-INPUT_NAMES = {"single-magnet": "dE", "two-magnet": "dE_top, dE_bottom",
-               "four-magnet": "dE_top, dE_right, dE_bottom, dE_left"}
+INPUT_NAMES = {
+    "single-magnet": "dE",
+    "two-magnet": "dE_top, dE_bottom",
+    "four-magnet": "dE_top, dE_right, dE_bottom, dE_left",
+}
 
 GAP_RANGE = (1e-6, 0.05)
-"""Admissible nominal gap Delta, m: the range in which :func:`magsus.systems.rotor.models.balance_gap`
-searches the lift balance. The magnetic-circuit model (App. A) holds for gaps small against the
-pole faces; a given ``gap`` outside this range is most likely a unit slip (mm typed as m)."""
+"""Admissible nominal gap Delta, m: the range in which
+:func:`magsus.systems.rotor.models.balance_gap` searches the lift balance. The magnetic-circuit
+model (App. A) holds for gaps small against the pole faces; a given ``gap`` outside this range
+is most likely a unit slip (mm typed as m)."""
 
 MAX_POLE = 1e5
 """Largest design pole magnitude, 1/s (16 kHz): beyond the bandwidth of any magnetic-bearing
@@ -84,8 +88,10 @@ def _positive(v: float | None, what: str = "value") -> float | None:
 def _iron(v: float) -> float:
     """A relative permeability of the magnetic circuit (App. A, eq A.2) must be at least 1."""
     if v < 1.0:
-        raise ValueError(f"relative permeability {v:g} is below 1 (a diamagnetic material): "
-                         "the magnetic circuit of an attractive bearing is iron, mu_r >= 1")
+        raise ValueError(
+            f"relative permeability {v:g} is below 1 (a diamagnetic material): "
+            "the magnetic circuit of an attractive bearing is iron, mu_r >= 1"
+        )
     return v
 
 
@@ -156,8 +162,16 @@ class MagnetSpec(StrictModel):
     core_relative_permeability: float
     resistance: float
 
-    @field_validator("turns", "pole_area", "pole_width", "pole_corner_near", "pole_corner_far",
-                     "core_path_length", "core_relative_permeability", "resistance")
+    @field_validator(
+        "turns",
+        "pole_area",
+        "pole_width",
+        "pole_corner_near",
+        "pole_corner_far",
+        "core_path_length",
+        "core_relative_permeability",
+        "resistance",
+    )
     @classmethod
     def _pos(cls, v):
         return _positive(v)
@@ -193,9 +207,11 @@ class EddySpec(StrictModel):
     @classmethod
     def _h(cls, v):
         if not (1 <= v <= MAX_HARMONICS):
-            raise ValueError(f"must be between 1 and {MAX_HARMONICS} (got {v}): the run time "
-                             f"grows with the harmonics (~5 s for {MAX_HARMONICS}, ~52 s for "
-                             "5000) and 25 already give the paper's forces")
+            raise ValueError(
+                f"must be between 1 and {MAX_HARMONICS} (got {v}): the run time "
+                f"grows with the harmonics (~5 s for {MAX_HARMONICS}, ~52 s for "
+                "5000) and 25 already give the paper's forces"
+            )
         return v
 
 
@@ -225,19 +241,25 @@ class ControlSpec(StrictModel):
             if not (math.isfinite(re) and math.isfinite(im)):
                 raise ValueError("poles must be finite")
             if not re < 0:
-                raise ValueError(f"design pole {re:g}{im:+g}j is not in the left half plane: "
-                                 "state feedback must place every pole at a negative real "
-                                 "part (a stable closed loop)")
+                raise ValueError(
+                    f"design pole {re:g}{im:+g}j is not in the left half plane: "
+                    "state feedback must place every pole at a negative real "
+                    "part (a stable closed loop)"
+                )
             if math.hypot(re, im) > MAX_POLE:
-                raise ValueError(f"design pole {re:g}{im:+g}j 1/s is beyond any realisable "
-                                 f"bandwidth: |pole| must be at most {MAX_POLE:g} 1/s (16 kHz; "
-                                 "magnetic-bearing amplifiers and sensors reach a few kHz, and "
-                                 "pole placement loses accuracy beyond it)")
+                raise ValueError(
+                    f"design pole {re:g}{im:+g}j 1/s is beyond any realisable "
+                    f"bandwidth: |pole| must be at most {MAX_POLE:g} 1/s (16 kHz; "
+                    "magnetic-bearing amplifiers and sensors reach a few kHz, and "
+                    "pole placement loses accuracy beyond it)"
+                )
             if -re < MIN_POLE_RATE:
-                raise ValueError(f"design pole {re:g}{im:+g}j 1/s decays too slowly: the real "
-                                 f"part must be at most -{MIN_POLE_RATE:g} 1/s (a time constant "
-                                 "of at most 1000 s); slower poles make a numerically marginal "
-                                 "closed loop")
+                raise ValueError(
+                    f"design pole {re:g}{im:+g}j 1/s decays too slowly: the real "
+                    f"part must be at most -{MIN_POLE_RATE:g} 1/s (a time constant "
+                    "of at most 1000 s); slower poles make a numerically marginal "
+                    "closed loop"
+                )
         conj = sorted((round(r, 9), round(i, 9)) for r, i in v)
         if conj != sorted((round(r, 9), round(-i, 9)) for r, i in v):
             raise ValueError("complex poles must come in conjugate pairs")
@@ -278,9 +300,11 @@ class RotorSystem(StrictModel):
             data = dict(data)
             layout = data.pop("kind")
             if data.get("layout", layout) != layout:
-                raise ValueError(f"kind = {layout!r} (the older way to give the layout) and "
-                                 f"layout = {data['layout']!r} disagree: give kind = \"rotor\" "
-                                 "and one layout")
+                raise ValueError(
+                    f"kind = {layout!r} (the older way to give the layout) and "
+                    f'layout = {data["layout"]!r} disagree: give kind = "rotor" '
+                    "and one layout"
+                )
             data["layout"], data["kind"] = layout, "rotor"
         return data
 
@@ -293,7 +317,7 @@ class RotorSystem(StrictModel):
     @classmethod
     def _gap_text(cls, v):
         if isinstance(v, str) and v != "balance":
-            raise ValueError(f"must be a nominal gap in m or \"balance\" (got {v!r})")
+            raise ValueError(f'must be a nominal gap in m or "balance" (got {v!r})')
         return v
 
     @field_validator("gap")
@@ -306,77 +330,104 @@ class RotorSystem(StrictModel):
                 raise ValueError(
                     f"nominal gap {v:g} m is outside {lo * 1e6:g} um .. {hi * 1e3:g} mm: the "
                     "magnetic-circuit model (App. A) holds for gaps small against the pole "
-                    "faces (the paper's is 1 mm; lengths are in m), or write \"balance\"")
+                    'faces (the paper\'s is 1 mm; lengths are in m), or write "balance"'
+                )
         return v
 
     @model_validator(mode="after")
     def _consistent(self):
         n = N_MAGNETS[self.layout]
         if len(self.voltages) != n:
-            raise ValueError(f"voltages: a {self.layout} system needs {n} voltages, "
-                             f"got {len(self.voltages)}")
+            raise ValueError(
+                f"voltages: a {self.layout} system needs {n} voltages, got {len(self.voltages)}"
+            )
         if self.voltages[0] <= 0:
-            raise ValueError("voltages: the top magnet voltage must be positive to carry "
-                             "the weight")
+            raise ValueError(
+                "voltages: the top magnet voltage must be positive to carry the weight"
+            )
         for j, e in enumerate(self.voltages):
             if e < 0:
                 raise ValueError(
                     f"voltages[{j}] = {e:g} V is negative: give bias voltages >= 0 (a negative "
                     "bias only reverses the coil connection, the force ~ I^2 attracts either "
                     "way; the sign conventions of the bias currents E0/R (eqs 17, 22) and of "
-                    "the design's input directions take E0 >= 0)")
+                    "the design's input directions take E0 >= 0)"
+                )
         if self.layout == "single-magnet" and self.gap != "balance":
-            raise ValueError("gap: the single-magnet gap follows from the weight balance "
-                             "(eq 16); write gap = \"balance\" or leave it out")
+            raise ValueError(
+                "gap: the single-magnet gap follows from the weight balance "
+                '(eq 16); write gap = "balance" or leave it out'
+            )
         _check_circuit(self)
         if self.layout == "single-magnet":
             _check_single_balance(self)
         c = self.control
         if self.layout != "four-magnet" and c.input_direction_x is not None:
-            raise ValueError(f"control.input_direction_x: a {self.layout} system has no x-axis "
-                             "design (only the four-magnet bearing has right and left "
-                             "magnets); remove the key")
+            raise ValueError(
+                f"control.input_direction_x: a {self.layout} system has no x-axis "
+                "design (only the four-magnet bearing has right and left "
+                "magnets); remove the key"
+            )
         if self.layout == "single-magnet" and c.input_direction_y is not None:
-            raise ValueError("control.input_direction_y: the single magnet has one input, "
-                             "there is no direction to choose; remove the key")
+            raise ValueError(
+                "control.input_direction_y: the single magnet has one input, "
+                "there is no direction to choose; remove the key"
+            )
         n_states = N_STATES[self.layout]
         if len(self.control.poles) != (4 if self.layout != "single-magnet" else 3):
-            raise ValueError(f"control.poles: need {4 if n > 1 else 3} poles for a "
-                             f"{self.layout} system (per axis)")
+            raise ValueError(
+                f"control.poles: need {4 if n > 1 else 3} poles for a "
+                f"{self.layout} system (per axis)"
+            )
         shape = f"shape ({n} x {n_states}): one row per input ({INPUT_NAMES[self.layout]})"
         for row in self.control.published_gains:
             if len(row) != n_states:
-                raise ValueError(f"control.published_gains: rows need {n_states} entries "
-                                 f"for a {self.layout} system, {shape}")
+                raise ValueError(
+                    f"control.published_gains: rows need {n_states} entries "
+                    f"for a {self.layout} system, {shape}"
+                )
         rows = len(self.control.published_gains)
         if rows and rows != n:
-            raise ValueError(f"control.published_gains: a {self.layout} system has {n} gain "
-                             f"row{'s' if n > 1 else ''}, {shape}; got {rows}")
+            raise ValueError(
+                f"control.published_gains: a {self.layout} system has {n} gain "
+                f"row{'s' if n > 1 else ''}, {shape}; got {rows}"
+            )
         if n > 1:
             m = self.magnet
             if None in (self.rotor.diameter, self.rotor.conductivity):
-                raise ValueError("rotor.diameter and rotor.conductivity are needed for the "
-                                 "eddy-current model of a bearing")
+                raise ValueError(
+                    "rotor.diameter and rotor.conductivity are needed for the "
+                    "eddy-current model of a bearing"
+                )
             if None in (m.pole_width, m.pole_corner_near, m.pole_corner_far):
-                raise ValueError("magnet.pole_width, pole_corner_near and pole_corner_far "
-                                 "are needed for the eddy-current model of a bearing")
+                raise ValueError(
+                    "magnet.pole_width, pole_corner_near and pole_corner_far "
+                    "are needed for the eddy-current model of a bearing"
+                )
             if m.pole_corner_far >= math.pi * self.rotor.diameter / 4:
-                raise ValueError("magnet.pole_corner_far must be less than a quarter of the "
-                                 "rotor circumference (pi D / 4)")
+                raise ValueError(
+                    "magnet.pole_corner_far must be less than a quarter of the "
+                    "rotor circumference (pi D / 4)"
+                )
             # the pole faces span the angles 2 a / D .. 2 b / D from the magnet axis (eq B.1,
             # phi = 2 x / D); the pole angle theta (gap change y cos theta) lies on them
-            lo, hi = (math.degrees(2 * s / self.rotor.diameter)
-                      for s in (m.pole_corner_near, m.pole_corner_far))
+            lo, hi = (
+                math.degrees(2 * s / self.rotor.diameter)
+                for s in (m.pole_corner_near, m.pole_corner_far)
+            )
             if not lo <= m.pole_angle_deg <= hi:
                 raise ValueError(
                     f"magnet.pole_angle_deg: {m.pole_angle_deg:g} deg lies outside the pole "
                     f"faces, which span {lo:.3g} .. {hi:.3g} deg from the magnet axis "
                     "(angle = 2 s / D for the arc lengths s = magnet.pole_corner_near .. "
                     f"pole_corner_far on a rotor of diameter D = {self.rotor.diameter:g} m, "
-                    "rotor.diameter)")
+                    "rotor.diameter)"
+                )
             if self.voltages[0] ** 2 <= self.voltages[2 if n == 4 else 1] ** 2:
-                raise ValueError("voltages: the top magnet must be stronger than the bottom "
-                                 "one to carry the weight")
+                raise ValueError(
+                    "voltages: the top magnet must be stronger than the bottom "
+                    "one to carry the weight"
+                )
         return self
 
 
@@ -388,16 +439,26 @@ def _check_circuit(s: RotorSystem) -> None:
     m, r = s.magnet, s.rotor
     try:
         with np.errstate(all="ignore"):
-            alpha, beta = (float(x) for x in em.circuit_constants(
-                float(m.turns), m.pole_area, m.core_path_length,
-                m.core_relative_permeability, r.path_length, r.relative_permeability))
+            alpha, beta = (
+                float(x)
+                for x in em.circuit_constants(
+                    float(m.turns),
+                    m.pole_area,
+                    m.core_path_length,
+                    m.core_relative_permeability,
+                    r.path_length,
+                    r.relative_permeability,
+                )
+            )
     except (OverflowError, ZeroDivisionError):
         alpha = beta = math.inf
     if not (math.isfinite(alpha) and math.isfinite(beta) and alpha > 0 and beta > 0):
-        raise ValueError(f"magnet: the circuit constant alpha = mu0 N^2 A (eq A.4) of "
-                         f"magnet.turns = {m.turns:g} and magnet.pole_area = {m.pole_area:g} "
-                         "m^2 is not a positive finite number (overflow or underflow): the "
-                         "values are outside any physical range (SI units)")
+        raise ValueError(
+            f"magnet: the circuit constant alpha = mu0 N^2 A (eq A.4) of "
+            f"magnet.turns = {m.turns:g} and magnet.pole_area = {m.pole_area:g} "
+            "m^2 is not a positive finite number (overflow or underflow): the "
+            "values are outside any physical range (SI units)"
+        )
 
 
 def _check_single_balance(s: RotorSystem) -> None:
@@ -413,24 +474,35 @@ def _check_single_balance(s: RotorSystem) -> None:
     try:
         with np.errstate(all="ignore"):
             alpha, beta = em.circuit_constants(
-                float(m.turns), m.pole_area, m.core_path_length,
-                m.core_relative_permeability, r.path_length, r.relative_permeability)
+                float(m.turns),
+                m.pole_area,
+                m.core_path_length,
+                m.core_relative_permeability,
+                r.path_length,
+                r.relative_permeability,
+            )
             x0 = float(em.equilibrium_gap(s.voltages[0], m.resistance, w, alpha, beta))
             f_lo, f_hi = (float(em.force(g, i0, alpha, beta)) for g in (lo, hi))
     except (OverflowError, ZeroDivisionError):
         x0 = f_lo = f_hi = math.inf
-    keys = ("check rotor.mass, gravity, voltages, magnet.turns, magnet.resistance and the "
-            "lengths (SI units: kg, m, V, ohm)")
+    keys = (
+        "check rotor.mass, gravity, voltages, magnet.turns, magnet.resistance and the "
+        "lengths (SI units: kg, m, V, ohm)"
+    )
     if not (math.isfinite(x0) and math.isfinite(f_lo) and math.isfinite(f_hi)):
         raise ValueError(f"the weight balance of eq 16 is not finite (overflow): {keys}")
     if x0 < lo:
-        raise ValueError(f"no gap balances the weight: M g = {w:.4g} N exceeds the largest "
-                         f"force the magnet gives at I0 = E0/R = {i0:.4g} A, {f_lo:.4g} N at a "
-                         f"{lo * 1e6:g} um gap (eq 16 gives x0 = {x0 * 1e3:.4g} mm); {keys}")
+        raise ValueError(
+            f"no gap balances the weight: M g = {w:.4g} N exceeds the largest "
+            f"force the magnet gives at I0 = E0/R = {i0:.4g} A, {f_lo:.4g} N at a "
+            f"{lo * 1e6:g} um gap (eq 16 gives x0 = {x0 * 1e3:.4g} mm); {keys}"
+        )
     if x0 > hi:
-        raise ValueError(f"no gap in {lo * 1e6:g} um .. {hi * 1e3:g} mm balances the weight: "
-                         f"the magnet pulls {f_hi:.4g} N even at {hi * 1e3:g} mm, more than "
-                         f"M g = {w:.4g} N (eq 16 gives x0 = {x0:.4g} m); {keys}")
+        raise ValueError(
+            f"no gap in {lo * 1e6:g} um .. {hi * 1e3:g} mm balances the weight: "
+            f"the magnet pulls {f_hi:.4g} N even at {hi * 1e3:g} mm, more than "
+            f"M g = {w:.4g} N (eq 16 gives x0 = {x0:.4g} m); {keys}"
+        )
 
 
 def load_rotor_system(name_or_path: str | Path) -> RotorSystem:

@@ -27,9 +27,19 @@ from magsus.results import Result
 from magsus.systems.rotor.models import Bearing
 
 
-def transient(model: Bearing, x_eq: np.ndarray, rpm: float, offset, t_end: float = 0.5,
-              converge_tol: float = 1e-3, stop_at_convergence: bool = True, t_eval=None,
-              method: str = "BDF", rtol: float = 1e-5, gap_margin: float = 0.02):
+def transient(
+    model: Bearing,
+    x_eq: np.ndarray,
+    rpm: float,
+    offset,
+    t_end: float = 0.5,
+    converge_tol: float = 1e-3,
+    stop_at_convergence: bool = True,
+    t_eval=None,
+    method: str = "BDF",
+    rtol: float = 1e-5,
+    gap_margin: float = 0.02,
+):
     """Transient of the full nonlinear model from the equilibrium ``x_eq`` displaced by
     ``offset = (dx, dy)`` with currents and velocities at their equilibrium values (the
     paper's Fig. 11 experiment, domain of convergence at 2500 rpm), integrated by
@@ -81,12 +91,20 @@ def transient(model: Bearing, x_eq: np.ndarray, rpm: float, offset, t_end: float
     x0[1] += dy_
     if model.layout == "four-magnet":
         x0[3] += dx
-    tr = sim.simulate(lambda x, p: model.rhs(x, p), x0, t_end, rpm,
-                      jac=lambda x, p: model.jacobian(x, p), method=method,
-                      target=x_eq if stop_at_convergence else None,
-                      scale=model.state_scale, converge_tol=converge_tol,
-                      inside=lambda x: model.gap_margin(x, gap_margin), rtol=rtol,
-                      t_eval=t_eval)
+    tr = sim.simulate(
+        lambda x, p: model.rhs(x, p),
+        x0,
+        t_end,
+        rpm,
+        jac=lambda x, p: model.jacobian(x, p),
+        method=method,
+        target=x_eq if stop_at_convergence else None,
+        scale=model.state_scale,
+        converge_tol=converge_tol,
+        inside=lambda x: model.gap_margin(x, gap_margin),
+        rtol=rtol,
+        t_eval=t_eval,
+    )
     if not stop_at_convergence and tr.outcome == "undecided":
         err = np.max(np.abs(tr.x[:, -1] - x_eq) / model.state_scale)
         if err < converge_tol:
@@ -104,14 +122,30 @@ class _BasinTask:
     t_end: float
 
     def __call__(self, offset: tuple[float, float]) -> str:
-        return transient(self.model, self.x_eq, self.rpm, offset, self.t_end,
-                         converge_tol=5e-2, method="LSODA", rtol=1e-4,
-                         gap_margin=0.1).outcome
+        return transient(
+            self.model,
+            self.x_eq,
+            self.rpm,
+            offset,
+            self.t_end,
+            converge_tol=5e-2,
+            method="LSODA",
+            rtol=1e-4,
+            gap_margin=0.1,
+        ).outcome
 
 
-def basin_of_attraction(model: Bearing, x_eq: np.ndarray, rpm: float, half_width: float,
-                        n: int = 21, t_end: float = 0.5, workers: int | None = None,
-                        executor=None, progress: Callable | None = None):
+def basin_of_attraction(
+    model: Bearing,
+    x_eq: np.ndarray,
+    rpm: float,
+    half_width: float,
+    n: int = 21,
+    t_end: float = 0.5,
+    workers: int | None = None,
+    executor=None,
+    progress: Callable | None = None,
+):
     """Domain of convergence of ``x_eq`` over an ``n x n`` grid of initial (x, y) offsets in
     ``[-half_width, half_width]^2`` (Figs 11-12), through
     :func:`magsus.parallel.map_tasks`. Runs that neither converge nor diverge within
@@ -127,8 +161,14 @@ def basin_of_attraction(model: Bearing, x_eq: np.ndarray, rpm: float, half_width
 
     u = np.linspace(-half_width, half_width, n)
     fast = model.with_force_table(rpm) if model.force_model == "field" else model
-    return sim.basin_grid(_BasinTask(fast, np.asarray(x_eq, float), float(rpm), t_end), u, u,
-                          workers=workers, executor=executor, progress=progress)
+    return sim.basin_grid(
+        _BasinTask(fast, np.asarray(x_eq, float), float(rpm), t_end),
+        u,
+        u,
+        workers=workers,
+        executor=executor,
+        progress=progress,
+    )
 
 
 @dataclass(frozen=True)
@@ -155,10 +195,11 @@ class ForcedResponse(Result):
         Times (s) and states of the run (not in ``to_dict``).
     """
 
-    STATUSES = {"steady": "the run reached its end with all gaps open (not a test of "
-                          "periodicity)",
-                "diverged": "a gap closed (below 2 % of the nominal gap) during the run",
-                "integrator-failed": "the integrator stopped with an error"}
+    STATUSES = {
+        "steady": "the run reached its end with all gaps open (not a test of periodicity)",
+        "diverged": "a gap closed (below 2 % of the nominal gap) during the run",
+        "integrator-failed": "the integrator stopped with an error",
+    }
     OK = frozenset({"steady"})
 
     rpm: float
@@ -182,12 +223,17 @@ class ForcedResponse(Result):
 
     @property
     def message(self) -> str:
-        amp = (f"y amplitude {self.amplitude_y:.4g} m (linear prediction "
-               f"{self.linear_amplitude_y:.4g} m), x amplitude {self.amplitude_x:.4g} m")
+        amp = (
+            f"y amplitude {self.amplitude_y:.4g} m (linear prediction "
+            f"{self.linear_amplitude_y:.4g} m), x amplitude {self.amplitude_x:.4g} m"
+        )
         what = {"steady": "steady orbit", "diverged": "diverged (a gap closed)"}.get(
-            self.outcome, self.outcome)
-        return (f"{what} under an unbalance of {self.unbalance:.4g} kg m ({self.force:.4g} N) "
-                f"at {self.rpm:.6g} rpm: {amp}")
+            self.outcome, self.outcome
+        )
+        return (
+            f"{what} under an unbalance of {self.unbalance:.4g} kg m ({self.force:.4g} N) "
+            f"at {self.rpm:.6g} rpm: {amp}"
+        )
 
 
 def unbalance_force(t, rpm: float, unbalance: float) -> tuple:
@@ -198,8 +244,14 @@ def unbalance_force(t, rpm: float, unbalance: float) -> tuple:
     return f * np.cos(om * t), -f * np.sin(om * t)
 
 
-def forced_response(model: Bearing, x_eq: np.ndarray, rpm: float, unbalance: float,
-                    revolutions: int = 60, n_last: int = 10) -> ForcedResponse:
+def forced_response(
+    model: Bearing,
+    x_eq: np.ndarray,
+    rpm: float,
+    unbalance: float,
+    revolutions: int = 60,
+    n_last: int = 10,
+) -> ForcedResponse:
     """Orbit of the full nonlinear model under a rotating unbalance (issue 7 option; the
     paper's 25 N periodic excitation at 2500 rpm), started at the equilibrium, with the
     linear prediction beside it. BDF with the Jacobian of the autonomous part.
@@ -243,11 +295,10 @@ def forced_response(model: Bearing, x_eq: np.ndarray, rpm: float, unbalance: flo
     from scipy.integrate import solve_ivp
 
     if rpm <= 0 or unbalance < 0:
-        raise InfeasibleError("forced response needs a positive speed and a non-negative "
-                              "unbalance")
+        raise InfeasibleError("forced response needs a positive speed and a non-negative unbalance")
     om = rpm * 2 * np.pi / 60
     t_end = revolutions * 2 * np.pi / om
-    jx = 0 if model.layout == "two-magnet" else 2   # index of xdot in the state (four magnets)
+    jx = 0 if model.layout == "two-magnet" else 2  # index of xdot in the state (four magnets)
 
     def rhs(t, x):
         dx = model.rhs(x, rpm)
@@ -259,11 +310,19 @@ def forced_response(model: Bearing, x_eq: np.ndarray, rpm: float, unbalance: flo
 
     def gap_event(t, x):
         return model.gap_margin(x)
+
     gap_event.terminal = True
-    sol = solve_ivp(rhs, (0.0, t_end), np.asarray(x_eq, float), method="BDF",
-                    jac=lambda t, x: model.jacobian(x, rpm), rtol=1e-6,
-                    atol=1e-8 * model.state_scale, max_step=2 * np.pi / om / 40,
-                    events=gap_event)
+    sol = solve_ivp(
+        rhs,
+        (0.0, t_end),
+        np.asarray(x_eq, float),
+        method="BDF",
+        jac=lambda t, x: model.jacobian(x, rpm),
+        rtol=1e-6,
+        atol=1e-8 * model.state_scale,
+        max_step=2 * np.pi / om / 40,
+        events=gap_event,
+    )
     sel = sol.t >= sol.t[-1] - n_last * 2 * np.pi / om
     ay = float(0.5 * np.ptp(sol.y[1, sel]))
     ax = float(0.5 * np.ptp(sol.y[3, sel])) if model.layout == "four-magnet" else 0.0
@@ -271,10 +330,16 @@ def forced_response(model: Bearing, x_eq: np.ndarray, rpm: float, unbalance: flo
     b = np.zeros(model.n_states, dtype=complex)
     b[0] = 1.0 / model.mass
     if model.layout == "four-magnet":
-        b[jx] = -1j / model.mass     # phasors of (f cos, -f sin) are (-j f, f) up to phase
+        b[jx] = -1j / model.mass  # phasors of (f cos, -f sin) are (-j f, f) up to phase
     resp = np.linalg.solve(1j * om * np.eye(model.n_states) - a, b)
     f = unbalance * om**2
-    out = ("diverged" if sol.status == 1 else
-           f"integrator failed ({sol.message})" if sol.status < 0 else "steady")
-    return ForcedResponse(float(rpm), float(unbalance), float(f), ay, ax,
-                          float(abs(resp[1]) * f), out, sol.t, sol.y)
+    out = (
+        "diverged"
+        if sol.status == 1
+        else f"integrator failed ({sol.message})"
+        if sol.status < 0
+        else "steady"
+    )
+    return ForcedResponse(
+        float(rpm), float(unbalance), float(f), ay, ax, float(abs(resp[1]) * f), out, sol.t, sol.y
+    )

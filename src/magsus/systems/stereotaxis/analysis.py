@@ -19,8 +19,15 @@ from magsus.systems.stereotaxis.schema import MSSSystem
 from magsus.systems.stereotaxis.statistics import helmet_statistics
 
 
-def analyze(system: MSSSystem, point: Any = None, direction: Any = None, skid: str = "none",
-            samples: int = 4000, seed: int = 0, **options: Any):
+def analyze(
+    system: MSSSystem,
+    point: Any = None,
+    direction: Any = None,
+    skid: str = "none",
+    samples: int = 4000,
+    seed: int = 0,
+    **options: Any,
+):
     """Currents per newton at ``point`` (m) along ``direction`` (normalized to 1 N) in skid
     mode ``skid`` ("none", "limited:ANGLE" in degrees, "unlimited"); or, without a point, the
     statistics of ``samples`` random (point, direction) pairs of the helmet's region."""
@@ -28,8 +35,10 @@ def analyze(system: MSSSystem, point: Any = None, direction: Any = None, skid: s
         options.setdefault("unlimited_samples", min(500, samples))
         return helmet_statistics(system, samples=samples, seed=seed, **options)
     if point is None or direction is None:
-        raise ConfigError("give both point (m) and direction, or neither (the statistics "
-                          "over the region)", param=("point", "direction"))
+        raise ConfigError(
+            "give both point (m) and direction, or neither (the statistics over the region)",
+            param=("point", "direction"),
+        )
     p = np.asarray(point, dtype=float).reshape(-1)
     if p.shape != (3,) or not np.all(np.isfinite(p)):
         raise ConfigError("point must be 3 finite coordinates, m", param="point")

@@ -46,10 +46,12 @@ def dipole_matrices(system: MSSSystem, points_m: Any) -> tuple[np.ndarray, np.nd
         scale = float(max(np.max(np.abs(B)), np.max(np.abs(D))))
         ok = np.isfinite(scale * scale)
     if not ok:  # the solvers form products of B and D: they would overflow to nan
-        raise ConfigError(f"the coil fields per ampere overflow (max |B|, |dB/dx| = "
-                          f"{scale:.3g} T/A, T/(A m)): the coil values (winding_density, "
-                          "diameters, thickness) are outside any physical range (SI units)",
-                          source=system.name)
+        raise ConfigError(
+            f"the coil fields per ampere overflow (max |B|, |dB/dx| = "
+            f"{scale:.3g} T/A, T/(A m)): the coil values (winding_density, "
+            "diameters, thickness) are outside any physical range (SI units)",
+            source=system.name,
+        )
     return B, D
 
 
@@ -59,15 +61,19 @@ def check_point(system: MSSSystem, point_m: np.ndarray) -> None:
         for c in system.coil:
             d = float(c.inner_face_distance(point_m))
             if d <= 0:
-                raise ConfigError(f"point ({', '.join(f'{v * 100:g}' for v in point_m)}) cm is "
-                                  f"outside the helmet: {-d * 100:.3g} cm beyond the inner "
-                                  f"face of coil '{c.name}'")
+                raise ConfigError(
+                    f"point ({', '.join(f'{v * 100:g}' for v in point_m)}) cm is "
+                    f"outside the helmet: {-d * 100:.3g} cm beyond the inner "
+                    f"face of coil '{c.name}'"
+                )
         return
     for k, ax in enumerate("xyz"):
         half = 0.5 * getattr(system.pairs, ax).face_gap
         if abs(point_m[k]) >= half:
-            raise ConfigError(f"point {ax} = {point_m[k] * 100:g} cm is outside the helmet "
-                              f"(inner coil faces at +-{half * 100:g} cm)")
+            raise ConfigError(
+                f"point {ax} = {point_m[k] * 100:g} cm is outside the helmet "
+                f"(inner coil faces at +-{half * 100:g} cm)"
+            )
 
 
 def point_warnings(system: MSSSystem, point_m: np.ndarray) -> tuple[str, ...]:
@@ -80,15 +86,18 @@ def point_warnings(system: MSSSystem, point_m: np.ndarray) -> tuple[str, ...]:
     out = []
     cm = ", ".join(f"{100 * v:g}" for v in point_m)
     if np.any(point_m < lo) or np.any(point_m > hi):
-        out.append(f"the point ({cm}) cm is outside the operating region of {system.name} "
-                   f"({box} cm)")
+        out.append(
+            f"the point ({cm}) cm is outside the operating region of {system.name} ({box} cm)"
+        )
     size = float(np.max(hi - lo))
     reach = float(np.max(np.abs(point_m)))
     if 0 < reach < 0.02 * size:
         as_m = ", ".join(f"{1e4 * v:g}" for v in point_m)
-        out.append(f"the point ({cm}) cm lies within {100 * reach:.3g} cm of the centre of a "
-                   f"region {100 * size:g} cm across: points are in centimetres here; if you "
-                   f"meant metres, give ({as_m}) cm")
+        out.append(
+            f"the point ({cm}) cm lies within {100 * reach:.3g} cm of the centre of a "
+            f"region {100 * size:g} cm across: points are in centimetres here; if you "
+            f"meant metres, give ({as_m}) cm"
+        )
     return tuple(out)
 
 
@@ -106,18 +115,26 @@ def parse_skid(spec: str) -> tuple[str, float | None]:
         try:
             ang = float(a) if a else 20.0
         except ValueError:
-            raise ConfigError(f"skid '{spec}': the limited-skid angle must be a number of "
-                              "degrees, e.g. limited:20") from None
+            raise ConfigError(
+                f"skid '{spec}': the limited-skid angle must be a number of "
+                "degrees, e.g. limited:20"
+            ) from None
         if not (0 < ang < 90):
             raise ConfigError(f"skid '{spec}': the limited-skid angle must be in (0, 90) deg")
         return "limited", ang
     raise ConfigError(f"skid must be none, limited:ANGLE or unlimited (got '{spec}')")
 
 
-def solve(point_cm: Any, direction: Any, skid: str = "none",
-          system: MSSSystem | None = None, n_starts: int = 200,
-          rank_rtol: float = st.DEFAULT_RANK_RTOL, alpha_min: float | None = None,
-          cone: str = "true") -> st.SkidSolution:
+def solve(
+    point_cm: Any,
+    direction: Any,
+    skid: str = "none",
+    system: MSSSystem | None = None,
+    n_starts: int = 200,
+    rank_rtol: float = st.DEFAULT_RANK_RTOL,
+    alpha_min: float | None = None,
+    cone: str = "true",
+) -> st.SkidSolution:
     """Currents per newton for one seed position (cm, as in the text) and force direction.
 
     ``skid`` is "none" (eqs 10.5-10.16), "limited:ANGLE" (eqs 10.17-10.24; ``cone`` "true"
@@ -136,16 +153,19 @@ def solve(point_cm: Any, direction: Any, skid: str = "none",
     mode, ang = parse_skid(skid)
     amin = system.alpha_min if alpha_min is None else float(alpha_min)
     if not (np.isfinite(amin) and amin >= 0):
-        raise ConfigError(f"alpha_min must be a non-negative field per newton, T/N (got "
-                          f"{alpha_min})", param="alpha_min")
+        raise ConfigError(
+            f"alpha_min must be a non-negative field per newton, T/N (got {alpha_min})",
+            param="alpha_min",
+        )
     B, D = dipole_matrices(system, pm)
     B, D = B[0], D[0]
     g = system.seed_moment
     if mode == "none":
         sol = st.no_skid(B, D, g, f, alpha_min=amin, rank_rtol=rank_rtol)
     elif mode == "limited":
-        sol = limited_skid(B, D, g, f, eps_max_deg=ang, alpha_min=amin, rank_rtol=rank_rtol,
-                           cone=cone)
+        sol = limited_skid(
+            B, D, g, f, eps_max_deg=ang, alpha_min=amin, rank_rtol=rank_rtol, cone=cone
+        )
     else:
         sol = unlimited_skid(B, D, g, f, n_starts=n_starts)
     return replace(sol, warnings=point_warnings(system, pm))

@@ -36,8 +36,9 @@ class Winding(StrictModel):
     winding_density: float
     max_current: float
 
-    @field_validator("inner_diameter", "outer_diameter", "thickness", "winding_density",
-                     "max_current")
+    @field_validator(
+        "inner_diameter", "outer_diameter", "thickness", "winding_density", "max_current"
+    )
     @classmethod
     def _positive(cls, v: float) -> float:
         if not np.isfinite(v) or v <= 0:
@@ -47,15 +48,21 @@ class Winding(StrictModel):
     @model_validator(mode="after")
     def _diameters(self) -> Winding:
         if self.inner_diameter >= self.outer_diameter:
-            raise ValueError(f"inner_diameter ({self.inner_diameter} m) must be smaller than "
-                             f"outer_diameter ({self.outer_diameter} m)")
+            raise ValueError(
+                f"inner_diameter ({self.inner_diameter} m) must be smaller than "
+                f"outer_diameter ({self.outer_diameter} m)"
+            )
         return self
 
     @property
     def turns(self) -> float:
         """Turns = winding density x winding cross-section."""
-        return self.winding_density * 0.5 * (self.outer_diameter - self.inner_diameter) \
+        return (
+            self.winding_density
+            * 0.5
+            * (self.outer_diameter - self.inner_diameter)
             * self.thickness
+        )
 
 
 class CoilPair(Winding):
@@ -89,15 +96,15 @@ def _windings_intersect(pa: CoilPair, pb: CoilPair, n: int = 25) -> bool:
     ga, gb = 0.5 * pa.face_gap, 0.5 * pb.face_gap
     x = np.linspace(ga, ga + pa.thickness, n)[:, None]
     y = np.linspace(gb, gb + pb.thickness, n)[None, :]
-    lo = np.maximum(np.maximum((0.5 * pa.inner_diameter) ** 2 - y ** 2,
-                               (0.5 * pb.inner_diameter) ** 2 - x ** 2), 0.0)
-    hi = np.minimum((0.5 * pa.outer_diameter) ** 2 - y ** 2,
-                    (0.5 * pb.outer_diameter) ** 2 - x ** 2)
+    lo = np.maximum(
+        np.maximum((0.5 * pa.inner_diameter) ** 2 - y**2, (0.5 * pb.inner_diameter) ** 2 - x**2),
+        0.0,
+    )
+    hi = np.minimum((0.5 * pa.outer_diameter) ** 2 - y**2, (0.5 * pb.outer_diameter) ** 2 - x**2)
     return bool(np.any(hi >= lo))
 
 
-def _winding_points(c: HelmetCoil, nr: int = 6, nz: int = 6, nphi: int = 96
-                    ) -> np.ndarray:
+def _winding_points(c: HelmetCoil, nr: int = 6, nz: int = 6, nphi: int = 96) -> np.ndarray:
     """Points filling the winding of a helmet coil (its cross-section on an nr x nz grid,
     swept over nphi angles), m, shape (nr nz nphi, 3)."""
     ax = np.asarray(c.axis, float)
@@ -108,8 +115,12 @@ def _winding_points(c: HelmetCoil, nr: int = 6, nz: int = 6, nphi: int = 96
     z = np.linspace(-0.5 * c.thickness, 0.5 * c.thickness, nz)
     phi = np.linspace(0.0, 2 * np.pi, nphi, endpoint=False)
     R, Z, F = np.meshgrid(r, z, phi, indexing="ij")
-    pts = (np.asarray(c.centre)[None] + Z.reshape(-1, 1) * ax
-           + (R * np.cos(F)).reshape(-1, 1) * u + (R * np.sin(F)).reshape(-1, 1) * v)
+    pts = (
+        np.asarray(c.centre)[None]
+        + Z.reshape(-1, 1) * ax
+        + (R * np.cos(F)).reshape(-1, 1) * u
+        + (R * np.sin(F)).reshape(-1, 1) * v
+    )
     return pts
 
 
@@ -117,8 +128,11 @@ def _inside_winding(c: HelmetCoil, pts: np.ndarray) -> np.ndarray:
     d = pts - np.asarray(c.centre)
     z = d @ np.asarray(c.axis, float)
     rho = np.linalg.norm(d - z[:, None] * np.asarray(c.axis, float)[None], axis=1)
-    return ((np.abs(z) <= 0.5 * c.thickness) & (rho >= 0.5 * c.inner_diameter)
-            & (rho <= 0.5 * c.outer_diameter))
+    return (
+        (np.abs(z) <= 0.5 * c.thickness)
+        & (rho >= 0.5 * c.inner_diameter)
+        & (rho <= 0.5 * c.outer_diameter)
+    )
 
 
 def _coils_overlap(a: HelmetCoil, b: HelmetCoil) -> bool:
@@ -131,8 +145,10 @@ def _coils_overlap(a: HelmetCoil, b: HelmetCoil) -> bool:
     rb = np.hypot(0.5 * b.outer_diameter, 0.5 * b.thickness)
     if np.linalg.norm(ca - cb) > ra + rb:
         return False
-    return bool(np.any(_inside_winding(b, _winding_points(a)))
-                or np.any(_inside_winding(a, _winding_points(b))))
+    return bool(
+        np.any(_inside_winding(b, _winding_points(a)))
+        or np.any(_inside_winding(a, _winding_points(b)))
+    )
 
 
 class Pairs(StrictModel):
@@ -171,8 +187,9 @@ class HelmetCoil(Winding):
     def inner_face_distance(self, points: np.ndarray) -> np.ndarray:
         """Signed distance of points (..., 3), m, beyond the coil's inner face along its
         axis: positive on the operating-region side of the face."""
-        return (np.asarray(points, float) - np.asarray(self.centre)) @ np.asarray(self.axis) \
-            - 0.5 * self.thickness
+        return (np.asarray(points, float) - np.asarray(self.centre)) @ np.asarray(
+            self.axis
+        ) - 0.5 * self.thickness
 
 
 class Region(StrictModel):
@@ -214,17 +231,21 @@ class MSSSystem(StrictModel):
     @classmethod
     def _gamma(cls, v: float) -> float:
         if not (np.isfinite(v) and SEED_MOMENT_RANGE[0] <= v <= SEED_MOMENT_RANGE[1]):
-            raise ValueError(f"seed dipole moment must be between {SEED_MOMENT_RANGE[0]:g} and "
-                             f"{SEED_MOMENT_RANGE[1]:g} A m^2 (the MSS seed, a 3 mm magnet, "
-                             f"has 0.016 A m^2), got {v:g}")
+            raise ValueError(
+                f"seed dipole moment must be between {SEED_MOMENT_RANGE[0]:g} and "
+                f"{SEED_MOMENT_RANGE[1]:g} A m^2 (the MSS seed, a 3 mm magnet, "
+                f"has 0.016 A m^2), got {v:g}"
+            )
         return v
 
     @field_validator("alpha_min")
     @classmethod
     def _amin(cls, v: float) -> float:
         if not (np.isfinite(v) and 0 <= v <= ALPHA_MIN_MAX):
-            raise ValueError(f"must be between 0 and {ALPHA_MIN_MAX:g} T/N (field per newton "
-                             "of force; the published optima are 0-41 T/N)")
+            raise ValueError(
+                f"must be between 0 and {ALPHA_MIN_MAX:g} T/N (field per newton "
+                "of force; the published optima are 0-41 T/N)"
+            )
         return v
 
     @field_validator("default_skid_deg")
@@ -237,45 +258,57 @@ class MSSSystem(StrictModel):
     @model_validator(mode="after")
     def _inside(self) -> MSSSystem:
         if (self.pairs is None) == (self.coil is None):
-            raise ValueError("give the coils either as [pairs] (x, y, z: the six-coil form of "
-                             "Table 10.1) or as a list of [[coil]] tables, not "
-                             + ("both" if self.pairs is not None else "neither"))
+            raise ValueError(
+                "give the coils either as [pairs] (x, y, z: the six-coil form of "
+                "Table 10.1) or as a list of [[coil]] tables, not "
+                + ("both" if self.pairs is not None else "neither")
+            )
         if self.pairs is not None:
             for ax in "xyz":
                 lo, hi = getattr(self.region, ax)
                 half = 0.5 * getattr(self.pairs, ax).face_gap
                 if max(abs(lo), abs(hi)) >= half:
-                    raise ValueError(f"region.{ax} = [{lo}, {hi}] m reaches the inner face of "
-                                     f"the {ax.upper()} coils at +-{half:g} m")
+                    raise ValueError(
+                        f"region.{ax} = [{lo}, {hi}] m reaches the inner face of "
+                        f"the {ax.upper()} coils at +-{half:g} m"
+                    )
             for a, b in (("x", "y"), ("x", "z"), ("y", "z")):
                 if _windings_intersect(getattr(self.pairs, a), getattr(self.pairs, b)):
-                    raise ValueError(f"the {a.upper()} and {b.upper()} coils intersect: with "
-                                     "these diameters, thicknesses and face gaps their "
-                                     "windings share space (Table 10.1: the pairs clear each "
-                                     "other)")
+                    raise ValueError(
+                        f"the {a.upper()} and {b.upper()} coils intersect: with "
+                        "these diameters, thicknesses and face gaps their "
+                        "windings share space (Table 10.1: the pairs clear each "
+                        "other)"
+                    )
             return self
         if len(self.coil) < 6:
-            raise ValueError(f"{len(self.coil)} [[coil]] tables: a stereotaxis helmet needs at "
-                             "least 6 coils (no-skid control sets 3 force and 3 field "
-                             "components, eq 10.8)")
+            raise ValueError(
+                f"{len(self.coil)} [[coil]] tables: a stereotaxis helmet needs at "
+                "least 6 coils (no-skid control sets 3 force and 3 field "
+                "components, eq 10.8)"
+            )
         names = [c.name for c in self.coil]
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
             raise ValueError(f"coil names must be unique; repeated: {', '.join(dup)}")
-        corners = np.array([[x, y, z] for x in self.region.x for y in self.region.y
-                            for z in self.region.z])
+        corners = np.array(
+            [[x, y, z] for x in self.region.x for y in self.region.y for z in self.region.z]
+        )
         for c in self.coil:
             d = c.inner_face_distance(corners).min()
             if d <= 0:
-                raise ValueError(f"coil '{c.name}': the operating region reaches its inner "
-                                 f"face ({-d:.4g} m past it): the axis must point from the "
-                                 "coil towards the region and the region must lie inside "
-                                 "the helmet")
+                raise ValueError(
+                    f"coil '{c.name}': the operating region reaches its inner "
+                    f"face ({-d:.4g} m past it): the axis must point from the "
+                    "coil towards the region and the region must lie inside "
+                    "the helmet"
+                )
         for i, a in enumerate(self.coil):
-            for b in self.coil[i + 1:]:
+            for b in self.coil[i + 1 :]:
                 if _coils_overlap(a, b):
-                    raise ValueError(f"coils '{a.name}' and '{b.name}' intersect: their "
-                                     "windings share space")
+                    raise ValueError(
+                        f"coils '{a.name}' and '{b.name}' intersect: their windings share space"
+                    )
         return self
 
     @property
@@ -299,9 +332,17 @@ class MSSSystem(StrictModel):
         from magsus.geometry import Coil
 
         if self.coil is not None:
-            return tuple(Coil(0.5 * c.inner_diameter, 0.5 * c.outer_diameter, c.thickness,
-                              tuple(c.centre), tuple(c.axis), c.turns * c.max_current)
-                         for c in self.coil)
+            return tuple(
+                Coil(
+                    0.5 * c.inner_diameter,
+                    0.5 * c.outer_diameter,
+                    c.thickness,
+                    tuple(c.centre),
+                    tuple(c.axis),
+                    c.turns * c.max_current,
+                )
+                for c in self.coil
+            )
         out = []
         for k, ax in enumerate("xyz"):
             pr: CoilPair = getattr(self.pairs, ax)
@@ -310,8 +351,16 @@ class MSSSystem(StrictModel):
                 pos[k] = sgn * pr.centre_distance
                 axis = np.zeros(3)
                 axis[k] = -sgn
-                out.append(Coil(0.5 * pr.inner_diameter, 0.5 * pr.outer_diameter, pr.thickness,
-                                tuple(pos), tuple(axis), pr.turns * pr.max_current))
+                out.append(
+                    Coil(
+                        0.5 * pr.inner_diameter,
+                        0.5 * pr.outer_diameter,
+                        pr.thickness,
+                        tuple(pos),
+                        tuple(axis),
+                        pr.turns * pr.max_current,
+                    )
+                )
         return tuple(out)
 
     @property
@@ -335,10 +384,10 @@ class MSSSystem(StrictModel):
 
         cur = np.ones(len(self.turns)) if currents is None else np.asarray(currents, float)
         if cur.shape != self.turns.shape:
-            raise ConfigError(f"currents must be {self.turns.size} values, one per coil (A)",
-                              param="currents")
-        return to_magpylib(self.coils(), cur * self.turns, loops=loops,
-                           names=list(self.coil_names))
+            raise ConfigError(
+                f"currents must be {self.turns.size} values, one per coil (A)", param="currents"
+            )
+        return to_magpylib(self.coils(), cur * self.turns, loops=loops, names=list(self.coil_names))
 
     @property
     def max_current(self) -> np.ndarray:

@@ -62,9 +62,13 @@ def random_cases(system: MSSSystem, n: int, seed: int = 0) -> tuple[np.ndarray, 
     return P, F / np.linalg.norm(F, axis=1, keepdims=True)
 
 
-def helmet_statistics(system: MSSSystem | None = None, samples: int = 4000,
-                      unlimited_samples: int = 500, n_starts: int = 8, seed: int = 0
-                      ) -> HelmetStats:
+def helmet_statistics(
+    system: MSSSystem | None = None,
+    samples: int = 4000,
+    unlimited_samples: int = 500,
+    n_starts: int = 8,
+    seed: int = 0,
+) -> HelmetStats:
     """How well a helmet steers the seed over its whole operating region.
 
     No-skid currents (eqs 10.8-10.16; the minimum-norm solution for more than six coils) for
@@ -78,10 +82,14 @@ def helmet_statistics(system: MSSSystem | None = None, samples: int = 4000,
     system = system or _builtin()
     if isinstance(samples, bool) or not isinstance(samples, int | np.integer) or samples < 1:
         raise ConfigError(f"the number of samples must be a positive integer, got {samples!r}")
-    if isinstance(unlimited_samples, bool) or not isinstance(unlimited_samples, int | np.integer) \
-            or not 0 <= unlimited_samples <= samples:
-        raise ConfigError(f"unlimited_samples must be an integer in [0, samples], got "
-                          f"{unlimited_samples!r}")
+    if (
+        isinstance(unlimited_samples, bool)
+        or not isinstance(unlimited_samples, int | np.integer)
+        or not 0 <= unlimited_samples <= samples
+    ):
+        raise ConfigError(
+            f"unlimited_samples must be an integer in [0, samples], got {unlimited_samples!r}"
+        )
     P, F = random_cases(system, samples, seed)
     B, D = dipole_matrices(system, P)
     r = st.no_skid_batch(B, D, system.seed_moment, F, alpha_min=system.alpha_min)
@@ -94,17 +102,29 @@ def helmet_statistics(system: MSSSystem | None = None, samples: int = 4000,
         return tuple(float(x) for x in np.percentile(v, pct)) if v.size else (np.inf,) * 3
 
     if unlimited_samples:
-        u = unlimited_skid_batch(B[:unlimited_samples], D[:unlimited_samples],
-                                 system.seed_moment, F[:unlimited_samples],
-                                 n_starts=n_starts, seed=seed)
+        u = unlimited_skid_batch(
+            B[:unlimited_samples],
+            D[:unlimited_samples],
+            system.seed_moment,
+            F[:unlimited_samples],
+            n_starts=n_starts,
+            seed=seed,
+        )
         un = np.where(np.isfinite(u["cost"]), np.sqrt(u["cost"]), np.inf)
     else:
         un = np.zeros(0)
     return HelmetStats(
-        name=system.name, n_coils=system.n_coils, total_turns=float(system.turns.sum()),
-        samples=int(samples), no_aligned_fraction=float(np.mean(~ok)),
+        name=system.name,
+        n_coils=system.n_coils,
+        total_turns=float(system.turns.sum()),
+        samples=int(samples),
+        no_aligned_fraction=float(np.mean(~ok)),
         ill_conditioned_fraction=float(np.mean(r.sigma_ratio < ILL_CONDITIONED_RATIO)),
         min_sigma_ratio=float(r.sigma_ratio.min()),
-        no_skid_norm_pct=_pct(norm), no_skid_worst_pct=_pct(r.worst),
-        unlimited_samples=int(unlimited_samples), unlimited_norm_pct=_pct(un),
-        no_skid_norms=norm, unlimited_norms=un)
+        no_skid_norm_pct=_pct(norm),
+        no_skid_worst_pct=_pct(r.worst),
+        unlimited_samples=int(unlimited_samples),
+        unlimited_norm_pct=_pct(un),
+        no_skid_norms=norm,
+        unlimited_norms=un,
+    )

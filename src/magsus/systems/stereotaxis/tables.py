@@ -1,5 +1,4 @@
-"""Tables 10.3-10.5 of Meeker (1996): the six Table 10.2 cases solved in the three skid modes.
-"""
+"""Tables 10.3-10.5 of Meeker (1996): the six Table 10.2 cases solved in the three skid modes."""
 
 from __future__ import annotations
 
@@ -30,15 +29,20 @@ from magsus.systems.stereotaxis.schema import COIL_ORDER, MSSSystem, _builtin
 def _by_column(table: dict) -> dict:
     """A Table 10.3-10.5 of magsus.reference (example -> row) as columns."""
     rows = list(table.values())
-    out = {"currents": [None if r[0] is None else list(r[0]) for r in rows],
-           "alpha": [r[1] for r in rows]}
+    out = {
+        "currents": [None if r[0] is None else list(r[0]) for r in rows],
+        "alpha": [r[1] for r in rows],
+    }
     if len(rows[0]) > 2:
         out["skid_deg"] = [r[2] for r in rows]
     return out
 
 
-PUBLISHED = {"10.3": _by_column(TABLE_10_3), "10.4": _by_column(TABLE_10_4),
-             "10.5": _by_column(TABLE_10_5)}
+PUBLISHED = {
+    "10.3": _by_column(TABLE_10_3),
+    "10.4": _by_column(TABLE_10_4),
+    "10.5": _by_column(TABLE_10_5),
+}
 """Tables 10.3-10.5 as printed (Meeker 1996, section 10.2), by column: ``currents`` (A/N per
 example; None: no solution printed), ``alpha`` (T/N) and, for 10.4-10.5, ``skid_deg``. Row
 3.2 of 10.5 keeps the printed +Z = 2290 (physics: about 290)."""
@@ -54,8 +58,9 @@ class TableSet(Serializable):
     skid_deg: float
 
 
-def tables(system: MSSSystem | None = None, skid_deg: float | None = None,
-           n_starts: int = 200) -> TableSet:
+def tables(
+    system: MSSSystem | None = None, skid_deg: float | None = None, n_starts: int = 200
+) -> TableSet:
     """Solve the six cases of Table 10.2 in all three modes (Tables 10.3, 10.4, 10.5)."""
     system = system or _builtin()
     skid_deg = system.default_skid_deg if skid_deg is None else skid_deg
@@ -64,8 +69,12 @@ def tables(system: MSSSystem | None = None, skid_deg: float | None = None,
     F = TABLE_10_2_DIRECTIONS
     ns = tuple(st.no_skid(B[k], D[k], g, F[k], alpha_min=system.alpha_min) for k in range(6))
     # Table 10.4: the skid limit of the dissertation, the disc of eq 10.24
-    ls = tuple(limited_skid(B[k], D[k], g, F[k], eps_max_deg=skid_deg,
-                            alpha_min=system.alpha_min, cone="disc") for k in range(6))
+    ls = tuple(
+        limited_skid(
+            B[k], D[k], g, F[k], eps_max_deg=skid_deg, alpha_min=system.alpha_min, cone="disc"
+        )
+        for k in range(6)
+    )
     us = tuple(unlimited_skid(B[k], D[k], g, F[k], n_starts=n_starts) for k in range(6))
     return TableSet(ns, ls, us, skid_deg)
 
@@ -86,38 +95,72 @@ def table_data(system: MSSSystem) -> dict:
     for k in range(6):
         s = T.none[k]
         pub = P["10.3"]["currents"][k]
-        rows["10.3"].append({
-            "example": f"1.{k + 1}", "ours": s.currents, "published": pub,
-            "alpha": s.alpha, "alpha_published": P["10.3"]["alpha"][k], "status": s.status,
-            "max_rel_err": (None if pub is None else
-                            float(np.max(np.abs(s.currents / np.array(pub, float) - 1))))})
+        rows["10.3"].append(
+            {
+                "example": f"1.{k + 1}",
+                "ours": s.currents,
+                "published": pub,
+                "alpha": s.alpha,
+                "alpha_published": P["10.3"]["alpha"][k],
+                "status": s.status,
+                "max_rel_err": (
+                    None
+                    if pub is None
+                    else float(np.max(np.abs(s.currents / np.array(pub, float) - 1)))
+                ),
+            }
+        )
     for k in range(6):
         s = T.limited[k]
         pub = np.array(P["10.4"]["currents"][k], float)
         cp = float(pub @ pub)
         fpub = st.seed_force(B[k], D[k], system.seed_moment, pub)
-        rows["10.4"].append({
-            "example": f"2.{k + 1}", "ours": s.currents, "published": pub,
-            "alpha": s.alpha, "alpha_published": P["10.4"]["alpha"][k],
-            "skid_deg": s.skid_angle_deg, "skid_published": P["10.4"]["skid_deg"][k],
-            "eps_deg": s.eps_deg, "cost": s.cost, "cost_published": cp,
-            "cheaper_by_pct": 100 * (1 - s.cost / cp), "status": s.status,
-            "published_force_error": float(np.linalg.norm(
-                fpub - st.unit_vectors(TABLE_10_2_DIRECTIONS[k])))})
+        rows["10.4"].append(
+            {
+                "example": f"2.{k + 1}",
+                "ours": s.currents,
+                "published": pub,
+                "alpha": s.alpha,
+                "alpha_published": P["10.4"]["alpha"][k],
+                "skid_deg": s.skid_angle_deg,
+                "skid_published": P["10.4"]["skid_deg"][k],
+                "eps_deg": s.eps_deg,
+                "cost": s.cost,
+                "cost_published": cp,
+                "cheaper_by_pct": 100 * (1 - s.cost / cp),
+                "status": s.status,
+                "published_force_error": float(
+                    np.linalg.norm(fpub - st.unit_vectors(TABLE_10_2_DIRECTIONS[k]))
+                ),
+            }
+        )
     for k in range(6):
         s = T.unlimited[k]
         pub = np.array(P["10.5"]["currents"][k], float)
         c, sg = sign_matched(s.currents, pub)
         ang = s.skid_angle_deg if sg > 0 else 180 - s.skid_angle_deg
-        rows["10.5"].append({
-            "example": f"3.{k + 1}", "ours": c, "published": pub, "sign": sg,
-            "alpha": s.alpha, "alpha_published": P["10.5"]["alpha"][k],
-            "skid_deg": ang, "skid_published": P["10.5"]["skid_deg"][k],
-            "n_minima": s.n_minima, "minima_costs": [m["cost"] for m in s.minima]})
-    return {"coil_order": list(COIL_ORDER), "tables": rows,
-            "notes": ["Table 10.5 row 3.2 prints +Z = 2290; the physics gives about 290 "
-                      "(print error).",
-                      "Unlimited-skid currents are defined up to the sign of the whole vector; "
-                      "ours are shown with the published sign and the skid angle of that sign.",
-                      "Table 10.4: the dissertation searched a coarse grid; ours is the "
-                      "refined optimum over the whole 20-degree cone."]}
+        rows["10.5"].append(
+            {
+                "example": f"3.{k + 1}",
+                "ours": c,
+                "published": pub,
+                "sign": sg,
+                "alpha": s.alpha,
+                "alpha_published": P["10.5"]["alpha"][k],
+                "skid_deg": ang,
+                "skid_published": P["10.5"]["skid_deg"][k],
+                "n_minima": s.n_minima,
+                "minima_costs": [m["cost"] for m in s.minima],
+            }
+        )
+    return {
+        "coil_order": list(COIL_ORDER),
+        "tables": rows,
+        "notes": [
+            "Table 10.5 row 3.2 prints +Z = 2290; the physics gives about 290 (print error).",
+            "Unlimited-skid currents are defined up to the sign of the whole vector; "
+            "ours are shown with the published sign and the skid angle of that sign.",
+            "Table 10.4: the dissertation searched a coarse grid; ours is the "
+            "refined optimum over the whole 20-degree cone.",
+        ],
+    }

@@ -21,6 +21,7 @@ from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
 # workspace maps
 # ----------------------------------------------------------------------------------------
 
+
 @dataclass(frozen=True)
 class DirectionMap(Serializable):
     """Current norm and worst coil current per newton over force directions at one point.
@@ -44,9 +45,15 @@ class DirectionMap(Serializable):
     _json_exclude = ("det",)
 
 
-def _limited_grid_batch(B: np.ndarray, D: np.ndarray, g: float, F: np.ndarray,
-                        skid_deg: float, step_deg: float, alpha_min: float
-                        ) -> tuple[np.ndarray, np.ndarray]:
+def _limited_grid_batch(
+    B: np.ndarray,
+    D: np.ndarray,
+    g: float,
+    F: np.ndarray,
+    skid_deg: float,
+    step_deg: float,
+    alpha_min: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """Limited-skid minimum over a grid of the (true) skid cone (no local refinement) for many
     cases: returns (norm, worst) per case, A/N.  Used for maps; an upper bound on the
     refined optimum of :func:`magsus.inverse.limited_skid.limited_skid`."""
@@ -68,9 +75,16 @@ def _limited_grid_batch(B: np.ndarray, D: np.ndarray, g: float, F: np.ndarray,
     return norm, worst
 
 
-def _all_modes(B: np.ndarray, D: np.ndarray, F: np.ndarray, system: MSSSystem,
-               skid_deg: float, limited_step_deg: float, n_starts: int,
-               modes: tuple[str, ...]) -> tuple[dict, dict, np.ndarray, np.ndarray]:
+def _all_modes(
+    B: np.ndarray,
+    D: np.ndarray,
+    F: np.ndarray,
+    system: MSSSystem,
+    skid_deg: float,
+    limited_step_deg: float,
+    n_starts: int,
+    modes: tuple[str, ...],
+) -> tuple[dict, dict, np.ndarray, np.ndarray]:
     g = system.seed_moment
     norm, worst = {}, {}
     r = st.no_skid_batch(B, D, g, F, alpha_min=system.alpha_min)
@@ -78,7 +92,8 @@ def _all_modes(B: np.ndarray, D: np.ndarray, F: np.ndarray, system: MSSSystem,
     worst["none"] = r.worst
     if "limited" in modes:
         norm["limited"], worst["limited"] = _limited_grid_batch(
-            B, D, g, F, skid_deg, limited_step_deg, system.alpha_min)
+            B, D, g, F, skid_deg, limited_step_deg, system.alpha_min
+        )
     if "unlimited" in modes:
         u = unlimited_skid_batch(B, D, g, F, n_starts=n_starts)
         c = u["currents"]
@@ -88,10 +103,16 @@ def _all_modes(B: np.ndarray, D: np.ndarray, F: np.ndarray, system: MSSSystem,
     return norm, worst, r.rank < 6, r.sigma_ratio
 
 
-def direction_map(point_cm: Any, system: MSSSystem | None = None, ntheta: int = 19,
-                  nphi: int = 36, skid_deg: float = 20.0, limited_step_deg: float = 2.0,
-                  n_starts: int = 8, modes: tuple[str, ...] = ("none", "limited", "unlimited")
-                  ) -> DirectionMap:
+def direction_map(
+    point_cm: Any,
+    system: MSSSystem | None = None,
+    ntheta: int = 19,
+    nphi: int = 36,
+    skid_deg: float = 20.0,
+    limited_step_deg: float = 2.0,
+    n_starts: int = 8,
+    modes: tuple[str, ...] = ("none", "limited", "unlimited"),
+) -> DirectionMap:
     """Current norm and worst coil current per newton over all force directions at a point.
 
     Limited skid is minimised over a ``limited_step_deg`` grid of the cone and unlimited skid
@@ -149,14 +170,21 @@ def direction_map(point_cm: Any, system: MSSSystem | None = None, ntheta: int = 
     K = len(F)
     Bk = np.broadcast_to(B[0], (K,) + B.shape[1:]).copy()
     Dk = np.broadcast_to(D[0], (K,) + D.shape[1:]).copy()
-    norm, worst, sing, ratio = _all_modes(Bk, Dk, F, system, skid_deg, limited_step_deg,
-                                          n_starts, modes)
+    norm, worst, sing, ratio = _all_modes(
+        Bk, Dk, F, system, skid_deg, limited_step_deg, n_starts, modes
+    )
     sh = (ntheta, nphi)
     det = st.g_det(st.g_matrix(Bk, Dk, system.seed_moment, F))
-    return DirectionMap(np.asarray(point_cm, float), th, ph,
-                        {k: v.reshape(sh) for k, v in norm.items()},
-                        {k: v.reshape(sh) for k, v in worst.items()},
-                        sing.reshape(sh), ratio.reshape(sh), det.reshape(sh))
+    return DirectionMap(
+        np.asarray(point_cm, float),
+        th,
+        ph,
+        {k: v.reshape(sh) for k, v in norm.items()},
+        {k: v.reshape(sh) for k, v in worst.items()},
+        sing.reshape(sh),
+        ratio.reshape(sh),
+        det.reshape(sh),
+    )
 
 
 @dataclass(frozen=True)
@@ -194,11 +222,17 @@ def generic_directions(n: int = 16) -> np.ndarray:
     return sphere_points(n) @ R.T
 
 
-def workspace_slice(plane: str = "z", value_cm: float = 0.0, n: int = 11,
-                    directions: np.ndarray | None = None, system: MSSSystem | None = None,
-                    skid_deg: float = 20.0, limited_step_deg: float = 2.0, n_starts: int = 8,
-                    modes: tuple[str, ...] = ("none", "limited", "unlimited")
-                    ) -> WorkspaceSlice:
+def workspace_slice(
+    plane: str = "z",
+    value_cm: float = 0.0,
+    n: int = 11,
+    directions: np.ndarray | None = None,
+    system: MSSSystem | None = None,
+    skid_deg: float = 20.0,
+    limited_step_deg: float = 2.0,
+    n_starts: int = 8,
+    modes: tuple[str, ...] = ("none", "limited", "unlimited"),
+) -> WorkspaceSlice:
     """Current norm and worst coil current per newton on an ``n x n`` grid of a plane of the
     operating region (``plane`` "x", "y" or "z" = ``value_cm``) for each force direction
     (default: 16 generic directions, :func:`generic_directions`).
@@ -270,10 +304,18 @@ def workspace_slice(plane: str = "z", value_cm: float = 0.0, n: int = 11,
     Bk = np.repeat(B, nd, axis=0)
     Dk = np.repeat(D, nd, axis=0)
     F = np.tile(F0, (len(P), 1))
-    norm, worst, sing, ratio = _all_modes(Bk, Dk, F, system, skid_deg, limited_step_deg,
-                                          n_starts, modes)
+    norm, worst, sing, ratio = _all_modes(
+        Bk, Dk, F, system, skid_deg, limited_step_deg, n_starts, modes
+    )
     sh = (n, n, nd)
-    return WorkspaceSlice(plane, float(value_cm), u, v, F0,
-                          {m: a.reshape(sh) for m, a in norm.items()},
-                          {m: a.reshape(sh) for m, a in worst.items()},
-                          sing.reshape(sh), ratio.reshape(sh))
+    return WorkspaceSlice(
+        plane,
+        float(value_cm),
+        u,
+        v,
+        F0,
+        {m: a.reshape(sh) for m, a in norm.items()},
+        {m: a.reshape(sh) for m, a in worst.items()},
+        sing.reshape(sh),
+        ratio.reshape(sh),
+    )
