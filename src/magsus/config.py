@@ -14,6 +14,7 @@ import tomllib
 import types
 import typing
 from importlib import resources
+from os import PathLike
 from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
@@ -217,6 +218,11 @@ def read_toml(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
         A human-readable name of where it came from (for error messages).
     """
     text: str
+    if not isinstance(name_or_path, str | PathLike):
+        raise ConfigError(
+            f"a system is named by a string or a path (got {type(name_or_path).__name__}): "
+            f"a built-in name such as {', '.join(builtin_systems()[:3])} or a TOML file"
+        )
     if not str(name_or_path).strip():
         raise ConfigError(
             "no system given: name a built-in system or a TOML file "

@@ -190,7 +190,15 @@ def as_coil_tuple(coils: Coil | CoilArray | Iterable[Coil]) -> tuple[Coil, ...]:
         return (coils,)
     if isinstance(coils, CoilArray):
         return coils.coils
-    return CoilArray(tuple(coils)).coils
+    try:
+        items = tuple(coils)
+    except TypeError:
+        raise ConfigError(
+            f"coils must be a Coil, a CoilArray or a sequence of Coil objects "
+            f"(got {type(coils).__name__})",
+            param="coils",
+        ) from None
+    return CoilArray(items).coils
 
 
 def planar_array(
@@ -228,6 +236,13 @@ def planar_array(
     if not math.isfinite(rloc) or rloc < 0:
         raise ConfigError(f"location_radius must be non-negative (got {location_radius!r})")
     h = _positive(height, "height")
+    ro = _positive(outer_radius, "outer_radius")
+    gap = 2.0 * rloc * math.sin(math.pi / int(n)) if n > 1 else math.inf
+    if gap < 2.0 * ro * (1 - 1e-9):
+        raise ConfigError(
+            f"the {n} coils overlap: neighbouring axes are {gap:.4g} m apart, less than two "
+            f"outer radii ({2 * ro:.4g} m); increase location_radius or reduce outer_radius"
+        )
     zc = float(top_face_z) - 0.5 * h
     coils = []
     for k in range(int(n)):

@@ -38,6 +38,7 @@ import numpy as np
 from magsus.actuators.quadratic import QuadraticActuator, _readonly, symmetrize
 from magsus.errors import ConfigError
 from magsus.results import Serializable
+from magsus.validate import positive, real_array
 
 # --------------------------------------------------------------------------------------
 # vectorized formulas (the one implementation used by DipoleActuator and the stereotaxis
@@ -59,7 +60,14 @@ def seed_field(B: np.ndarray, i: np.ndarray) -> np.ndarray:
     -------
     array (..., 3), T
     """
-    return np.einsum("...kc,...c->...k", np.asarray(B, dtype=float), np.asarray(i, dtype=float))
+    B = real_array(B, "B", ndim=tuple(range(2, 8)))
+    i = real_array(i, "i", ndim=tuple(range(1, 7)))
+    if B.shape[-2] != 3 or i.shape[-1] != B.shape[-1]:
+        raise ConfigError(
+            f"B must have shape (..., 3, n) and i (..., n) (got {B.shape} and {i.shape})",
+            param=("B", "i"),
+        )
+    return np.einsum("...kc,...c->...k", B, i)
 
 
 def force_rows(D: np.ndarray, m: np.ndarray) -> np.ndarray:
@@ -77,7 +85,14 @@ def force_rows(D: np.ndarray, m: np.ndarray) -> np.ndarray:
     array (..., 3, n)
         ``F[..., j, c]``, N/A: ``f = F i`` is the force on the dipole (eq. 4.9).
     """
-    return np.einsum("...k,...jkc->...jc", np.asarray(m, dtype=float), np.asarray(D, dtype=float))
+    m = real_array(m, "m", ndim=tuple(range(1, 7)))
+    D = real_array(D, "D", ndim=tuple(range(3, 9)))
+    if m.shape[-1] != 3 or D.shape[-3:-1] != (3, 3):
+        raise ConfigError(
+            f"m must have shape (..., 3) and D (..., 3, 3, n) (got {m.shape} and {D.shape})",
+            param=("m", "D"),
+        )
+    return np.einsum("...k,...jkc->...jc", m, D)
 
 
 def force_on(D: np.ndarray, m: np.ndarray, i: np.ndarray) -> np.ndarray:
@@ -91,6 +106,7 @@ def aligned_moment(B: np.ndarray, i: np.ndarray, gamma: float) -> np.ndarray:
 
     Raises ConfigError where the field vanishes (the orientation is then undefined).
     """
+    gamma = positive(gamma, "gamma", "A m^2")
     b = seed_field(B, i)
     nb = np.linalg.norm(b, axis=-1, keepdims=True)
     if np.any(nb == 0):
@@ -115,7 +131,9 @@ def dipole_M(B: np.ndarray, D: np.ndarray) -> np.ndarray:
     With these the force on an aligned seed in the transformed currents iota of eq. 4.13 is
     the quadratic form ``f_j = iota' M_j iota`` (eq. 4.16).
     """
-    BtD = np.einsum("...kc,...jkd->...jcd", np.asarray(B, dtype=float), np.asarray(D, dtype=float))
+    B = real_array(B, "B", ndim=tuple(range(2, 8)))
+    D = real_array(D, "D", ndim=tuple(range(3, 9)))
+    BtD = np.einsum("...kc,...jkd->...jcd", B, D)
     return symmetrize(BtD)
 
 
@@ -127,13 +145,15 @@ def physical_current(iota: np.ndarray, B: np.ndarray, gamma: float) -> np.ndarra
     ``iota`` (..., n) in A (A m^2/T)^(1/2) (the scaling of eq. 4.14); ``B`` (..., 3, n) T/A;
     ``gamma`` A m^2.  Returns (..., n), A.
     """
-    iota = np.asarray(iota, dtype=float)
+    iota = real_array(iota, "iota", ndim=tuple(range(1, 7)))
+    gamma = positive(gamma, "gamma", "A m^2")
     return iota * np.linalg.norm(seed_field(B, iota), axis=-1, keepdims=True) / gamma
 
 
 def transformed_current(i: np.ndarray, B: np.ndarray, gamma: float) -> np.ndarray:
     """``iota = i sqrt(gamma / |B i|)``: the inverse of :func:`physical_current`."""
-    i = np.asarray(i, dtype=float)
+    i = real_array(i, "i", ndim=tuple(range(1, 7)))
+    gamma = positive(gamma, "gamma", "A m^2")
     return i * np.sqrt(gamma / np.linalg.norm(seed_field(B, i), axis=-1, keepdims=True))
 
 

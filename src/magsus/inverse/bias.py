@@ -36,6 +36,7 @@ import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
 from magsus.results import Result, Serializable
+from magsus.validate import count, real_array
 
 _ANALYTIC = (
     "antisymmetric_A",
@@ -90,10 +91,20 @@ def M_hat(k: int) -> np.ndarray:
     return out
 
 
+def check_M(M) -> np.ndarray:
+    """Force matrices as a finite (k, n, n) array, or a ConfigError naming ``M``."""
+    M = real_array(M, "M", ndim=(2, 3))
+    if M.ndim == 2:
+        M = M[None]
+    if M.shape[1] != M.shape[2]:
+        raise ConfigError(f"M must have shape (k, n, n) (got {M.shape})", param="M")
+    return M
+
+
 def bias_residual(W: np.ndarray, M: np.ndarray) -> float:
     """max_j max |W' M_j W - M_hat_j| (the check of eqs. 6.11, 8.6-8.7)."""
-    W = np.asarray(W, dtype=float)
-    M = np.asarray(M, dtype=float)
+    M = check_M(M)
+    W = real_array(W, "W", shape=(M.shape[1], M.shape[0] + 1))
     R = np.einsum("ai,jab,bk->jik", W, M, W) - M_hat(M.shape[0])
     return float(np.max(np.abs(R)))
 
@@ -263,7 +274,7 @@ def solve_newton(
     BiasLinearization
         ``converged`` False (never an exception) when the run does not reach ``tol``.
     """
-    M = np.asarray(M, dtype=float)
+    M = check_M(M)
     k, n = M.shape[0], M.shape[1]
     if target is None and n < k + 1:
         raise ConfigError(
@@ -396,10 +407,14 @@ def find_isotropic_space(
     InfeasibleError
         No start converged (no such space of this dimension, or the search failed).
     """
-    M = np.asarray(M, dtype=float)
+    M = check_M(M)
     k, n = M.shape[0], M.shape[1]
+    dim = count(dim, "dim")
+    starts = count(starts, "starts")
     if not 1 <= dim < n:
-        raise ConfigError(f"isotropic-space dimension must be in 1..{n - 1} (got {dim})")
+        raise ConfigError(
+            f"isotropic-space dimension must be in 1..{n - 1} (got {dim})", param="dim"
+        )
     sc = max(float(np.max(np.abs(M))), 1e-300)
     S = np.concatenate([M / sc, np.eye(n)[None]])
     T = np.concatenate([np.zeros((k, dim, dim)), np.eye(dim)[None]])
@@ -467,6 +482,8 @@ def find_W(
     InfeasibleError
         No start converged (with the best residual found).
     """
+    M = check_M(M)
+    starts = count(starts, "starts")
     gen = rng if isinstance(rng, np.random.Generator) else np.random.default_rng(rng)
     W0 = kw.pop("W0", None)
     best: BiasLinearization | None = None

@@ -28,8 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
-from magsus.inverse.bias import BiasLinearization, bias_residual
+from magsus.inverse.bias import BiasLinearization, bias_residual, check_M
 from magsus.results import Serializable
+from magsus.validate import real_array
 
 
 def antisymmetric_A(M: np.ndarray, P: np.ndarray) -> np.ndarray:
@@ -115,9 +116,11 @@ def isotropic_decomposition(
     InfeasibleError
         P is not totally isotropic for every M_j (P'M_jP != 0).
     """
-    M = np.asarray(M, dtype=float)
-    P = np.asarray(P, dtype=float)
-    if P.ndim != 2 or P.shape[0] != M.shape[1]:
+    M = check_M(M)
+    P = real_array(P, "P", ndim=(1, 2))
+    if P.ndim == 1:
+        P = P[:, None]
+    if P.shape[0] != M.shape[1]:
         raise ConfigError(f"P must have n = {M.shape[1]} rows; got shape {P.shape}")
     if not np.all(np.isfinite(P)) or np.linalg.matrix_rank(P) == 0:
         raise ConfigError(
@@ -173,14 +176,14 @@ def analytic_W(
         G[q] (with the failed-coil rows) does not have full row rank: too many failed
         coils for this P, or a bad q.
     """
-    M = np.asarray(M, dtype=float)
+    M = check_M(M)
     k, n = M.shape[0], M.shape[1]
     m = float(np.max(np.abs(M))) if M.size else 0.0
     if not (np.isfinite(m) and m > 0):
         raise ConfigError("the force matrices M_j must be finite and not all zero")
     dec = isotropic_decomposition(M, P)
     r = dec.B.shape[0]
-    qv = np.ones(r) if q is None else np.atleast_1d(np.asarray(q, dtype=float))
+    qv = np.ones(r) if q is None else np.atleast_1d(real_array(q, "q", ndim=(0, 1)))
     Gq = dec.G_of_q(qv, failed)
     rows = Gq.shape[0]
     # rank test on G[q] with each row scaled to unit norm: G[q] mixes the orthonormal B with

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.validate import count
 
 # ---------------------------------------------------------------------------------------------
 # input checks
@@ -97,6 +98,9 @@ def ray_directions(n_dir: int, k: int = 2, n_polar: int | None = None) -> np.nda
     grid on the sphere (k = 3; ``n_polar`` polar angles).  Returns ``(m, k)``."""
     if k == 1:
         return np.array([[1.0], [-1.0]])
+    n_dir = count(n_dir, "n_dir")
+    if n_polar is not None:
+        n_polar = count(n_polar, "n_polar", minimum=2)
     if k == 2:
         th = 2 * np.pi * np.arange(n_dir) / n_dir
         return np.stack([np.cos(th), np.sin(th)], axis=1)
@@ -108,7 +112,7 @@ def ray_directions(n_dir: int, k: int = 2, n_polar: int | None = None) -> np.nda
         return np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1).reshape(
             -1, 3
         )
-    raise ConfigError(f"ray_directions supports k = 1, 2, 3, not {k}")
+    raise ConfigError(f"ray_directions supports k = 1, 2, 3, not {k}", param="k")
 
 
 # ---------------------------------------------------------------------------------------------

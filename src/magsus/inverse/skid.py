@@ -48,6 +48,7 @@ from magsus.actuators.dipole import aligned_force as seed_force  # noqa: F401 (r
 from magsus.actuators.dipole import dipole_M, force_rows, physical_current  # noqa: F401 (re-exp.)
 from magsus.errors import ConfigError
 from magsus.results import Result, Serializable
+from magsus.validate import positive, real_array
 
 STATUS_OK = "ok"
 STATUS_SINGULAR = "singular-realigned"
@@ -136,10 +137,7 @@ def unit_vectors(v: Any, name: str = "direction") -> np.ndarray:
 
 
 def _check_gamma(gamma: float) -> float:
-    gamma = float(gamma)
-    if not np.isfinite(gamma) or gamma <= 0:
-        raise ConfigError(f"seed moment gamma must be positive (A m^2), got {gamma}")
-    return gamma
+    return positive(gamma, "gamma (the seed moment)", "A m^2")
 
 
 def g_matrix(B: np.ndarray, D: np.ndarray, gamma: float, fhat: np.ndarray) -> np.ndarray:
@@ -147,7 +145,15 @@ def g_matrix(B: np.ndarray, D: np.ndarray, gamma: float, fhat: np.ndarray) -> np
 
     Rows 0-2 are N/A (force on the seed held at ``m = -gamma f_hat``), rows 3-5 T/A.
     """
-    return np.concatenate([force_rows(D, -gamma * fhat), B], axis=-2)
+    gamma = _check_gamma(gamma)
+    F = force_rows(D, -gamma * np.asarray(fhat, dtype=float))
+    B = real_array(B, "B", ndim=F.ndim)
+    if B.shape[-2] != 3 or B.shape[-1] != F.shape[-1]:
+        raise ConfigError(
+            f"B must have shape (..., 3, n) with the n = {F.shape[-1]} coils of D (got {B.shape})",
+            param="B",
+        )
+    return np.concatenate([F, B], axis=-2)
 
 
 def g_det(G: np.ndarray) -> np.ndarray:
