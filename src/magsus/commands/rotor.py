@@ -270,7 +270,7 @@ def run(args: argparse.Namespace, console) -> int:
         t.add_row(
             str(k + 1),
             np.array2string(np.asarray(e.state), precision=4),
-            "yes" if e.stable else "no",
+            {"stable": "yes", "unstable": "no"}.get(e.status, e.status),
             ", ".join(_fmt_c(z) for z in e.eigenvalues),
         )
     console.print(t)

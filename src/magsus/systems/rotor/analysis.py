@@ -247,7 +247,7 @@ def _single(system: RotorSystem, gains: str) -> RotorAnalysis:
     m = sm.with_gains(k[0])
     eqs = []
     for x in m.equilibria():
-        ev = np.linalg.eigvals(_single_jacobian(m, x))
+        ev = np.linalg.eigvals(_single_jacobian(m, x)).astype(complex)
         eqs.append(_SingleEq(x, ev[np.lexsort((ev.imag, ev.real))]))
     cond = m.stability_conditions()
     return RotorAnalysis(

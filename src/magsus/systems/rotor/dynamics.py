@@ -19,6 +19,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from magsus.dynamics import continuation as cont
+from magsus.dynamics import stability
 from magsus.dynamics.control import controllability_rank
 from magsus.errors import InfeasibleError
 from magsus.results import Result, Serializable
@@ -217,55 +218,47 @@ def audit_published(model: Bearing, system: RotorSystem) -> ds.GainAudit:
 
 class LinearStability(Result):
     """``ok`` / ``status`` / ``message`` of an equilibrium from the eigenvalues of its
-    linearisation (a mixin for dataclasses with an ``eigenvalues`` field, 1/s).
+    linearisation (a mixin for dataclasses with an ``eigenvalues`` field, 1/s), with the
+    margin of :func:`magsus.dynamics.stability.classify`: an eigenvalue with
+    ``|Re lambda| <= 1e-6 |lambda|`` (plus a round-off floor) is on the imaginary axis.
 
     Attributes
     ----------
     stable : bool
-        Every eigenvalue has a negative real part.
+        Every eigenvalue has a negative real part beyond the margin.
     n_unstable : int
-        Eigenvalues with a positive real part.
+        Eigenvalues with a positive real part beyond the margin.
     status : str
-        One of ``STATUSES``: "stable" (``ok``), "unstable" or "marginal".
+        One of ``STATUSES``: "stable" (``ok``), "unstable" or "marginal" (at a Hopf speed,
+        say: the linearisation does not decide).
     message : str
-        The largest real part (and the unstable count), in one sentence.
+        The largest real part (and the unstable or marginal count), in one sentence.
     """
 
-    STATUSES = {
-        "stable": "every eigenvalue has a negative real part: asymptotically stable",
-        "unstable": "at least one eigenvalue has a positive real part",
-        "marginal": "no eigenvalue has a positive real part but one lies on the "
-        "imaginary axis: the linearisation does not decide",
-    }
+    STATUSES = stability.STATUSES
     OK = frozenset({"stable"})
 
     _json_extra = ("stable", "n_unstable", "status", "message")
 
     @property
+    def verdict(self) -> stability.Verdict:
+        return stability.classify(self.eigenvalues)
+
+    @property
     def stable(self) -> bool:
-        return bool(np.max(self.eigenvalues.real) < 0)
+        return self.verdict.status == "stable"
 
     @property
     def n_unstable(self) -> int:
-        return int(np.sum(self.eigenvalues.real > 0))
+        return self.verdict.n_unstable
 
     @property
     def status(self) -> str:
-        if self.stable:
-            return "stable"
-        return "unstable" if self.n_unstable else "marginal"
+        return self.verdict.status
 
     @property
     def message(self) -> str:
-        top = float(np.max(self.eigenvalues.real))
-        if self.stable:
-            return f"stable: every eigenvalue has a negative real part (largest {top:.4g} 1/s)"
-        if self.n_unstable:
-            return (
-                f"unstable: {self.n_unstable} eigenvalue(s) with positive real part "
-                f"(largest {top:.4g} 1/s)"
-            )
-        return "marginal: no eigenvalue has a positive real part, but the largest is 0"
+        return stability.describe(self.verdict)
 
 
 @dataclass(frozen=True)
@@ -342,7 +335,7 @@ def equilibria(model: Bearing, rpm: float = 0.0) -> list[Equilibrium]:
         x = model.state_at_rest(r)
         res = cont.solve_equilibrium(lambda s, p: model.rhs(s, p), x, rpm, scale=model.state_scale)
         x = res.x if res.converged else x
-        ev = np.linalg.eigvals(model.jacobian(x, rpm))
+        ev = np.linalg.eigvals(model.jacobian(x, rpm)).astype(complex)  # one JSON form
         out.append(Equilibrium(x, ev[np.lexsort((ev.imag, ev.real))], float(rpm)))
     return out
 

@@ -15,6 +15,7 @@ from magsus.inverse import skid as st
 from magsus.inverse.limited_skid import limited_skid
 from magsus.inverse.unlimited_skid import unlimited_skid
 from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
+from magsus.validate import real_array
 
 
 def dipole_matrices(system: MSSSystem, points_m: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -33,9 +34,11 @@ def dipole_matrices(system: MSSSystem, points_m: Any) -> tuple[np.ndarray, np.nd
     """
     from magsus.fields import field_tensors
 
-    p = np.atleast_2d(np.asarray(points_m, dtype=float))
-    if p.shape[-1] != 3 or not np.all(np.isfinite(p)):
-        raise ConfigError(f"points must be finite with 3 coordinates, got shape {p.shape}")
+    p = np.atleast_2d(real_array(points_m, "points_m", ndim=(1, 2)))
+    if p.shape[-1] != 3:
+        raise ConfigError(
+            f"points_m must have 3 coordinates (got shape {p.shape})", param="points_m"
+        )
     # only B and its gradient are needed: order=1 skips the second gradient (about half the
     # engine time inside the helmet)
     ft = field_tensors(system.coils(), p, order=1)
