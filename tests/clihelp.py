@@ -1,5 +1,6 @@
-"""Shared helpers of the command-line tests (bad input, fuzzing): built-in system texts,
-edited copies of them, and running the CLI in-process with the project's promises checked."""
+"""Shared helpers of the command-line tests: built-in system texts, edited copies of them, and
+running the CLI in-process with its promises for bad input checked (exit status 2, one error
+message, no traceback, no warning)."""
 
 from __future__ import annotations
 
@@ -64,6 +65,13 @@ def run_bad(capsys, argv: list[str], *words: str) -> str:
     assert "Traceback" not in err and "Warning" not in err, err
     assert flat.count("error:") == 1, err
     has(flat, *words)
+    return flat
+
+
+def run_bad_without_nan(capsys, argv: list[str], *words: str) -> str:
+    """:func:`run_bad`, and no NaN in the message (the word "nanometre" aside)."""
+    flat = run_bad(capsys, argv, *words)
+    assert "nan" not in flat.lower().replace("nanometre", ""), flat
     return flat
 
 

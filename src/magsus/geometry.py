@@ -9,7 +9,7 @@ Sense of the current
 
 The planar array of Groom & Britcher (1992), NASA TP-3229 (Tables A1-A5), is built by
 :func:`planar_array`. The conventions below reproduce the per-coil coefficients of Tables
-A2(b,c)-A5(b,c) (checked in ``tests/test_coil_tables.py``): z up, the core centre at the
+A2(b,c)-A5(b,c) (checked in ``tests/fields/test_coil_tables.py``): z up, the core centre at the
 origin, coil n (1-based) centred on the circle of radius ``location_radius`` at azimuth
 ``2*pi*(n-1)/N`` counter-clockwise from +x (coil 1 on the +x axis), axes vertical, the coils'
 TOP faces in the plane ``z = top_face_z`` (the study passes ``-h``, h = 0.9144 m of Table A1:

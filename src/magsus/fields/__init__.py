@@ -23,7 +23,7 @@ Each module's docstring states its series or rule, its range and its error estim
 :mod:`magsus.fields.dispatch` chooses the method per coil and point. ``method="harmonic"``
 is accepted as the former name of ``"exterior"``.
 
-Accuracy (tested in ``tests/test_fields.py``): the methods agree to 1e-12 (B) and 1e-9
+Accuracy (tested in ``tests/fields/test_engine.py``): the methods agree to 1e-12 (B) and 1e-9
 (gradient, second gradient) relative where they overlap; two axial expansions about
 different centres agree to 2e-12 (B, gradient) and 2e-11 (second gradient); on the axis B
 matches the closed form of a thick solenoid to 1e-11; gradients and second gradients are

@@ -11,7 +11,7 @@ Accuracy: the loop sum is the Gauss-Legendre quadrature of the exact winding int
 smooth away from the winding; with the default 8 x 8 loops its field agrees with the field
 engine (:func:`magsus.fields.field_map`) to 1e-6 of the largest field magnitude at points
 farther from every winding than the larger side of its cross-section (thickness or height;
-tested at 100 random points in ``tests/test_interop.py``). magpylib uses the CODATA mu0,
+tested at 100 random points in ``tests/project/test_interop.py``). magpylib uses the CODATA mu0,
 1.3e-10 below the references' 4 pi 1e-7: far below that tolerance.
 """
 

@@ -195,7 +195,7 @@ def _appendix_a_comparisons(ex: dict) -> list[dict[str, Any]]:
         )
     )
     # Two misprinted entries are compared with their repaired values; the notes say what
-    # the text prints (tests/test_actuators_circuit.py pins the misprints themselves).
+    # the text prints (tests/actuators/test_circuit.py pins the misprints themselves).
     c.append(
         _cmp(
             "App A: M_x(5,4) (repaired)",

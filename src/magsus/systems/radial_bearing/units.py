@@ -10,7 +10,7 @@ scales; ``value_SI = value * scale``:
 * force: ``F = a b_sat^2 / mu0``, N;
 * flux density: ``b_sat``, T; length: ``g_o``, m;
 * force matrices: ``M_SI = (F / I^2) M`` (eq. 3.14 in both units), tested in
-  ``tests/test_operating_point.py``.
+  ``tests/systems/radial_bearing/test_operating_point.py``.
 """
 
 from __future__ import annotations

@@ -296,7 +296,11 @@ class RotorSystem(StrictModel):
     @classmethod
     def _layout_given_as_kind(cls, data):
         """``kind = "two-magnet"`` (the older form) means ``layout = "two-magnet"``."""
-        if isinstance(data, dict) and data.get("kind") in N_MAGNETS:
+        if (
+            isinstance(data, dict)
+            and isinstance(data.get("kind"), str)
+            and data["kind"] in N_MAGNETS
+        ):
             data = dict(data)
             layout = data.pop("kind")
             if data.get("layout", layout) != layout:
