@@ -16,7 +16,7 @@ from magsus import parallel
 from magsus.cli import build_parser, main
 from magsus.commands import rotor as cmd
 from magsus.errors import ConfigError
-from tests.clihelp import has, run, run_bad, run_bad_without_nan
+from tests.clihelp import builtin_text, has, run, run_bad, run_bad_without_nan, written
 
 
 def test_cli_single_magnet_json(capsys):
@@ -245,3 +245,12 @@ def test_simulate_cap(capsys, t):
     """Simulated time is capped at 10 s (a run of 1e300 s could only end in an integrator
     failure, which is not a divergence of the rotor)."""
     run_bad_without_nan(capsys, ["rotor", "--simulate", t, "--json"], "--simulate", "at most 10 s")
+
+
+def test_pole_placement_python_control_refuses(capsys, tmp_path):
+    """A pole area 1000 times too small leaves a pair our scaled rank test calls
+    controllable but python-control's acker refuses: one line (exit 2), not its ValueError."""
+    text = builtin_text("rotor-two-magnet").replace("pole_area = 0.00025", "pole_area = 2.5e-7")
+    run_bad(
+        capsys, ["rotor", "--system", written(tmp_path, text)], "pole placement failed", "round-off"
+    )

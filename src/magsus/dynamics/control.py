@@ -160,9 +160,18 @@ def place(a: np.ndarray, b: np.ndarray, poles) -> np.ndarray:
     b = np.asarray(b, dtype=float)
     b = b.reshape(-1, 1) if b.ndim == 1 else b
     _check_controllable(a, b)
-    if b.shape[1] == 1:
-        return np.asarray(control.acker(a, b, poles), dtype=float).reshape(1, -1)
-    return np.asarray(control.place(a, b, poles), dtype=float)
+    try:
+        if b.shape[1] == 1:
+            return np.asarray(control.acker(a, b, poles), dtype=float).reshape(1, -1)
+        return np.asarray(control.place(a, b, poles), dtype=float)
+    except ValueError as exc:  # python-control's own rank or multiplicity test
+        from magsus.errors import InfeasibleError
+
+        why = "" if b.shape[1] == 1 else ", or a pole repeats more often than B has inputs"
+        raise InfeasibleError(
+            f"pole placement failed ({exc}): the pair (A, B) is controllable only to "
+            f"within round-off (badly scaled: a state or an input far from the others){why}"
+        ) from None
 
 
 def lqr(

@@ -14,7 +14,7 @@ from magsus.errors import ConfigError
 from magsus.inverse import skid as st
 from magsus.inverse.limited_skid import limited_skid
 from magsus.inverse.unlimited_skid import unlimited_skid
-from magsus.systems.stereotaxis.schema import MSSSystem, _builtin
+from magsus.systems.stereotaxis.schema import ALPHA_MIN_MAX, MSSSystem, _builtin
 from magsus.validate import real_array
 
 
@@ -155,9 +155,10 @@ def solve(
     f = st.unit_vectors(direction, "force direction")
     mode, ang = parse_skid(skid)
     amin = system.alpha_min if alpha_min is None else float(alpha_min)
-    if not (np.isfinite(amin) and amin >= 0):
+    if not (np.isfinite(amin) and 0 <= amin <= ALPHA_MIN_MAX):
         raise ConfigError(
-            f"alpha_min must be a non-negative field per newton, T/N (got {alpha_min})",
+            f"alpha_min must be a field per newton between 0 and {ALPHA_MIN_MAX:g} T/N "
+            f"(got {alpha_min})",
             param="alpha_min",
         )
     B, D = dipole_matrices(system, pm)

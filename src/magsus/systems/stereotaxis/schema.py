@@ -5,6 +5,7 @@ the checks that coils do not intersect; :func:`load_mss` reads a built-in name o
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
 from pathlib import Path
 from typing import ClassVar, Literal
@@ -179,8 +180,8 @@ class HelmetCoil(Winding):
     @field_validator("axis")
     @classmethod
     def _unit(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
-        n = float(np.linalg.norm(v))
-        if not n > 0:
+        n = math.hypot(*v)  # no overflow for 1e308 components (it scales first)
+        if not (n > 0 and math.isfinite(n)):
             raise ValueError("must be a non-zero direction (it is normalised)")
         return tuple(float(x) / n for x in v)
 
