@@ -116,6 +116,7 @@ class StrictModel(BaseModel):
 
 BUILTIN_ALIASES: dict[str, str] = {
     "sym8": "bearing-sym8",
+    "sym8-si": "bearing-sym8-si",
     "asym6": "bearing-asym6",
     "sym4": "bearing-sym4",
     "3dof": "bearing-3dof",

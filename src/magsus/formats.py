@@ -118,6 +118,64 @@ MEANINGS: dict[tuple[str, str], tuple[str, str]] = {
     ),
     ("OperatingPointModel", "b_sat"): ("T", "saturation flux density of the iron"),
     ("OperatingPointModel", "coil_resistance"): ("ohm", "one value or one per coil (copper loss)"),
+    ("ReluctanceActuatorModel", "plant"): (
+        "",
+        "the rigid mass of the closed loop (magsus bearing --closed-loop)",
+    ),
+    ("ReluctanceActuatorModel", "amplifier"): ("", "the current amplifiers of the closed loop"),
+    ("ReluctanceActuatorModel", "sensor"): ("", "the displacement sensors of the closed loop"),
+    ("ReluctanceActuatorModel", "controller"): ("", "the feedback law of the closed loop"),
+    ("PlantModel", "mass"): ("kg", "rotor mass carried by this bearing (or a modal mass)"),
+    ("PlantModel", "backup_clearance"): (
+        "m",
+        "radial clearance of the backup bearing (default: half the smallest gap)",
+    ),
+    ("PlantModel", "static_load"): (
+        "N",
+        "constant external force per direction, e.g. the weight [0, -m g] (default none)",
+    ),
+    ("AmplifierModel", "bandwidth_hz"): (
+        "Hz",
+        "bandwidth of the first-order current loop (absent: ideal)",
+    ),
+    ("AmplifierModel", "voltage"): (
+        "V",
+        "bus voltage: with the coil inductance it bounds di/dt (App. B; absent: no limit)",
+    ),
+    ("AmplifierModel", "current_limit"): ("A", "largest |current| per coil (absent: no limit)"),
+    ("SensorModel", "bandwidth_hz"): ("Hz", "first-order sensor bandwidth (absent: ideal)"),
+    ("SensorModel", "delay_s"): ("s", "measurement delay (a Pade approximant in the linear loop)"),
+    ("SensorModel", "pade_order"): ("", "order of the Pade approximant of the delay"),
+    ("SensorModel", "noise_rms"): ("m", "white measurement noise per sample (simulation)"),
+    ("ControllerModel", "type"): ("", '"pid", "tune", "transfer-function" or "lqr"'),
+    ("ControllerModel", "kp"): (
+        "N/m or A/m",
+        "proportional gain, u per metre (u in N with the bias linearization, A with a matrix)",
+    ),
+    ("ControllerModel", "ki"): ("N/(m s) or A/(m s)", "integral gain (pid, tune, lqr)"),
+    ("ControllerModel", "kd"): ("N s/m or A s/m", "derivative gain (pid)"),
+    ("ControllerModel", "derivative_filter_hz"): (
+        "Hz",
+        "corner of the derivative filter s w/(s + w) (absent: ideal derivative)",
+    ),
+    ("ControllerModel", "stiffness"): ("N/m", "target net stiffness K_i k_p - K_x (tune)"),
+    ("ControllerModel", "damping"): ("N s/m", "target damping K_i k_d (tune)"),
+    ("ControllerModel", "numerator"): (
+        "u/m",
+        "numerator coefficients, descending powers of s (transfer-function)",
+    ),
+    ("ControllerModel", "denominator"): (
+        "",
+        "denominator coefficients, descending powers of s (transfer-function)",
+    ),
+    ("ControllerModel", "lqr_position"): ("m", "Bryson weight: the displacement x_max (lqr)"),
+    ("ControllerModel", "lqr_velocity"): ("m/s", "Bryson weight: the velocity v_max (lqr)"),
+    ("ControllerModel", "lqr_control"): ("N or A", "Bryson weight: the control input u_max (lqr)"),
+    ("ControllerModel", "sample_rate_hz"): ("Hz", "rate of the digital controller (simulation)"),
+    ("ControllerModel", "detection_delay_s"): (
+        "s",
+        "coil failure to the switch to its fault-tolerant current law (simulation)",
+    ),
     # ----------------------------------------------------------------- stereotaxis helmet
     ("MSSSystem", "kind"): ("", 'the system kind, "stereotaxis-helmet"'),
     ("MSSSystem", "name"): ("", "label used in results"),
@@ -204,6 +262,13 @@ RANGES: dict[str, tuple[float, float]] = {
     "m/s^2": (1e-3, 1e3),
     "V": (1e-9, 1e5),
     "turns/m^2": (1.0, 1e10),
+    "Hz": (1e-6, 1e9),
+    "s": (1e-12, 1e4),
+    "N": (1e-12, 1e9),
+    "N/m": (1e-6, 1e13),
+    "N s/m": (1e-9, 1e10),
+    "m/s": (1e-9, 1e4),
+    "T, T/m or T/m^2": (1e-12, 1e6),
 }
 """Physical range of the magnitude of a nonzero value, per unit (the unit column of
 :data:`MEANINGS`): a subnormal or near-overflow number, or one far outside any machine, is

@@ -271,7 +271,7 @@ def test_analytic_W_P_with_dependent_columns_and_bad_P():
     r = analytic_W(M, np.hstack([P, P[:, :1]]))
     assert r.converged and r.residual < 1e-12
     for bad in (np.zeros_like(P), np.full_like(P, np.nan)):
-        with pytest.raises(ConfigError, match="P must be finite and span"):
+        with pytest.raises(ConfigError, match="P must be finite"):
             analytic_W(M, bad)
 
 

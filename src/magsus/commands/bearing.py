@@ -5,6 +5,8 @@ Usage::
     magsus bearing --system sym8 [--failed 2,5] [--json]
     magsus bearing --system asym6            # Table 3.1 bearing (built-in bearing-asym6)
     magsus bearing --system my_bearing.toml
+    magsus bearing --system sym8-si --closed-loop [--simulate T] [--step-load N]
+                   [--fail-coil K --at T]    # the bearing axis loop (modes in _closed_loop.py)
 
 Later modes (e.g. ``--faults``, ``--direct-optimal``) plug in without editing this file: a
 module ``magsus/commands/bearing_<name>.py`` (with no ``register`` of its own) defines
@@ -29,6 +31,9 @@ from typing import Any
 
 import numpy as np
 
+from magsus.commands._closed_loop import FLAGS as CLOSED_LOOP_FLAGS
+from magsus.commands._closed_loop import mode_options as closed_loop_options
+
 AddArgs = Callable[[argparse.ArgumentParser], None]
 Handler = Callable[[argparse.Namespace, Any], "int | None"]
 
@@ -41,6 +46,7 @@ MODES: list[tuple[AddArgs, Handler]] = []
 KNOWN_MODES: tuple[tuple[str, Any], ...] = (
     ("_faults", "BEARING_MODE"),
     ("_direct", ("add_direct_arguments", "handle_direct")),
+    ("_closed_loop", "BEARING_MODE"),
 )
 
 
@@ -81,7 +87,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "bearing",
         help="reluctance bearings (Meeker 1996): force matrices, realizability, "
-        "bias linearization; --faults: fault-tolerant W; --direct-optimal: power-optimal law",
+        "bias linearization; --faults: fault-tolerant W; --direct-optimal: power-optimal law; "
+        "--closed-loop: margins, ISO 14839-3 zone, nonlinear simulation",
         description="Magnetic-circuit force matrices M_j, realizability verdicts "
         "(Prop 5.3, Theorems 5.1, 5.2, 6.1) and a bias-linearization W of a radial bearing "
         "or multi-dof reluctance actuator.",
@@ -143,6 +150,7 @@ FLAGS = {
     "back_iron": "--back-iron",
     "saturation": "--saturation",
     "failed": "--failed",
+    **CLOSED_LOOP_FLAGS,
 }
 """The Python parameters of :mod:`magsus.systems.radial_bearing` and the options that set
 them (for :func:`magsus.cli.cli_message`)."""
@@ -150,6 +158,7 @@ them (for :func:`magsus.cli.cli_message`)."""
 MODE_OPTIONS: dict[str, tuple[str, ...]] = {
     "faults": ("max_failed", "ring_free", "iron_width", "fault_starts", "fault_workers"),
     "direct_optimal": ("bias", "saturation", "back_iron", "directions"),
+    "closed_loop": closed_loop_options(),
 }
 """Options (argparse dests) that only mean something with their mode flag (the key)."""
 

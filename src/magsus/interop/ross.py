@@ -122,7 +122,10 @@ def ross_parameters(bearing, op) -> dict[str, float] | None:
 
 def bearing_coefficients(op, controller, frequencies) -> dict[str, np.ndarray]:
     """``kxx, kxy, kyx, kyy`` (N/m) and ``cxx, cxy, cyx, cyy`` (N s/m) at ``frequencies``
-    (rad/s) of the operating point ``op`` under ``u = -C(s) x`` (module docstring)."""
+    (rad/s) of the operating point ``op`` under ``u = -C(s) x`` (module docstring).
+    ``controller(s)`` gives one value per frequency (the same on every axis) or a matrix
+    ``(n_w, m, 2)`` per frequency (e.g. amplifier, controller and sensor together:
+    :meth:`magsus.dynamics.loop.Loop.feedback_response`)."""
     w = np.asarray(frequencies, dtype=float)
     if w.ndim != 1 or not np.all(np.isfinite(w)) or np.any(w <= 0):
         raise ConfigError(
@@ -135,8 +138,11 @@ def bearing_coefficients(op, controller, frequencies) -> dict[str, np.ndarray]:
             "two columns, or the bias linearization)",
             param="result",
         )
-    C = np.asarray(controller(1j * w), dtype=complex).reshape(-1)  # (n_w,)
-    G = Ki[None, :, :] * C[:, None, None]  # K_i C(jw) per axis, (n_w,2,2)
+    C = np.asarray(controller(1j * w), dtype=complex)
+    if C.ndim == 3:  # a matrix C(jw) per frequency, (n_w, m, 2): u = -C x
+        G = np.einsum("jm,wmk->wjk", Ki, C)
+    else:  # the same C(jw) on every axis
+        G = Ki[None, :, :] * C.reshape(-1)[:, None, None]  # K_i C(jw), (n_w,2,2)
     k = G.real - Kx[None]
     c = G.imag / w[:, None, None]
     out = {}

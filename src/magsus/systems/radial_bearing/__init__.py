@@ -1,15 +1,18 @@
 """Radial magnetic bearings and other reluctance actuators (Meeker 1996 ch. 3, 5-9, App. A):
 one home for the system kind ``"radial-bearing"``.
 
-==============  ===============================================================================
-module          what it holds
-==============  ===============================================================================
-``schema``      the file format (``[[poles]]`` with angles or gap gradients), ``load_actuator``
-``model``       :class:`RadialBearing`: circuit, stator, bias; M_j, V, V_s, L, symmetry
-``analysis``    the standard analysis: M_j, realizability, a bias linearization W, inductance
-``faults``      fault tolerance: the load-capacity-optimal W of every failure map
-``direct``      power-optimal (direct) current laws, saturation, look-up tables
-==============  ===============================================================================
+====================  =======================================================================
+module                what it holds
+====================  =======================================================================
+``schema``            the file format ([[poles]] with angles or gap gradients), ``load_actuator``
+``model``             :class:`RadialBearing`: circuit, stator, bias; M_j, V, V_s, L, symmetry
+``analysis``          the standard analysis: M_j, realizability, a bias linearization W, inductance
+``faults``            fault tolerance: the load-capacity-optimal W of every failure map
+``direct``            power-optimal (direct) current laws, saturation, look-up tables
+``closed_loop``       the bearing axis loop: poles, margins, ISO 14839-3 zone, dynamic stiffness
+``simulation``        nonlinear time simulation: exact force, amplifier, sensor, coil failures
+``fault_recovery``    the SI fault-tolerant law of a map, fault-case recovery, step-load limit
+====================  =======================================================================
 """
 
 from magsus.systems.radial_bearing.analysis import (

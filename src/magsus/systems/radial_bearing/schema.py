@@ -23,6 +23,12 @@ from magsus.actuators.circuit import (
 from magsus.config import StrictModel, load_system
 from magsus.constants import MU0
 from magsus.errors import ConfigError
+from magsus.systems.radial_bearing.loop_schema import (
+    AmplifierModel,
+    ControllerModel,
+    PlantModel,
+    SensorModel,
+)
 
 MAX_CURRENT = 1e5
 """Largest |current| of a coil, A."""
@@ -220,7 +226,9 @@ class ReluctanceActuatorModel(StrictModel):
 
     Keys: ``name``, ``description``, ``source``, ``units`` ("SI" or "nondimensional": the
     latter sets mu0 = 1 as in Appendix A), ``directions`` (default ["x", "y"]), defaults
-    ``area`` (m^2), ``turns``, ``gap`` (m), and a list ``[[poles]]``.
+    ``area`` (m^2), ``turns``, ``gap`` (m), and a list ``[[poles]]``; optional tables
+    ``[operating_point]`` and, for the closed loop, ``[plant]``, ``[amplifier]``, ``[sensor]``,
+    ``[controller]`` (:mod:`.loop_schema`).
 
     Checks beyond the types: at most :data:`MAX_POLES` poles; pole angles within
     +-:data:`MAX_ANGLE_DEG` and at least :data:`MIN_POLE_SEPARATION_DEG` apart; direction
@@ -243,6 +251,10 @@ class ReluctanceActuatorModel(StrictModel):
     gap: float | None = None
     poles: list[PoleModel]
     operating_point: OperatingPointModel | None = None
+    plant: PlantModel | None = None
+    amplifier: AmplifierModel | None = None
+    sensor: SensorModel | None = None
+    controller: ControllerModel | None = None
 
     @field_validator("units")
     @classmethod
@@ -365,6 +377,12 @@ class ReluctanceActuatorModel(StrictModel):
                 raise ValueError(
                     f"operating_point.coil_resistance has "
                     f"{len(op.coil_resistance)} values for {n} coils"
+                )
+        if self.plant is not None and self.plant.static_load is not None:
+            if len(self.plant.static_load) != k:
+                raise ValueError(
+                    f"plant.static_load has {len(self.plant.static_load)} values for {k} "
+                    "directions: give one force per direction (N)"
                 )
         return self
 
