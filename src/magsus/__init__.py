@@ -6,6 +6,7 @@ The front door, in SI units throughout::
     system = magsus.load("sym8")          # a built-in name or a path to a TOML file
     result = magsus.analyze(system)       # the kind's standard analysis; options as keywords
     result.to_dict(); print(result.summary())
+    magsus.report([system], out="my-report")   # HTML report: the figures of its kind
 
 ``magsus.builtin_systems()`` lists the built-in names; ``system.kind`` is one of
 ``"planar-array"``, ``"radial-bearing"``, ``"stereotaxis-helmet"``, ``"rotor"``
@@ -46,10 +47,12 @@ _ENGINE = {
 
 
 def __getattr__(name: str):
-    if name in _ENGINE:
-        import importlib
+    import importlib
 
+    if name in _ENGINE:
         return getattr(importlib.import_module(_ENGINE[name]), name)
+    if name == "report":  # the report package, callable: magsus.report(systems, out=...)
+        return importlib.import_module("magsus.report")
     raise AttributeError(f"module 'magsus' has no attribute {name!r}")
 
 
@@ -58,6 +61,7 @@ __all__ = [
     "load",
     "analyze",
     "builtin_systems",
+    "report",
     "KINDS",
     "MagsusError",
     "ConfigError",

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from magsus import __version__
+from magsus.report.interactive import INIT_SCRIPT, PLOTLY_FILE, plot_html
 from magsus.report.model import Comparison, Section, tally
 
 LONG_TABLE = 12
@@ -43,6 +44,8 @@ figure{margin:0.4em 0;flex:1 1 420px;max-width:560px}
 figure img{width:100%;height:auto;border:1px solid #ddd}
 figure.wide{flex-basis:100%;max-width:100%}
 figure.wide .scroll img{width:100%;min-width:760px}
+figure.interactive{flex-basis:100%;max-width:100%}
+.iplot{width:100%}
 figcaption{font-size:0.85em;color:#444}
 .note{font-size:0.9em;color:#444;background:#f7f7f2;border-left:3px solid #bb9;padding:0.3em 0.8em}
 nav ul{padding-left:1.2em}
@@ -167,15 +170,21 @@ def _free_table(idx: int, k: int, t) -> str:
     return f'<h3 id="s{idx}-t{k}">{title}</h3>{body}{note}'
 
 
-def _figures(sec: Section, figdir: Path | None) -> str:
+def _figures(idx: int, sec: Section, figdir: Path | None, interactive: bool = False) -> str:
     if not sec.figures:
         return ""
     out = ['<div class="figs">']
-    for f in sec.figures:
+    for k, f in enumerate(sec.figures):
         src = f"figures/{html.escape(f.filename)}"
         wide = figdir is not None and png_width(figdir / f.filename) > WIDE_FIGURE_PX
         img = f'<img src="{src}" alt="{html.escape(f.caption[:120])}" loading="lazy">'
-        if wide:
+        if interactive and f.interactive:
+            out.append(
+                f'<figure class="interactive">{plot_html(f"s{idx}-p{k}", f.interactive)}'
+                f"<noscript>{img}</noscript><figcaption>{html.escape(f.caption)} "
+                f'(<a href="{src}">static image</a>)</figcaption></figure>'
+            )
+        elif wide:
             out.append(
                 f'<figure class="wide"><div class="scroll"><a href="{src}">{img}</a>'
                 f"</div><figcaption>{html.escape(f.caption)} "
@@ -190,14 +199,17 @@ def _figures(sec: Section, figdir: Path | None) -> str:
     return "".join(out)
 
 
-def section_html(idx: int, sec: Section, figdir: Path | None = None) -> str:
-    """One section: title, summary, tally, figures, comparisons, tables, notes."""
+def section_html(
+    idx: int, sec: Section, figdir: Path | None = None, interactive: bool = False
+) -> str:
+    """One section: title, summary, tally, figures (drawn by plotly where ``interactive``
+    and the figure has a twin), comparisons, tables, notes."""
     out = [f'<section id="s{idx}"><h2>{html.escape(sec.title)}</h2>']
     if sec.summary:
         out.append(f"<p>{html.escape(sec.summary)}</p>")
     if sec.comparisons:
         out.append(f"<p><b>{html.escape(tally_text(sec))}</b></p>")
-    out.append(_figures(sec, figdir))
+    out.append(_figures(idx, sec, figdir, interactive))
     if sec.comparisons:
         out.append(comparisons_html(idx, sec.comparisons))
     out += [_free_table(idx, k, t) for k, t in enumerate(sec.tables)]
@@ -207,11 +219,15 @@ def section_html(idx: int, sec: Section, figdir: Path | None = None) -> str:
 
 
 def scoreboard(sections: list[Section]) -> str:
-    """Per section: counts within / outside tolerance / not comparable, each linking to the
-    rows it counts."""
+    """Per section with comparisons: counts within / outside tolerance / not comparable,
+    each linking to the rows it counts ("" when no section compares with a reference)."""
+    if not any(s.comparisons for s in sections):
+        return ""
     rows = []
     tot = [0, 0, 0]
     for i, s in enumerate(sections):
+        if not s.comparisons:
+            continue
         t = tally(s)
         tot = [a + b for a, b in zip(tot, t)]
         cells = "".join(
@@ -236,22 +252,30 @@ def scoreboard(sections: list[Section]) -> str:
 
 
 def render_html(
-    sections: list[Section], elapsed: float, figdir: Path | None = None, intro: str = ""
+    sections: list[Section],
+    elapsed: float,
+    figdir: Path | None = None,
+    intro: str = "",
+    interactive: bool = False,
 ) -> str:
-    """The whole page."""
+    """The whole page; ``interactive``: figures with a plotly twin are drawn by plotly.js
+    (:data:`~magsus.report.interactive.PLOTLY_FILE` beside the page, no CDN)."""
     nav = "".join(
         f'<li><a href="#s{i}">{html.escape(s.title)}</a></li>' for i, s in enumerate(sections)
     )
-    body = "\n".join(section_html(i, s, figdir) for i, s in enumerate(sections))
+    body = "\n".join(section_html(i, s, figdir, interactive) for i, s in enumerate(sections))
     intro = intro or (
         "Every number is computed on this machine; published values are from "
         "the references (NASA TP-3229; Meeker 1996; Hebbale &amp; Taylor)."
     )
+    scripts = f"<script>{SCRIPT}</script>"
+    if interactive:
+        scripts += f'<script src="{PLOTLY_FILE}"></script><script>{INIT_SCRIPT}</script>'
     return (
         "<!doctype html><html lang='en'><head><meta charset='utf-8'>"
         "<meta name='viewport' content='width=device-width, initial-scale=1'>"
         f"<title>magsus report</title><style>{CSS}</style>"
-        f"<script>{SCRIPT}</script></head><body><h1>magsus report</h1>"
+        f"{scripts}</head><body><h1>magsus report</h1>"
         f"<p>magsus {__version__}; {len(sections)} sections; built in {elapsed:.1f} s. "
         f"{intro}</p>{scoreboard(sections)}<nav><ul>{nav}</ul></nav>{body}</body></html>"
     )

@@ -51,10 +51,18 @@ class Table(Serializable):
 
 @dataclass(frozen=True)
 class Figure(Serializable):
-    """A PNG written by the study into the report's figure folder."""
+    """A PNG written by the study into the report's figure folder.
+
+    ``interactive``: optionally the same figure as a plotly specification (plain JSON,
+    :mod:`magsus.report.interactive`), drawn in the page of ``magsus report --interactive``;
+    not written to results.json.
+    """
 
     filename: str
     caption: str
+    interactive: dict[str, Any] | None = field(default=None, compare=False, repr=False)
+
+    _json_exclude = ("interactive",)
 
 
 @dataclass(frozen=True)

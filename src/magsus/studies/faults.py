@@ -33,8 +33,9 @@ def report_options():
     return SearchOptions(seed=0)
 
 
-#: Radial-label angle of the polar plots: between poles 4 (157.5 deg) and 5 (202.5 deg).
-RLABEL_DEG = 180.0
+#: Grid rings of the polar plots, a b_sat^2/mu0 (their values are in the legend title: radial
+#: tick labels inside the panels sat on the curves).
+RINGS = (0.25, 0.5, 0.75, 1.0)
 
 
 def _polar_figure(model, catalogue, figdir: Path) -> str:
@@ -54,6 +55,7 @@ def _polar_figure(model, catalogue, figdir: Path) -> str:
     axes = np.ravel(axes)
     ang = np.deg2rad(np.asarray(model.angles_deg))
     circ = np.linspace(0, 2 * np.pi, 361)
+    rings = [t for t in RINGS if t < rmax]
     for k, ax in enumerate(axes):
         if k >= len(catalogue.unique):
             ax.axis("off")
@@ -90,11 +92,8 @@ def _polar_figure(model, catalogue, figdir: Path) -> str:
         for lab, a_on in zip(ax.get_xticklabels(), on):
             lab.set_color("C3" if a_on else "k")
         ax.set_rlim(0, rmax)
-        ax.set_rticks([t for t in (0.25, 0.5, 0.75, 1.0) if t < rmax])
-        ax.set_rlabel_position(RLABEL_DEG)
-        ax.tick_params(axis="y", labelsize=7, labelcolor="0.3")
-        for lab in ax.get_yticklabels():
-            lab.set_bbox({"facecolor": "white", "alpha": 0.7, "edgecolor": "none", "pad": 0.4})
+        ax.set_rticks(rings)
+        ax.set_yticklabels([])  # ring values in the legend title: inside, they sat on curves
         ax.set_title(
             f"case {k + 1}: {sol.active}\nf_max = {sol.f_max:.4f} "
             f"({catalogue.relative(sol):.1f} %)",
@@ -107,7 +106,8 @@ def _polar_figure(model, catalogue, figdir: Path) -> str:
         loc="outside lower center",
         ncols=5,
         fontsize=9,
-        title="angular ticks: coil (pole) numbers, red = working",
+        title="angular ticks: coil (pole) numbers, red = working; grid rings at |f| = "
+        f"{', '.join(f'{t:g}' for t in rings)} a b_sat^2/mu0",
         title_fontsize=9,
     )
     fig.suptitle(

@@ -12,6 +12,12 @@ from magsus.inverse.direct import trace_rays
 from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing.direct import RadialBearing
 
+FORCE_UNIT = "a b_sat^2/mu0"
+"""The non-dimensional force unit of App A (a the pole area)."""
+
+CURRENT_UNIT = "g_o b_sat/(mu0 N)"
+"""The non-dimensional current unit of App A (g_o the gap, N the turns)."""
+
 
 def figure_one_dof(figdir: Path) -> str:
     """Fig 7.2: i1 versus f for the bias levels of section 7.2, with eq. 1.9."""
@@ -76,9 +82,9 @@ def figure_coil_surface(
         rcount=200,
         ccount=200,
     )
-    a3.set_xlabel("f1")
-    a3.set_ylabel("f2")
-    a3.set_zlabel("i1")
+    a3.set_xlabel(f"f1 ({FORCE_UNIT})", fontsize=8)
+    a3.set_ylabel(f"f2 ({FORCE_UNIT})", fontsize=8)
+    a3.set_zlabel(f"i1 ({CURRENT_UNIT})", fontsize=8)
     a3.set_xticks([-1, 0, 1])
     a3.set_yticks([-1, 0, 1])
     a3.tick_params(labelsize=8)
@@ -90,9 +96,7 @@ def figure_coil_surface(
     levels = MaxNLocator(20).tick_values(lo, hi)
     cf = a2.contourf(X, Y, Z, levels=levels, cmap="viridis", extend="both")
     a2.contour(X, Y, Z, levels=levels[::2], colors="k", linewidths=0.3)
-    fig.colorbar(
-        cf, ax=a2, label=f"i1, non-dimensional current (App A; bias i_o1 = {setup.bias[0]:g})"
-    )
+    fig.colorbar(cf, ax=a2, label=f"i1, {CURRENT_UNIT} (App A; bias i_o1 = {setup.bias[0]:g})")
     rmax = float(s.max())
     for ang in setup.angles:
         a2.plot([0, rmax * np.cos(ang)], [0, rmax * np.sin(ang)], ":", color="w", lw=0.8)
@@ -141,8 +145,8 @@ def figure_coil_surface(
     a2.set_aspect("equal")
     a2.set_xticks([-1, 0, 1])
     a2.set_yticks([-1, 0, 1])
-    a2.set_xlabel("f1, non-dimensional force (App A)")
-    a2.set_ylabel("f2")
+    a2.set_xlabel(f"f1, {FORCE_UNIT} (App A)")
+    a2.set_ylabel(f"f2, {FORCE_UNIT}")
     a2.set_title("coil-1 current over the force plane", fontsize=10)
     return save(fig, Path(figdir) / name)
 
@@ -168,9 +172,12 @@ def figure_power_flux(figdir: Path, pf: dict) -> str:
         a2.fill_between(s, B["min"], B["max"], color=col, alpha=0.2)
         a2.plot(s, B["max"], color=col, label=lab)
     a2.axhline(1.0, color="k", lw=0.8, ls="--", label="b_sat")
-    a1.set_xlabel("|f|, non-dimensional force (App A)")
-    a1.set_ylabel("resistive power i'i (line: mean, band: min-max over directions)", fontsize=9)
-    a2.set_xlabel("|f|, non-dimensional force (App A)")
+    a1.set_xlabel(f"|f|, {FORCE_UNIT} (App A)")
+    a1.set_ylabel(
+        f"resistive power i'i, R ({CURRENT_UNIT})^2\n(line: mean, band: min-max over directions)",
+        fontsize=9,
+    )
+    a2.set_xlabel(f"|f|, {FORCE_UNIT} (App A)")
     a2.set_ylabel(
         "peak |b| in the stator, units of b_sat\n(line: worst direction, band: min-max)", fontsize=9
     )
@@ -207,8 +214,8 @@ def figure_capacity_vs_bias(
         ms=9,
         label=f"Meeker (1996) sec 9.2: {pub.SEC_9_2_SATURATION_FORCE}",
     )
-    ax.set_xlabel("bias level c (i_o = c NSNS)")
-    ax.set_ylabel("load capacity before saturation |f|")
+    ax.set_xlabel(f"bias level c (i_o = c NSNS), {CURRENT_UNIT}")
+    ax.set_ylabel(f"load capacity before saturation |f|, {FORCE_UNIT}")
     ax.set_title("Load capacity versus bias level (Fig 9.8)")
     ax.legend(fontsize=8, loc="lower center")
     return save(fig, Path(figdir) / "direct_capacity_vs_bias.png")

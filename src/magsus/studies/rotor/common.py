@@ -44,7 +44,7 @@ def loci_figure(branch, path, xlim, title: str, caption: str, inset: float | Non
     sc = ax.scatter(ev.real.ravel(), ev.imag.ravel(), c=col, s=4, cmap="viridis")
     ax.axvline(0, color="k", lw=0.6)
     if inset is not None:
-        axi = ax.inset_axes([0.05, 0.52, 0.34, 0.36])
+        axi = ax.inset_axes([0.13, 0.55, 0.32, 0.36])
         axi.scatter(
             ev.real.ravel(),
             ev.imag.ravel(),
@@ -58,10 +58,12 @@ def loci_figure(branch, path, xlim, title: str, caption: str, inset: float | Non
         axi.set_xlim(-40, 40)
         axi.set_ylim(0.6 * inset, 1.4 * inset)
         axi.tick_params(labelsize=6)
+        axi.set_xlabel("Re (1/s)", fontsize=6, labelpad=2)
+        axi.set_ylabel("Im (rad/s)", fontsize=6, labelpad=2)
         axi.set_title("Hopf crossing", fontsize=7)
     ax.set_xlim(*xlim)
     ax.set_xlabel("Re (1/s)")
-    ax.set_ylabel("Im (1/s)")
+    ax.set_ylabel("Im (rad/s)")
     ax.set_title(title)
     fig.colorbar(sc, ax=ax, label="rpm")
     return Figure(save(fig, path), caption)

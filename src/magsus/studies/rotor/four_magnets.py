@@ -271,6 +271,8 @@ def fig11_transients(t: FourMagnets, eq25, figdir):
     axz.set_ylim(ye25 - zoom, ye25 + zoom)
     axz.set_aspect("equal")
     axz.tick_params(labelsize=6)
+    axz.set_xlabel("x (mm)", fontsize=6, labelpad=1)
+    axz.set_ylabel("y (mm)", fontsize=6, labelpad=1)
     axz.set_title(f"zoom +-{zoom:.2f} mm", fontsize=7)
     cl4 = m4.clearance * 1e3
     for sgn, lab in ((1, "pole faces (+-Delta / cos theta)"), (-1, None)):

@@ -280,21 +280,28 @@ def _ray_limit(a: np.ndarray, c: np.ndarray, b_sat: float) -> np.ndarray:
     return lim.min(axis=-1)
 
 
+def _along(M, bias, W, aim, Vs, b_sat, dirs):
+    """Along each force direction (rows of ``dirs``): the force at which the first stator
+    section reaches ``b_sat`` (its component along the direction), the coil currents there and
+    the angle (deg) between the force and the direction."""
+    a = Vs @ bias
+    step = (W @ (aim @ dirs.T)).T  # coil currents per unit s, (p, n)
+    s = _ray_limit(a, step @ Vs.T, b_sat)
+    i = bias + s[:, None] * step
+    F = np.einsum("pa,jab,pb->pj", i, M, i) - np.einsum("a,jab,b->j", bias, M, bias)
+    cap = np.einsum("pj,pj->p", F, dirs)
+    cosang = np.clip(cap / np.maximum(np.linalg.norm(F, axis=1), 1e-300), -1, 1)
+    return cap, i, np.degrees(np.arccos(cosang))
+
+
 def _capacity(bearing, bias, W, aim, Vs, b_sat, n_dir):
     """(capacity, worst direction index or angle, currents there, direction error deg)."""
     M = bearing.M
     k = M.shape[0]
     D = _directions(k, n_dir)
-    a = Vs @ bias
 
     def along(dirs):
-        step = (W @ (aim @ dirs.T)).T  # coil currents per unit s, (p, n)
-        s = _ray_limit(a, step @ Vs.T, b_sat)
-        i = bias + s[:, None] * step
-        F = np.einsum("pa,jab,pb->pj", i, M, i) - np.einsum("a,jab,b->j", bias, M, bias)
-        cap = np.einsum("pj,pj->p", F, dirs)
-        cosang = np.clip(cap / np.maximum(np.linalg.norm(F, axis=1), 1e-300), -1, 1)
-        return cap, i, np.degrees(np.arccos(cosang))
+        return _along(M, bias, W, aim, Vs, b_sat, dirs)
 
     cap, cur, err = along(D)
     j = int(np.argmin(cap))
@@ -313,6 +320,48 @@ def _capacity(bearing, bias, W, aim, Vs, b_sat, n_dir):
             c2, i2, _ = along(d)
             best = (float(c2[0]), d[0], i2[0], best[3])
     return best
+
+
+def capacity_by_direction(
+    bearing: RadialBearing, point: OperatingPoint, theta: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The load capacity of the operating point's current law per force direction (the
+    curve whose minimum is ``point.load_capacity_N``).
+
+    Parameters
+    ----------
+    bearing : RadialBearing
+        The bearing of ``point`` (two force directions, x and y).
+    point : OperatingPoint
+        With ``b_sat_T`` given.
+    theta : ndarray (p,)
+        Force directions, rad from the x axis.
+
+    Returns
+    -------
+    capacity : ndarray (p,)
+        Force (N; App. A units for a non-dimensional bearing) along each direction at which
+        the first stator section reaches ``b_sat``.
+    currents : ndarray (p, n)
+        Coil currents there, A.
+    """
+    if bearing.k != 2 or point.b_sat_T is None:
+        raise ConfigError(
+            "capacity_by_direction needs a two-direction bearing and an operating point with b_sat",
+            param="point",
+        )
+    theta = np.atleast_1d(np.asarray(theta, dtype=float))
+    dirs = np.column_stack((np.cos(theta), np.sin(theta)))
+    aim = (
+        np.eye(bearing.k)
+        if point.wiring == "bias-linearization"
+        else np.linalg.pinv(point.current_gain_N_per_A)
+    )
+    Vs = bearing.stator.Vs if bearing.angles_deg else bearing.V
+    cap, cur, _ = _along(
+        bearing.M, point.bias_currents_A, point.W, aim, Vs, float(point.b_sat_T), dirs
+    )
+    return cap, cur
 
 
 # ------------------------------------------------------------------- the analysis
