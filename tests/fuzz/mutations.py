@@ -55,6 +55,10 @@ EXTREME = [
     10**30,
 ]
 WRONG_TYPES = ["text", "", True, False, [], [1, 2], ["a"], {}, {"x": 1}, 1, 2.5]
+DATA_OPS = ["delete", "type", "extreme", "scale", "nest", "unknown", "empty", "repeat"]
+"""The classes of data mutation (:func:`mutated_document`)."""
+TEXT_OPS = ["truncate", "deep-array", "deep-table", "encoding", "repeat-line", "binary"]
+"""The classes of text mutation (:func:`mutated_text`)."""
 UNKNOWN_KEYS = ["colour", "unit", "turn", "gapp", "Area", "x", "kind2"]
 
 
@@ -132,11 +136,7 @@ def mutated_document(draw, doc: dict[str, Any]) -> tuple[str, dict[str, Any]]:
     where = draw(st.sampled_from(paths(doc)))
     parent, key = _parent(doc, where), where[-1]
     old = parent[key]
-    op = draw(
-        st.sampled_from(
-            ["delete", "type", "extreme", "scale", "nest", "unknown", "empty", "repeat"]
-        )
-    )
+    op = draw(st.sampled_from(DATA_OPS))
     if op == "delete":
         del parent[key]
     elif op == "type":
@@ -169,11 +169,7 @@ def mutated_document(draw, doc: dict[str, Any]) -> tuple[str, dict[str, Any]]:
 @st.composite
 def mutated_text(draw, text: str) -> tuple[str, bytes]:
     """(mutation class, file bytes): the TOML text broken as a file can be."""
-    op = draw(
-        st.sampled_from(
-            ["truncate", "deep-array", "deep-table", "encoding", "repeat-line", "binary"]
-        )
-    )
+    op = draw(st.sampled_from(TEXT_OPS))
     data = text.encode()
     if op == "truncate":
         return op, data[: draw(st.integers(0, max(0, len(data) - 1)))]
@@ -209,6 +205,8 @@ EXPENSIVE = {
     "--simulate": ["0.01", "0.05"],
     "--sweep": ["0:100", "1000:1200"],
     "--out": None,  # writes a whole report
+    "--max-step-load": None,  # a bisection over nonlinear simulations
+    "--fault-cases": None,  # the recovery of every fault case (8 s)
 }
 """Options whose valid values cost seconds to minutes."""
 
@@ -245,6 +243,7 @@ PLAUSIBLE = [
     "10",
     "0.001",
     "sym8",
+    "sym8-si",
     "two-magnet",
     "published",
     "limited:20",
@@ -266,25 +265,31 @@ def _options(p: argparse.ArgumentParser) -> list[argparse.Action]:
 
 
 @st.composite
-def option_value(draw, action: argparse.Action) -> list[str]:
+def option_value(draw, action: argparse.Action, plausible: bool = False) -> list[str]:
+    """``[flag, values...]``: values from the malformed, plausible (or cheap) and enumerated
+    pools; with ``plausible`` never malformed and never a missing or extra value."""
     flag = action.option_strings[0]
     cheap = EXPENSIVE.get(flag, PLAUSIBLE)
     if action.nargs == 0:
         return [flag]
     n = action.nargs if isinstance(action.nargs, int) else 1
     pools = (
-        [MALFORMED]
+        ([] if plausible else [MALFORMED])
         + ([cheap] if cheap else [])
         + ([list(action.choices)] if action.choices else [])
-    )
+    ) or [MALFORMED]
     vals = [draw(st.sampled_from(draw(st.sampled_from(pools)))) for _ in range(n)]
-    if draw(st.integers(0, 9)) == 0:  # a missing or an extra value
+    if not plausible and draw(st.integers(0, 9)) == 0:  # a missing or an extra value
         vals = vals[:-1] if draw(st.booleans()) else vals + ["1"]
     return [flag, *vals]
 
 
-BASE = {"mss": ["--point", "1", "1", "1", "--direction", "1", "0", "0"]}
-"""Arguments a command needs to get past its first check (given in half the examples)."""
+BASE = {
+    "mss": [["--point", "1", "1", "1", "--direction", "1", "0", "0"]],
+    "bearing": [["--system", "sym8-si"], ["--system", "sym8-si", "--closed-loop"]],
+}
+"""Arguments that get a command past its first check or into a mode (one of them, or none,
+per example)."""
 
 
 @st.composite
@@ -296,10 +301,11 @@ def command_line(draw, name: str, parser: argparse.ArgumentParser) -> tuple[str,
         if EXPENSIVE.get(a.option_strings[0], True) is not None and "--json" not in a.option_strings
     ]
     chosen = draw(st.lists(st.sampled_from(opts), max_size=4)) if opts else []
-    argv = [name] + (BASE.get(name, []) if draw(st.booleans()) else [])
+    argv = [name] + draw(st.sampled_from([[], *BASE.get(name, [])]))
+    plausible = draw(st.booleans())
     for a in chosen:
-        argv += draw(option_value(a))
-    kind = "options" if chosen else "bare"
+        argv += draw(option_value(a, plausible))
+    kind = ("plausible-options" if plausible else "options") if chosen else "bare"
     extra = draw(st.sampled_from([None, None, None, "--no-such-option", "positional", "repeat"]))
     if extra == "repeat" and chosen:
         argv += draw(option_value(chosen[0]))

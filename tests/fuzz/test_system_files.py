@@ -4,6 +4,7 @@ command of its kind. Exit 0 with finite JSON, or exit 2 with one line; never a t
 from __future__ import annotations
 
 import tomllib
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -12,7 +13,14 @@ import magsus
 from magsus.systems import detect_kind
 from tests.clihelp import builtin_text
 from tests.fuzz.checks import run_checked
-from tests.fuzz.mutations import EXAMPLES, mutated_document, mutated_text, to_toml
+from tests.fuzz.mutations import (
+    DATA_OPS,
+    EXAMPLES,
+    TEXT_OPS,
+    mutated_document,
+    mutated_text,
+    to_toml,
+)
 
 COMMAND = {
     "planar-array": ["lgmss"],
@@ -34,6 +42,16 @@ def _command(name: str, path: str) -> list[str]:
 
 def test_every_kind_has_a_command():
     assert set(COMMAND) == set(magsus.KINDS)
+
+
+def test_reliability_page_reports_every_class():
+    """docs/reliability.md shows the counts of every mutation class the suite draws (run
+    the suite with MAGSUS_FUZZ_COUNTS and python -m tests.fuzz.counts after a change)."""
+    page = (Path(__file__).resolve().parents[2] / "docs" / "reliability.md").read_text()
+    for op in DATA_OPS:
+        assert f"| file-data | {op} |" in page, op
+    for op in TEXT_OPS:
+        assert f"| file-text | {op} |" in page, op
 
 
 def test_writer_round_trips_every_builtin():

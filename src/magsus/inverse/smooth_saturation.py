@@ -5,9 +5,9 @@ B-H relations of the iron enter as unknowns and equality constraints beside the 
 constraints, and the minimum-power currents are continued in the force by
 :func:`trace_smooth`.  Two actuators are modelled: the 2-horseshoe example of section 9.3
 (:class:`HorseshoePair`, SI units: A, T, A/m, N) and an n-pole radial bearing with iron in
-every pole leg, back-iron and journal section (:class:`~magsus.inverse.saturating_bearing.SaturatingBearing`, non-dimensional as
-in App A).  B-H curves: :func:`bh_silicon_iron` (the dissertation's silicon iron) and
-:func:`bh_linear`.
+every pole leg, back-iron and journal section
+(:class:`~magsus.inverse.saturating_bearing.SaturatingBearing`, non-dimensional as in App A).
+B-H curves: :func:`bh_silicon_iron` (the dissertation's silicon iron) and :func:`bh_linear`.
 
 Hard flux limits (section 9.4) are in :mod:`magsus.inverse.hard_saturation` and the
 saturation onset of the unsaturated law (section 9.2) in :mod:`magsus.inverse.saturation`.
