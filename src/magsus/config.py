@@ -9,6 +9,7 @@ that names the file, the offending key and what is wrong.
 from __future__ import annotations
 
 import difflib
+import math
 import re
 import tomllib
 import types
@@ -112,6 +113,14 @@ class StrictModel(BaseModel):
         if why:
             raise ValueError(why)
         return v
+
+
+def positive_or_absent(v: float | None, what: str) -> float | None:
+    """The body of a pydantic field validator: ``v`` absent (None) or a positive finite
+    number, else ValueError naming ``what`` (StrictModel reports it with file and key)."""
+    if v is not None and not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{what} must be positive (got {v:g})")
+    return v
 
 
 BUILTIN_ALIASES: dict[str, str] = {

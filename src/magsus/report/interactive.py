@@ -88,6 +88,11 @@ def layout(title: str, x: str, y: str, **kw: Any) -> dict:
     return {"title": {"text": title}, "xaxis": axis(x), "yaxis": axis(y), **kw}
 
 
+def map_spec(trace: dict, title: str, x: str, y: str) -> dict:
+    """A figure of one heatmap ``trace`` on equal-scaled axes (a map of a plane)."""
+    return spec([trace], {**layout(title, x, y), "yaxis": {**axis(y), "scaleanchor": "x"}})
+
+
 def line(x, y, name: str, unit: str = "", **kw: Any) -> dict:
     """A line trace whose hover text gives the value with its ``unit``."""
     tr = {"type": "scatter", "mode": "lines", "x": x, "y": y, "name": name}

@@ -234,12 +234,11 @@ def _field_map(system, res, ctx: Context, part: Part):
     ax.set_title("Coil field at equilibrium, y = 0")
     B0, G0, _ = _field_on(system, res, np.zeros((1, 3)))
     part.data["field_at_core"] = {"B_T": B0[0], "gradient_T_per_m": G0[0]}
-    twin = ip.spec(
-        [ip.heatmap(x, z, np.log10(mag), "log10 |B| (T)", "(log10 T)", colorscale="Viridis")],
-        {
-            **ip.layout("log10 |B| in the plane y = 0", "x, m", "z, m"),
-            "yaxis": {"title": {"text": "z, m"}, "scaleanchor": "x"},
-        },
+    twin = ip.map_spec(
+        ip.heatmap(x, z, np.log10(mag), "log10 |B| (T)", "(log10 T)", colorscale="Viridis"),
+        "log10 |B| in the plane y = 0",
+        "x, m",
+        "z, m",
     )
     return saved(
         ctx,
@@ -280,12 +279,11 @@ def _gradient_map(system, res, ctx: Context):
     ax.set_xlabel("x, m")
     ax.set_ylabel("y, m")
     ax.set_title("Lifting gradient B_xz, z = 0")
-    twin = ip.spec(
-        [ip.heatmap(x, x, bxz, "B_xz, T/m", "T/m", colorscale="RdBu", zmid=0)],
-        {
-            **ip.layout("B_xz at the core's height", "x, m", "y, m"),
-            "yaxis": {"title": {"text": "y, m"}, "scaleanchor": "x"},
-        },
+    twin = ip.map_spec(
+        ip.heatmap(x, x, bxz, "B_xz, T/m", "T/m", colorscale="RdBu", zmid=0),
+        "B_xz at the core's height",
+        "x, m",
+        "y, m",
     )
     return saved(
         ctx,

@@ -90,6 +90,17 @@ def _workspace(helmet, ws, what: str, point: np.ndarray, ctx: Context):
     )
 
 
+def _norm_map(fig, ax, X, Y, norm, det) -> None:
+    """log10 of the current norm per newton (A/N) on a grey ground (no solution), with the
+    singular set det G = 0 in cyan when det is defined (six coils)."""
+    ax.set_facecolor("0.75")
+    pc = ax.pcolormesh(X, Y, np.log10(norm), shading="auto", cmap="viridis")
+    fig.colorbar(pc, ax=ax, label="log10 |i| per newton (A/N)")
+    if np.all(np.isfinite(det)):
+        ax.contour(X, Y, det, levels=[0.0], colors="c", linewidths=1.2)
+        ax.plot([], [], "c-", label="singular set det G = 0")
+
+
 def _directions(helmet, point: np.ndarray, fdir: np.ndarray, ctx: Context, part: Part):
     """log10 current norm over all force directions at the chosen point, with the singular
     set (det G = 0 for six coils; sigma ratio below the threshold otherwise)."""
@@ -99,12 +110,7 @@ def _directions(helmet, point: np.ndarray, fdir: np.ndarray, ctx: Context, part:
     P, T = np.meshgrid(dm.phi_deg, dm.theta_deg)
     norm = np.where(np.isfinite(dm.norm["none"]), dm.norm["none"], np.nan)
     fig, ax = figure((WIDTH, 4.6))
-    ax.set_facecolor("0.75")
-    pc = ax.pcolormesh(P, T, np.log10(norm), shading="auto", cmap="viridis")
-    fig.colorbar(pc, ax=ax, label="log10 |i| per newton (A/N)")
-    if np.all(np.isfinite(dm.det)):
-        ax.contour(P, T, dm.det, levels=[0.0], colors="c", linewidths=1.2)
-        ax.plot([], [], "c-", label="singular set det G = 0")
+    _norm_map(fig, ax, P, T, norm, dm.det)
     sing = dm.sigma_ratio < SINGULAR_RATIO
     if np.any(sing):
         ax.plot(P[sing], T[sing], "c.", ms=3, label=f"sigma ratio < {SINGULAR_RATIO:g}")
@@ -161,12 +167,7 @@ def _skid(helmet, point: np.ndarray, fdir: np.ndarray, limited, ctx: Context):
     norm = np.where(np.isfinite(m.norm), m.norm, np.nan)
     E1, E2 = np.meshgrid(m.eps1_deg, m.eps2_deg, indexing="ij")
     fig, ax = figure((WIDTH, 5.0))
-    ax.set_facecolor("0.75")
-    pc = ax.pcolormesh(E1, E2, np.log10(norm), shading="auto", cmap="viridis")
-    fig.colorbar(pc, ax=ax, label="log10 |i| per newton (A/N)")
-    if np.all(np.isfinite(m.det)):
-        ax.contour(E1, E2, m.det, levels=[0.0], colors="c", linewidths=1.2)
-        ax.plot([], [], "c-", label="singular set det G = 0")
+    _norm_map(fig, ax, E1, E2, norm, m.det)
     t = np.linspace(0, 2 * np.pi, 200)
     ax.plot(cone * np.cos(t), cone * np.sin(t), "r--", lw=1, label=f"skid cone {cone:g} deg")
     if limited is not None and limited.eps_deg is not None and limited.ok:
@@ -177,12 +178,11 @@ def _skid(helmet, point: np.ndarray, fdir: np.ndarray, limited, ctx: Context):
     ax.set_ylabel("skid angle eps2, deg")
     ax.set_title("|i| per newton by seed orientation")
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncols=2)
-    twin = ip.spec(
-        [ip.heatmap(m.eps1_deg, m.eps2_deg, np.log10(norm).T, "log10 |i| (A/N)", "log10 A/N")],
-        {
-            **ip.layout("Current norm versus skid angles", "eps1, deg", "eps2, deg"),
-            "yaxis": {"title": {"text": "eps2, deg"}, "scaleanchor": "x"},
-        },
+    twin = ip.map_spec(
+        ip.heatmap(m.eps1_deg, m.eps2_deg, np.log10(norm).T, "log10 |i| (A/N)", "log10 A/N"),
+        "Current norm versus skid angles",
+        "eps1, deg",
+        "eps2, deg",
     )
     return saved(
         ctx,

@@ -18,6 +18,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from magsus.errors import ConfigError, InfeasibleError
+from magsus.reference import meeker1996 as pub
 from magsus.systems.radial_bearing import RadialBearing
 from magsus.systems.radial_bearing.fault_recovery import (
     fault_law,
@@ -225,19 +226,7 @@ def test_every_unique_fault_case_recovers(setup):
     (case 1 intact, cases 2-11 with one to three coils failed) end levitated and settled."""
     runs = recovery_runs(setup)
     rows = [r for r, _ in runs]
-    assert [r.active for r in rows] == [
-        "11111111",
-        "01111111",
-        "00111111",
-        "01011111",
-        "01101111",
-        "01110111",
-        "00011111",
-        "00101111",
-        "00110111",
-        "01010111",
-        "01011011",
-    ]
+    assert [r.active for r in rows] == list(pub.APP_A_1_CASES)  # the 11 maps of App. A.1
     assert rows[0].status == "levitated" and rows[0].recovered is None
     for r, sim in runs[1:]:
         assert r.status == "recovered" and r.recovered, (r.case, r.why)

@@ -24,7 +24,7 @@ from typing import Literal
 
 from pydantic import field_validator, model_validator
 
-from magsus.config import StrictModel
+from magsus.config import StrictModel, positive_or_absent
 
 MAX_GAIN = 1e12
 """Largest |gain| of a controller key (u/m, u/(m s), u s/m): beyond it no bearing is meant."""
@@ -34,12 +34,6 @@ MIN_GAIN = 1e-9
 
 MAX_FREQUENCY_HZ = 1e7
 """Largest bandwidth or rate accepted, Hz."""
-
-
-def _positive_or_none(v: float | None, what: str) -> float | None:
-    if v is not None and not v > 0:
-        raise ValueError(f"{what} must be positive (got {v:g})")
-    return v
 
 
 def _frequency(v: float | None) -> float | None:
@@ -55,9 +49,9 @@ class PlantModel(StrictModel):
     backup_clearance: float | None = None
     static_load: list[float] | None = None
 
-    _mass = field_validator("mass")(classmethod(lambda cls, v: _positive_or_none(v, "mass")))
+    _mass = field_validator("mass")(classmethod(lambda cls, v: positive_or_absent(v, "mass")))
     _clear = field_validator("backup_clearance")(
-        classmethod(lambda cls, v: _positive_or_none(v, "backup_clearance"))
+        classmethod(lambda cls, v: positive_or_absent(v, "backup_clearance"))
     )
 
     @field_validator("static_load")
@@ -77,9 +71,9 @@ class AmplifierModel(StrictModel):
     current_limit: float | None = None
 
     _bw = field_validator("bandwidth_hz")(classmethod(lambda cls, v: _frequency(v)))
-    _v = field_validator("voltage")(classmethod(lambda cls, v: _positive_or_none(v, "voltage")))
+    _v = field_validator("voltage")(classmethod(lambda cls, v: positive_or_absent(v, "voltage")))
     _i = field_validator("current_limit")(
-        classmethod(lambda cls, v: _positive_or_none(v, "current_limit"))
+        classmethod(lambda cls, v: positive_or_absent(v, "current_limit"))
     )
 
 

@@ -20,7 +20,7 @@ from magsus.actuators.circuit import (
     force_scale_problem,
     radial_bearing,
 )
-from magsus.config import StrictModel, load_system
+from magsus.config import StrictModel, load_system, positive_or_absent
 from magsus.constants import MU0
 from magsus.errors import ConfigError
 from magsus.systems.radial_bearing.loop_schema import (
@@ -46,13 +46,6 @@ MAX_GAP_GRADIENT = 1e6
 """Largest |dg_j/dx_q| of a ``gap_gradient`` entry (m/m, or m/rad for a rotation)."""
 
 
-def _positive(v: float | None, what: str) -> float | None:
-    """Validator body shared by the pole and actuator models: ``v`` absent or > 0."""
-    if v is not None and not v > 0:
-        raise ValueError(f"{what} must be positive (got {v})")
-    return v
-
-
 class PoleModel(StrictModel):
     """One pole of a reluctance actuator in a TOML file (``[[poles]]``).
 
@@ -67,9 +60,15 @@ class PoleModel(StrictModel):
     turns: float | None = None
     gap: float | None = None
 
-    _area = field_validator("area")(classmethod(lambda cls, v: _positive(v, "pole-face area")))
-    _gap = field_validator("gap")(classmethod(lambda cls, v: _positive(v, "nominal air gap")))
-    _turns = field_validator("turns")(classmethod(lambda cls, v: _positive(v, "number of turns")))
+    _area = field_validator("area")(
+        classmethod(lambda cls, v: positive_or_absent(v, "pole-face area"))
+    )
+    _gap = field_validator("gap")(
+        classmethod(lambda cls, v: positive_or_absent(v, "nominal air gap"))
+    )
+    _turns = field_validator("turns")(
+        classmethod(lambda cls, v: positive_or_absent(v, "number of turns"))
+    )
 
     @field_validator("angle_deg")
     @classmethod
@@ -263,9 +262,15 @@ class ReluctanceActuatorModel(StrictModel):
             raise ValueError("units must be 'SI' or 'nondimensional'")
         return v
 
-    _area = field_validator("area")(classmethod(lambda cls, v: _positive(v, "pole-face area")))
-    _gap = field_validator("gap")(classmethod(lambda cls, v: _positive(v, "nominal air gap")))
-    _turns = field_validator("turns")(classmethod(lambda cls, v: _positive(v, "number of turns")))
+    _area = field_validator("area")(
+        classmethod(lambda cls, v: positive_or_absent(v, "pole-face area"))
+    )
+    _gap = field_validator("gap")(
+        classmethod(lambda cls, v: positive_or_absent(v, "nominal air gap"))
+    )
+    _turns = field_validator("turns")(
+        classmethod(lambda cls, v: positive_or_absent(v, "number of turns"))
+    )
 
     @field_validator("directions")
     @classmethod

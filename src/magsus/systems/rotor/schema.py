@@ -12,9 +12,9 @@ from pathlib import Path
 from typing import ClassVar, Literal
 
 import numpy as np
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
-from magsus.config import StrictModel, load_system
+from magsus.config import StrictModel, load_system, positive_or_absent
 from magsus.constants import G
 
 Kind = Literal["single-magnet", "two-magnet", "four-magnet"]
@@ -79,12 +79,6 @@ def normalised_direction(v) -> tuple[float, float]:
     return a, b
 
 
-def _positive(v: float | None, what: str = "value") -> float | None:
-    if v is not None and not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{what} must be a positive finite number")
-    return v
-
-
 def _iron(v: float) -> float:
     """A relative permeability of the magnetic circuit (App. A, eq A.2) must be at least 1."""
     if v < 1.0:
@@ -120,8 +114,8 @@ class RotorSpec(StrictModel):
 
     @field_validator("mass", "diameter", "path_length", "relative_permeability", "conductivity")
     @classmethod
-    def _pos(cls, v):
-        return _positive(v)
+    def _pos(cls, v, info: ValidationInfo):
+        return positive_or_absent(v, info.field_name)
 
     @field_validator("relative_permeability")
     @classmethod
@@ -173,8 +167,8 @@ class MagnetSpec(StrictModel):
         "resistance",
     )
     @classmethod
-    def _pos(cls, v):
-        return _positive(v)
+    def _pos(cls, v, info: ValidationInfo):
+        return positive_or_absent(v, info.field_name)
 
     @field_validator("core_relative_permeability")
     @classmethod
@@ -315,7 +309,7 @@ class RotorSystem(StrictModel):
     @field_validator("gravity")
     @classmethod
     def _g(cls, v):
-        return _positive(v)
+        return positive_or_absent(v, "gravity")
 
     @field_validator("gap", mode="before")
     @classmethod
@@ -328,7 +322,7 @@ class RotorSystem(StrictModel):
     @classmethod
     def _gap(cls, v):
         if v != "balance":
-            _positive(v, "gap")
+            positive_or_absent(v, "gap")
             lo, hi = GAP_RANGE
             if not lo <= v <= hi:
                 raise ValueError(
