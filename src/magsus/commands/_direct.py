@@ -133,14 +133,27 @@ def run_direct(args: argparse.Namespace, console) -> int:
     n_dir = int(getattr(args, "directions", 72))
     if not 4 <= n_dir <= MAX_DIRECTIONS:
         raise ConfigError(f"--directions must be between 4 and {MAX_DIRECTIONS} (got {n_dir})")
-    res = direct_analysis(
-        getattr(args, "system", "sym8"),
-        float(args.bias),
-        args.saturation,
-        float(getattr(args, "back_iron", 1.0)),
-        n_dir,
-        b_sat=getattr(args, "b_sat", None),
-    )
+    from magsus.commands import progress_bar
+
+    stages = 4 if args.saturation == "hard" else 3  # the say() stages of direct_analysis
+    with progress_bar(
+        console, "direct-optimal law (stages)", enabled=not getattr(args, "json", False)
+    ) as update:
+        done = [0]
+
+        def stage(msg: str) -> None:  # a stage starts: the previous ones are done
+            update(min(done[0], stages), stages)
+            done[0] += 1
+
+        res = direct_analysis(
+            getattr(args, "system", "sym8"),
+            float(args.bias),
+            args.saturation,
+            float(getattr(args, "back_iron", 1.0)),
+            n_dir,
+            b_sat=getattr(args, "b_sat", None),
+            progress=stage,
+        )
     d = res.to_dict()
     if getattr(args, "json", False):
         print(to_json(d))
