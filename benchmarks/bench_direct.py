@@ -22,18 +22,18 @@ import os
 # 2-core machine can be 100x slower); must be set before numpy is imported.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import json  # noqa: E402
-import time  # noqa: E402
-import timeit  # noqa: E402
-from pathlib import Path  # noqa: E402
+import json  # noqa: E402 (after the thread settings above)
+import time  # noqa: E402 (after the thread settings above)
+import timeit  # noqa: E402 (after the thread settings above)
+from pathlib import Path  # noqa: E402 (after the thread settings above)
 
-import numpy as np  # noqa: E402
+import numpy as np  # noqa: E402 (after the thread settings above)
 
-from magsus.actuators.circuit import symmetric_radial_bearing  # noqa: E402
-from magsus.errors import InfeasibleError  # noqa: E402
-from magsus.inverse.direct import solve_direct  # noqa: E402
-from magsus.inverse.lookup import build_table, table_error  # noqa: E402
-from magsus.inverse.saturation_slsqp import direct_slsqp  # noqa: E402
+from magsus.actuators.circuit import symmetric_radial_bearing  # noqa: E402 (after the thread settings above)
+from magsus.errors import InfeasibleError  # noqa: E402 (after the thread settings above)
+from magsus.inverse.direct import solve_direct  # noqa: E402 (after the thread settings above)
+from magsus.inverse.lookup import build_table, table_error  # noqa: E402 (after the thread settings above)
+from magsus.inverse.saturation_slsqp import direct_slsqp  # noqa: E402 (after the thread settings above)
 
 
 def main() -> dict:

@@ -133,10 +133,10 @@ def test_locate_hopf_in_p_and_cycle_prediction():
 
 
 def test_simulate_events():
-    f = lambda x, p: -np.asarray(x)  # noqa: E731
+    f = lambda x, p: -np.asarray(x)  # noqa: E731 (a one-line function of the test)
     tr = sim.simulate(f, np.array([1.0, 1.0]), 50.0, target=np.zeros(2), converge_tol=1e-3)
     assert tr.outcome == "converged" and tr.t[-1] < 10
-    g = lambda x, p: np.asarray(x)  # noqa: E731
+    g = lambda x, p: np.asarray(x)  # noqa: E731 (a one-line function of the test)
     tr = sim.simulate(g, np.array([1.0, 1.0]), 50.0, inside=lambda x: 10 - np.max(x))
     assert tr.outcome == "diverged" and tr.t[-1] == pytest.approx(np.log(10), rel=1e-3)
 
@@ -210,11 +210,11 @@ def test_newton_branch_and_transient_follow_the_result_protocol():
         max_steps=3,
     )
     assert not br.ok and br.status == "max-steps" and "step limit" in br.message
-    f = lambda x, p: -np.asarray(x)  # noqa: E731
+    f = lambda x, p: -np.asarray(x)  # noqa: E731 (a one-line function of the test)
     tr = sim.simulate(f, np.array([1.0, 1.0]), 50.0, target=np.zeros(2), converge_tol=1e-3)
     assert tr.ok and tr.status == "converged" and tr.status in tr.STATUSES
     assert tr.message.startswith("the state reached the target") and tr.to_dict()["ok"]
-    g = lambda x, p: np.asarray(x)  # noqa: E731
+    g = lambda x, p: np.asarray(x)  # noqa: E731 (a one-line function of the test)
     tr = sim.simulate(g, np.array([1.0, 1.0]), 50.0, inside=lambda x: 10 - np.max(x))
     assert not tr.ok and tr.status == "diverged" and tr.outcome == "diverged"
     assert "left the admissible region" in tr.message

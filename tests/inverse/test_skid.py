@@ -179,7 +179,7 @@ def test_uniform_rank5_route(seed):
     assert abs(v @ i) < 1e-9 * np.linalg.norm(i)  # minimum norm: no null component
     # alpha minimises i'i over the pseudo-inverse solutions (eq 10.13 restricted)
     P = np.linalg.pinv(G, rcond=1e-10)
-    cost = lambda al: np.sum((P @ np.r_[f, -al * f]) ** 2)  # noqa: E731
+    cost = lambda al: np.sum((P @ np.r_[f, -al * f]) ** 2)  # noqa: E731 (a one-line function of the test)
     ao = r.alpha_opt
     assert cost(ao) <= min(cost(ao + 1e-3), cost(ao - 1e-3))
     assert r.alpha == max(ao, 0.01)

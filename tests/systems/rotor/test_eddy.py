@@ -118,7 +118,7 @@ def test_harmonic_convergence():
     2-5 %), much less beyond 50 and for the drag."""
     v = eddy.surface_speed(5000, D)
     lift = {n: model(n).force_coefficients(1e-3, v) for n in (10, 25, 50, 100)}
-    step = lambda a, b, j: abs(lift[b][j] / lift[a][j] - 1)  # noqa: E731
+    step = lambda a, b, j: abs(lift[b][j] / lift[a][j] - 1)  # noqa: E731 (a one-line function of the test)
     assert 0.02 < step(10, 25, 0) < 0.05 and 0.02 < step(25, 50, 0) < 0.05
     assert step(50, 100, 0) < 0.012
     assert step(10, 25, 1) < step(10, 25, 0) and step(25, 50, 1) < step(25, 50, 0)

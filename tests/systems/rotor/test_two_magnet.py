@@ -102,7 +102,7 @@ def test_hopf_located_and_supercritical(model, sweep):
     assert len(hopf) == 1
     h = hopf[0]
     assert h.kind == pub.TWO_HOPF_KIND
-    f = lambda x, p: model.rhs(x, p)  # noqa: E731
+    f = lambda x, p: model.rhs(x, p)  # noqa: E731 (a one-line function of the test)
     test = []
     for p in (h.rpm - 1.0, h.rpm + 1.0):
         x = cont.solve_equilibrium(f, h.state, p, scale=model.state_scale).x

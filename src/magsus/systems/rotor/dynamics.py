@@ -277,7 +277,7 @@ def _equilibria_positions_1d(model: Bearing, rpm: float, n_grid: int = 8001) -> 
     r = np.stack([np.zeros_like(ys), ys])
     fy = model.static_residual(r, rpm)[1]
     out = []
-    res = lambda y: float(model.static_residual(np.array([0.0, y]), rpm)[1])  # noqa: E731
+    res = lambda y: float(model.static_residual(np.array([0.0, y]), rpm)[1])  # noqa: E731 (a one-line residual)
     for j in np.nonzero(np.sign(fy[:-1]) != np.sign(fy[1:]))[0]:
         out.append(brentq(res, ys[j], ys[j + 1], xtol=1e-15))
     if fy[0] == 0.0 or fy[-1] == 0.0:  # exact zeros on the grid ends
@@ -534,7 +534,7 @@ def check_limit_cycle(
     from magsus.dynamics import simulate as sim
 
     rpm = hopf.rpm + d_rpm
-    f = lambda x, p: model.rhs(x, p)  # noqa: E731
+    f = lambda x, p: model.rhs(x, p)  # noqa: E731 (a one-line residual)
     x_eq = cont.solve_equilibrium(f, hopf.state, rpm, scale=model.state_scale).x
     bif = cont.Bifurcation("hopf", hopf.rpm, hopf.state, hopf.frequency, hopf.lyapunov)
     cvec = cont.hopf_cycle_prediction(f, bif, rpm, x_eq, model.state_scale, complex_vector=True)
