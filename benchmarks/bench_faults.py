@@ -26,22 +26,22 @@ import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # tiny matrices, several processes
 
-import itertools  # noqa: E402
-import json  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import itertools  # noqa: E402 (after the environment set-up above)
+import json  # noqa: E402 (after the environment set-up above)
+import sys  # noqa: E402 (after the environment set-up above)
+import time  # noqa: E402 (after the environment set-up above)
+from pathlib import Path  # noqa: E402 (after the environment set-up above)
 
-import numpy as np  # noqa: E402
+import numpy as np  # noqa: E402 (after the environment set-up above)
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from magsus.inverse import fault_catalogue as FC  # noqa: E402
-from magsus.inverse import fault_equations as FE  # noqa: E402
-from magsus.inverse import faults as F  # noqa: E402
-from magsus.parallel import single_threaded_blas  # noqa: E402
-from magsus.reference import meeker1996 as pub  # noqa: E402
-from magsus.systems.radial_bearing import sym8_model  # noqa: E402
+from magsus.inverse import fault_catalogue as FC  # noqa: E402 (after the environment set-up above)
+from magsus.inverse import fault_equations as FE  # noqa: E402 (after the environment set-up above)
+from magsus.inverse import faults as F  # noqa: E402 (after the environment set-up above)
+from magsus.parallel import single_threaded_blas  # noqa: E402 (after the environment set-up above)
+from magsus.reference import meeker1996 as pub  # noqa: E402 (after the environment set-up above)
+from magsus.systems.radial_bearing import sym8_model  # noqa: E402 (after the environment set-up above)
 
 PUBLISHED = dict(zip(pub.APP_A_1_CASES, pub.APP_A_1_RELATIVE_LOAD_CAPACITY))
 PLAIN_CAP = 400

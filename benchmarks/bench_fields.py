@@ -33,11 +33,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-import magpylib as magpy  # noqa: E402
+import magpylib as magpy  # noqa: E402 (after the sys.path setup above)
 
-from magsus import fields  # noqa: E402
-from magsus.constants import MU0  # noqa: E402
-from magsus.geometry import planar_array  # noqa: E402
+from magsus import fields  # noqa: E402 (after the sys.path setup above)
+from magsus.constants import MU0  # noqa: E402 (after the sys.path setup above)
+from magsus.geometry import planar_array  # noqa: E402 (after the sys.path setup above)
 
 OUT = Path(__file__).resolve().parent / "results" / "fields.json"
 
